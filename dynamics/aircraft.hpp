@@ -27,6 +27,7 @@ struct AeroCoefficients {
   double croll_beta = 0, croll_p = 0, croll_r = 0, croll_aileron = 0, croll_rudder = 0;
   // yawing moment (3.11)
   double cn_beta = 0, cn_p = 0, cn_r = 0, cn_aileron = 0, cn_rudder = 0;
+  bool operator==(const AeroCoefficients&) const = default;
 };
 
 // One specification record of the aircraft data file, converted to SI.

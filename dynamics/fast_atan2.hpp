@@ -18,15 +18,17 @@ namespace disnode::dyn {
 // sqrt(2) - 1 = tan(pi / 8), the largest |t| that atan_reduced() takes.
 inline constexpr double kTanPi8 = 0.41421356237309504880;
 
-// atan(t) for |t| <= tan(pi / 8): t P(t^2), Estrin's scheme.
-[[gnu::always_inline]] inline double atan_reduced(double t) {
+// atan(t) for |t| <= tan(pi / 8): t P(t^2), Estrin's scheme; T is double or Lanes
+// (dynamics/lanes.hpp).
+template <class T>
+[[gnu::always_inline]] inline T atan_reduced(T t) {
   constexpr double c0 = 1.0, c1 = -0.3333333333332844, c2 = 0.1999999999885511,
                    c3 = -0.14285714180976467, c4 = 0.11111106180455946, c5 = -0.09090773074808414,
                    c6 = 0.07689953496306857, c7 = -0.06640233930429408, c8 = 0.056883492268090106,
                    c9 = -0.04348052215716462, c10 = 0.021135373157693243;
-  const double s = t * t, s2 = s * s, s4 = s2 * s2, s8 = s4 * s4;
-  const double p = (c0 + c1 * s) + (c2 + c3 * s) * s2 + ((c4 + c5 * s) + (c6 + c7 * s) * s2) * s4 +
-                   ((c8 + c9 * s) + c10 * s2) * s8;
+  const T s = t * t, s2 = s * s, s4 = s2 * s2, s8 = s4 * s4;
+  const T p = (c0 + c1 * s) + (c2 + c3 * s) * s2 + ((c4 + c5 * s) + (c6 + c7 * s) * s2) * s4 +
+              ((c8 + c9 * s) + c10 * s2) * s8;
   return t * p;
 }
 

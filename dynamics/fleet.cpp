@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -14,14 +16,14 @@ std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
                        OrientationMethod method) {
   Aircraft a;
   a.id = initial.id;
-  a.airframe = make_airframe(spec);
+  Airframe airframe = make_airframe(spec);
   a.method = method;
 
   if (initial.status == FlightStatus::piloted && initial.trim) {
     // trimmed level flight at the initial airspeed, altitude and heading
     const std::string description =
         "aircraft " + std::to_string(initial.id) + " (type " + std::to_string(spec.type) + ")";
-    const Trim trim = trim_level_flight(a.airframe, initial.velocity_body_mps.norm(),
+    const Trim trim = trim_level_flight(airframe, initial.velocity_body_mps.norm(),
                                         initial.position_ned_m, initial.heading_rad, description);
     a.state = trim.state;
     a.controls = trim.controls;
@@ -35,16 +37,28 @@ std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
   } else {
     // the script's constant body velocity and rates
     const ScriptedMotion script = scripted_turn(initial);
-    a.airframe.scripted = true;
+    airframe.scripted = true;
     a.state.velocity_body_mps = script.velocity_body_mps;
     a.state.body_rates_rps = script.body_rates_rps;
     a.state.euler = script.attitude;
     a.state.attitude = quaternion_from_euler(script.attitude);
     a.state.position_ned_m = initial.position_ned_m;
   }
-  a.inputs = frame_inputs(a.airframe, a.controls, -a.state.position_ned_m[2]);
+  a.inputs = frame_inputs(airframe, a.controls, -a.state.position_ned_m[2]);
+
+  // aircraft of one airframe share it, and sit together in order_
+  const auto known = std::find(airframes_.begin(), airframes_.end(), airframe);
+  a.airframe = static_cast<std::size_t>(known - airframes_.begin());
+  if (known == airframes_.end()) airframes_.push_back(airframe);
+  const std::size_t index = aircraft_.size();
   aircraft_.push_back(a);
-  return aircraft_.size() - 1;
+  const auto after =
+      std::upper_bound(order_.begin(), order_.end(), index, [this](std::size_t x, std::size_t y) {
+        const Aircraft &ax = aircraft_[x], &ay = aircraft_[y];
+        return ax.airframe != ay.airframe ? ax.airframe < ay.airframe : ax.method < ay.method;
+      });
+  order_.insert(after, index);
+  return index;
 }
 
 void Fleet::set_controls(std::size_t i, const Controls& controls) {
@@ -56,16 +70,17 @@ void Fleet::set_controls(std::size_t i, const Controls& controls) {
   Aircraft& a = aircraft_[i];
   a.controls = {std::clamp(controls.elevator, -1.0, 1.0), std::clamp(controls.aileron, -1.0, 1.0),
                 std::clamp(controls.rudder, -1.0, 1.0), std::clamp(controls.throttle, 0.0, 1.0)};
-  dyn::set_controls(a.airframe, a.controls, a.inputs);
+  dyn::set_controls(airframes_[a.airframe], a.controls, a.inputs);
 }
 
-int Fleet::prepare_frame(Aircraft& a) {
+int Fleet::prepare_frame(Aircraft& a) const {
   // the air, looked up again once the altitude has moved, and the sub-steps (Fig. 16)
+  const Airframe& airframe = airframes_[a.airframe];
   const double altitude_m = -a.state.position_ned_m[2];
   if (std::abs(altitude_m - a.inputs.air_altitude_m) > kAirRefreshAltitudeM) {
-    set_air(a.airframe, altitude_m, a.inputs);
+    set_air(airframe, altitude_m, a.inputs);
   }
-  return substeps_per_frame(a.airframe, a.state.velocity_body_mps.norm());
+  return substeps_per_frame(airframe, a.state.velocity_body_mps.norm());
 }
 
 void Fleet::finish_frame(Aircraft& a, const State& before) {
@@ -77,43 +92,58 @@ void Fleet::finish_frame(Aircraft& a, const State& before) {
 
 void Fleet::advance(double frame_dt_s) {
   const bool renormalise = options_.renormalise_quaternion;
-  std::size_t i = 0;
-  while (i < aircraft_.size()) {
+
+  // quaternion-carried aircraft of one airframe fly kLanes at a time; a lone one by itself
+  LaneBatch batch;
+  std::size_t batch_airframe = 0;
+  std::size_t members[kLanes];
+  std::array<State, kLanes>& before = batch_before_;
+  const auto fly_batch = [&] {
+    if (batch.count == 0) return;
+    const Airframe& airframe = airframes_[batch_airframe];
+    if (batch.count == 1) {
+      const int n = batch.substeps[0];
+      for (int k = 0; k < n; ++k) {
+        heun_step(airframe, *batch.inputs[0], OrientationMethod::quaternion, renormalise,
+                  frame_dt_s / n, *batch.states[0]);
+      }
+    } else {
+      advance_frame(airframe, batch, renormalise, frame_dt_s);
+    }
+    for (int k = 0; k < batch.count; ++k) finish_frame(aircraft_[members[k]], before[k]);
+    batch.count = 0;
+  };
+
+  for (const std::size_t i : order_) {
     Aircraft& a = aircraft_[i];
-    if (a.freeze_reason != nullptr) {
-      ++i;
+    if (a.freeze_reason != nullptr) continue;
+    const int n = prepare_frame(a);
+    if (a.method == OrientationMethod::euler) {
+      const State before_a = a.state;
+      for (int k = 0; k < n; ++k) {
+        heun_step(airframes_[a.airframe], a.inputs, a.method, renormalise, frame_dt_s / n, a.state);
+      }
+      finish_frame(a, before_a);
       continue;
     }
-    const int n = prepare_frame(a);
-    const double h = frame_dt_s / n;
-    const State before_a = a.state;
-
-    // two neighbours with the same method and sub-steps fly side by side (heun_step_pair)
-    if (i + 1 < aircraft_.size()) {
-      Aircraft& b = aircraft_[i + 1];
-      if (b.freeze_reason == nullptr && b.method == a.method && prepare_frame(b) == n) {
-        const State before_b = b.state;
-        for (int k = 0; k < n; ++k) {
-          heun_step_pair(a.airframe, a.inputs, a.state, b.airframe, b.inputs, b.state, a.method,
-                         renormalise, h);
-        }
-        finish_frame(a, before_a);
-        finish_frame(b, before_b);
-        i += 2;
-        continue;
-      }
-    }
-    for (int k = 0; k < n; ++k) heun_step(a.airframe, a.inputs, a.method, renormalise, h, a.state);
-    finish_frame(a, before_a);
-    ++i;
+    if (batch.count > 0 && a.airframe != batch_airframe) fly_batch();
+    batch_airframe = a.airframe;
+    members[batch.count] = i;
+    before[batch.count] = a.state;
+    batch.states[batch.count] = &a.state;
+    batch.inputs[batch.count] = &a.inputs;
+    batch.substeps[batch.count] = n;
+    if (++batch.count == kLanes) fly_batch();
   }
+  fly_batch();
   time_s_ += frame_dt_s;
 }
 
 Snapshot Fleet::snapshot(std::size_t i) const {
   const Aircraft& a = aircraft_[i];
   const FrameInputs& inputs = a.inputs;
-  const Evaluation ev = evaluate(a.airframe, inputs, a.method, a.state);
+  const Airframe& airframe = airframes_[a.airframe];
+  const Evaluation ev = evaluate(airframe, inputs, a.method, a.state);
 
   Snapshot s;
   s.id = a.id;
@@ -138,7 +168,7 @@ Snapshot Fleet::snapshot(std::size_t i) const {
   s.airspeed_mps = ev.airspeed_mps;
   s.rpm = a.state.rpm;
   s.thrust_n = ev.thrust_n;
-  if (!a.airframe.scripted) {
+  if (!airframe.scripted) {
     s.elevator_rad = inputs.elevator_rad;
     s.aileron_rad = inputs.aileron_rad;
     s.rudder_rad = inputs.rudder_rad;

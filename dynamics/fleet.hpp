@@ -13,6 +13,7 @@
 // goes non-finite is frozen at its last finite state and never advanced again.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -89,7 +90,7 @@ class Fleet {
  private:
   struct Aircraft {
     int id = 0;
-    Airframe airframe;
+    std::size_t airframe = 0;  // index into airframes_
     OrientationMethod method = OrientationMethod::quaternion;
     Controls controls;
     FrameInputs inputs;  // the air, refreshed every kAirRefreshAltitudeM, and the controls
@@ -97,12 +98,17 @@ class Fleet {
     const char* freeze_reason = nullptr;
   };
   // refreshes the air of a and returns its sub-steps for this frame
-  static int prepare_frame(Aircraft& a);
+  int prepare_frame(Aircraft& a) const;
   // freezes a at `before` if its state went non-finite
   static void finish_frame(Aircraft& a, const State& before);
 
   FleetOptions options_;
+  std::vector<Airframe> airframes_;  // each distinct airframe once
   std::vector<Aircraft> aircraft_;
+  // aircraft indices by airframe, then method: the quaternion-carried aircraft of one airframe
+  // are neighbours here and fly kLanes at a time (advance_frame)
+  std::vector<std::size_t> order_;
+  std::array<State, kLanes> batch_before_;  // advance()'s copies, to fall back on if non-finite
   double time_s_ = 0;
 };
 

@@ -14,9 +14,11 @@
 //   just falls; below kAlphaDotMinSpeedMps of |(U, W)| alpha-dot is taken as 0.
 
 #include <Eigen/Core>
+#include <array>
 
 #include "dynamics/aircraft.hpp"
 #include "dynamics/atmosphere.hpp"
+#include "dynamics/lanes.hpp"
 #include "dynamics/orientation.hpp"
 
 namespace disnode::dyn {
@@ -46,20 +48,22 @@ struct Inertia {
   double ixx_kgm2 = 1, iyy_kgm2 = 1, izz_kgm2 = 1, ixz_kgm2 = 0;
   double inv_det = 1;  // 1 / (Ixx Izz - Ixz^2), the denominator of (3.26) and (3.28)
   double inv_iyy = 1;  // 1 / Iyy of (3.27)
+  bool operator==(const Inertia&) const = default;
 };
 
 // Inertia constants of a body with these inertias (kg m^2); Ixx Izz > Ixz^2 is the caller's duty.
 Inertia make_inertia(double ixx_kgm2, double iyy_kgm2, double izz_kgm2, double ixz_kgm2);
 
 // Body angular acceleration (rad/s^2) for body rates (rad/s) and total moments L, M, N (N m),
-// (3.24)-(3.28) with the corrected plus sign of (3.26).
-[[gnu::always_inline]] inline Eigen::Vector3d angular_acceleration(
-    const Inertia& in, const Eigen::Vector3d& rates_rps, const Eigen::Vector3d& moments_nm) {
-  const double p = rates_rps[0], q = rates_rps[1], r = rates_rps[2];
-  const double l2 = moments_nm[0] + in.ixz_kgm2 * p * q - (in.izz_kgm2 - in.iyy_kgm2) * r * q;
-  const double n1 = moments_nm[2] - (in.iyy_kgm2 - in.ixx_kgm2) * p * q - in.ixz_kgm2 * r * q;
+// (3.24)-(3.28) with the corrected plus sign of (3.26). T is double or Lanes (dynamics/lanes.hpp).
+template <class T>
+[[gnu::always_inline]] inline std::array<T, 3> angular_acceleration(
+    const Inertia& in, const std::array<T, 3>& rates, const std::array<T, 3>& moments) {
+  const T p = rates[0], q = rates[1], r = rates[2];
+  const T l2 = moments[0] + in.ixz_kgm2 * p * q - (in.izz_kgm2 - in.iyy_kgm2) * r * q;
+  const T n1 = moments[2] - (in.iyy_kgm2 - in.ixx_kgm2) * p * q - in.ixz_kgm2 * r * q;
   return {(l2 * in.izz_kgm2 + n1 * in.ixz_kgm2) * in.inv_det,  // (3.26), corrected sign
-          (moments_nm[1] - (in.ixx_kgm2 - in.izz_kgm2) * p * r - in.ixz_kgm2 * (p * p - r * r)) *
+          (moments[1] - (in.ixx_kgm2 - in.izz_kgm2) * p * r - in.ixz_kgm2 * (p * p - r * r)) *
               in.inv_iyy,                                       // (3.27)
           (n1 * in.ixx_kgm2 + l2 * in.ixz_kgm2) * in.inv_det};  // (3.28)
 }
@@ -77,6 +81,7 @@ struct Airframe {
   double disc_area_m2 = 0;         // propeller disc, 0 when the diameter is not known
   double max_rpm = 1, inv_max_rpm = 1, spool_rate_per_s = 1, timestep_factor = 0;
   double elevator_limit_rad = 0, aileron_limit_rad = 0, rudder_limit_rad = 0;
+  bool operator==(const Airframe&) const = default;
 };
 
 // The airframe constants of a specification.
@@ -128,11 +133,19 @@ Evaluation evaluate(const Airframe& airframe, const FrameInputs& inputs, Orienta
 void heun_step(const Airframe& airframe, const FrameInputs& inputs, OrientationMethod method,
                bool renormalise, double dt_s, State& state);
 
-// Advances two states, both carried by one orientation method, by one Heun step each: the same
-// results as two heun_step calls, in less time (the two aircraft's work overlaps).
-void heun_step_pair(const Airframe& airframe_a, const FrameInputs& inputs_a, State& state_a,
-                    const Airframe& airframe_b, const FrameInputs& inputs_b, State& state_b,
-                    OrientationMethod method, bool renormalise, double dt_s);
+// Up to kLanes aircraft of one airframe, all carried by quaternions, for advance_frame().
+struct LaneBatch {
+  int count = 0;                           // aircraft in the batch, 1..kLanes
+  State* states[kLanes] = {};              // advanced in place
+  const FrameInputs* inputs[kLanes] = {};  // each aircraft's air and controls
+  int substeps[kLanes] = {};               // each aircraft's sub-steps this frame
+};
+
+// Advances the aircraft of a batch by one frame of frame_dt_s seconds, each in its own number of
+// Heun steps of frame_dt_s / substeps: the same bits as that many heun_step calls per aircraft
+// (quaternion method), with one instruction doing the work of all kLanes aircraft.
+void advance_frame(const Airframe& airframe, const LaneBatch& batch, bool renormalise,
+                   double frame_dt_s);
 
 // Number of aero sub-steps in one frame at an airspeed (Fig. 16): ceil(timestep_factor * Vt),
 // at least 1 and at most kMaxSubsteps.

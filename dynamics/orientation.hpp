@@ -15,6 +15,7 @@
 // psi and reports phi = 0 (the atan2 form) -- the paper's acos form is undefined there.
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 
 namespace disnode::dyn {
@@ -35,35 +36,47 @@ inline Quaternion quaternion_product(const Quaternion& a, const Quaternion& b) {
           a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
 }
 
-// Quaternion rate for body rates omega (8.12), with the drift-correction term lambda q of (8.13)
-// when drift_correction is set; without it this is the plain q_dot = 1/2 q * (0, omega) of (8.11).
-[[gnu::always_inline]] inline Quaternion quaternion_derivative(
-    const Quaternion& q, const Eigen::Vector3d& body_rates_rps, bool drift_correction = true) {
-  const double p = body_rates_rps[0], r_q = body_rates_rps[1], r = body_rates_rps[2];
-  const double lambda = drift_correction ? 1.0 - q.squaredNorm() : 0.0;  // (8.13)
-  return {-0.5 * (q[1] * p + q[2] * r_q + q[3] * r) + lambda * q[0],     // (8.12)
+// Quaternion rate for body rates (p, q, r) (8.12), with the drift-correction term lambda q of
+// (8.13) when drift_correction is set; without it this is the plain q_dot = 1/2 q * (0, omega) of
+// (8.11). T is double or Lanes (dynamics/lanes.hpp).
+template <class T>
+[[gnu::always_inline]] inline std::array<T, 4> quaternion_rate(const std::array<T, 4>& q, T p,
+                                                               T r_q, T r,
+                                                               bool drift_correction = true) {
+  const T lambda = drift_correction
+                       ? 1.0 - ((q[0] * q[0] + q[1] * q[1]) + (q[2] * q[2] + q[3] * q[3]))
+                       : T{};                                         // (8.13)
+  return {-0.5 * (q[1] * p + q[2] * r_q + q[3] * r) + lambda * q[0],  // (8.12)
           0.5 * (q[0] * p + q[2] * r - q[3] * r_q) + lambda * q[1],
           0.5 * (q[0] * r_q + q[3] * p - q[1] * r) + lambda * q[2],
           0.5 * (q[0] * r + q[1] * r_q - q[2] * p) + lambda * q[3]};
 }
 
-// Body-to-NED direction cosine matrix of a unit quaternion (8.10).
-[[gnu::always_inline]] inline Eigen::Matrix3d dcm_from_quaternion(const Quaternion& q) {
-  const double q00 = q[0] * q[0], q11 = q[1] * q[1], q22 = q[2] * q[2], q33 = q[3] * q[3];
-  const double q01 = q[0] * q[1], q02 = q[0] * q[2], q03 = q[0] * q[3];
-  const double q12 = q[1] * q[2], q13 = q[1] * q[3], q23 = q[2] * q[3];
-  Eigen::Matrix3d c;
-  c << q00 + q11 - q22 - q33, 2 * (q12 - q03), 2 * (q02 + q13),  // (8.10)
-      2 * (q12 + q03), q00 - q11 + q22 - q33, 2 * (q23 - q01),   //
-      2 * (q13 - q02), 2 * (q23 + q01), q00 - q11 - q22 + q33;
-  return c;
+// quaternion_rate() of Eigen types.
+inline Quaternion quaternion_derivative(const Quaternion& q, const Eigen::Vector3d& body_rates_rps,
+                                        bool drift_correction = true) {
+  const std::array<double, 4> rate =
+      quaternion_rate<double>({q[0], q[1], q[2], q[3]}, body_rates_rps[0], body_rates_rps[1],
+                              body_rates_rps[2], drift_correction);
+  return {rate[0], rate[1], rate[2], rate[3]};
 }
 
-// Third row of the body-to-NED matrix (a3, b3, c3): the NED down axis in body axes, so that
-// g times it is the gravity vector in body axes (3.18-3.20 with (8.10)).
-inline Eigen::Vector3d down_in_body(const Quaternion& q) {
-  return {2 * (q[1] * q[3] - q[0] * q[2]), 2 * (q[2] * q[3] + q[0] * q[1]),
-          q[0] * q[0] - q[1] * q[1] - q[2] * q[2] + q[3] * q[3]};
+// Body-to-NED direction cosine matrix of a unit quaternion (8.10), row by row. T is double or
+// Lanes.
+template <class T>
+[[gnu::always_inline]] inline std::array<T, 9> dcm_rows(const std::array<T, 4>& q) {
+  const T q00 = q[0] * q[0], q11 = q[1] * q[1], q22 = q[2] * q[2], q33 = q[3] * q[3];
+  const T q01 = q[0] * q[1], q02 = q[0] * q[2], q03 = q[0] * q[3];
+  const T q12 = q[1] * q[2], q13 = q[1] * q[3], q23 = q[2] * q[3];
+  return {q00 + q11 - q22 - q33, 2.0 * (q12 - q03),     2.0 * (q02 + q13),  // (8.10)
+          2.0 * (q12 + q03),     q00 - q11 + q22 - q33, 2.0 * (q23 - q01),
+          2.0 * (q13 - q02),     2.0 * (q23 + q01),     q00 - q11 - q22 + q33};
+}
+
+// dcm_rows() as an Eigen matrix.
+inline Eigen::Matrix3d dcm_from_quaternion(const Quaternion& q) {
+  const std::array<double, 9> c = dcm_rows<double>({q[0], q[1], q[2], q[3]});
+  return Eigen::Matrix3d{{c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}};
 }
 
 // Body-to-NED direction cosine matrix of Euler angles, Rz(psi) Ry(theta) Rx(phi) (4.1-4.3).

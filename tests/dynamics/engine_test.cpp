@@ -56,6 +56,8 @@ TEST(Engine, PropellerThrustIsPowerOverSpeedCappedByStaticThrust) {
   // never more than the cap, and falling with speed
   EXPECT_LE(propeller_thrust_n(power, 1, rho, area), t0);
   EXPECT_GT(propeller_thrust_n(power, 30, rho, area), propeller_thrust_n(power, 40, rho, area));
+  // an engine at rest gives no thrust, also at rest (P / V would be 0 / 0)
+  EXPECT_EQ(propeller_thrust_n(0.0, 0, rho, area), 0);
   // without a diameter the speed is held at kPropellerMinSpeedMps
   EXPECT_DOUBLE_EQ(propeller_thrust_n(power, 0, rho, 0), power / kPropellerMinSpeedMps);
 }
@@ -69,8 +71,8 @@ TEST(Engine, SlipstreamSatisfiesMomentumTheory) {
     constexpr double kThrustTol = 1e-9;
     EXPECT_NEAR(2 * rho * area * v_i * (v + v_i), thrust, kThrustTol * thrust) << v;
   }
-  EXPECT_EQ(slipstream_increment_mps(3000, 50, rho, 0), 0);  // no disc: a jet's Delta Ve = 0
-  EXPECT_EQ(slipstream_increment_mps(0, 50, rho, area), 0);
+  EXPECT_EQ(slipstream_increment_mps(3000.0, 50, rho, 0), 0);  // no disc: a jet's Delta Ve = 0
+  EXPECT_EQ(slipstream_increment_mps(0.0, 50, rho, area), 0);
 }
 
 TEST(Engine, PropwashRaisesTheElevatorsPower) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 #include <utility>
+#include <vector>
 
 #include "tests/dynamics/a4_spec.hpp"
 
@@ -62,7 +63,9 @@ TEST(Model, AngularAccelerationsPutBackIntoTheMomentEquationsGiveTheMoments) {
   //                N = Izz R' - Ixz P' + (Iyy - Ixx) P Q + Ixz Q R
   const Inertia in = make_inertia(10968.6, 35115.7, 39589.9, 1762.6);
   const Eigen::Vector3d w{0.7, -0.4, 0.9}, moments{1.5e4, -3.2e4, 2.1e4};
-  const Eigen::Vector3d a = angular_acceleration(in, w, moments);
+  const std::array<double, 3> accel =
+      angular_acceleration<double>(in, {w[0], w[1], w[2]}, {moments[0], moments[1], moments[2]});
+  const Eigen::Vector3d a{accel[0], accel[1], accel[2]};
   const double p = w[0], q = w[1], r = w[2];
   const double l = in.ixx_kgm2 * a[0] - in.ixz_kgm2 * a[2] + (in.izz_kgm2 - in.iyy_kgm2) * q * r -
                    in.ixz_kgm2 * p * q;
@@ -325,26 +328,69 @@ TEST(Model, KinematicLoopQuaternionPassesTheVerticalEulerSkipsTheBand) {
       skip_rad, kAgreeTolRad);
 }
 
-TEST(Model, PairStepEqualsTwoSingleStepsBitForBit) {
-  const Airframe a4 = make_airframe(test::a4_spec());
-  const Airframe body = rigid_body(1000, 2000, 3000, 100);
-  const FrameInputs in_a = busy_inputs(a4), in_b = frame_inputs(body, Controls{}, 300);
-  for (const OrientationMethod method : {OrientationMethod::quaternion, OrientationMethod::euler}) {
-    State a = busy_state(), b = busy_state();
-    b.body_rates_rps = {1, -2, 0.5};
-    State single_a = a, single_b = b;
-    for (int k = 0; k < 100; ++k) {
-      heun_step_pair(a4, in_a, a, body, in_b, b, method, true, 0.01);
-      heun_step(a4, in_a, method, true, 0.01, single_a);
-      heun_step(body, in_b, method, true, 0.01, single_b);
-    }
-    for (const auto& [x, y] : {std::pair{a, single_a}, std::pair{b, single_b}}) {
-      EXPECT_EQ(x.velocity_body_mps, y.velocity_body_mps);
-      EXPECT_EQ(x.body_rates_rps, y.body_rates_rps);
-      EXPECT_EQ(x.attitude, y.attitude);
-      EXPECT_EQ(x.euler.theta_rad, y.euler.theta_rad);
-      EXPECT_EQ(x.position_ned_m, y.position_ned_m);
-      EXPECT_EQ(x.rpm, y.rpm);
+// states that take every branch of the model: ordinary flight, sideslip past tan(pi/8), flying
+// backwards, straight up, at rest, and a tumble
+std::vector<State> states_of_every_kind() {
+  std::vector<State> states;
+  for (const Eigen::Vector3d& velocity :
+       {Eigen::Vector3d{140, 6, 12}, Eigen::Vector3d{120, 70, -5}, Eigen::Vector3d{-30, 2, 4},
+        Eigen::Vector3d{0, 0, -50}, Eigen::Vector3d{0, 0, 0}, Eigen::Vector3d{80, -3, 60}}) {
+    State s = busy_state();
+    s.velocity_body_mps = velocity;
+    states.push_back(s);
+  }
+  states.back().body_rates_rps = {2, -1.5, 0.7};
+  states[4].rpm = 0;
+  return states;
+}
+
+TEST(Model, LanesGiveTheBitsOfSingleSteps) {
+  // a jet, and a propeller with a disc (static thrust at rest, slipstream)
+  AircraftSpec prop_spec = test::a4_spec();
+  prop_spec.propulsion = Propulsion::propeller;
+  prop_spec.power_w = 1e6;
+  prop_spec.propeller_diameter_m = 3;
+  const std::vector<State> kinds = states_of_every_kind();
+  const double frame_s = 1.0 / 30;
+  for (const Airframe& af : {make_airframe(test::a4_spec()), make_airframe(prop_spec)}) {
+    for (const bool renormalise : {false, true}) {
+      // batches of 1 to kLanes aircraft, each with its own controls and number of sub-steps
+      for (int count = 1; count <= kLanes; ++count) {
+        for (std::size_t first = 0; first < kinds.size(); ++first) {
+          State lanes[kLanes], single[kLanes];
+          FrameInputs inputs[kLanes];
+          LaneBatch batch;
+          batch.count = count;
+          for (int i = 0; i < count; ++i) {
+            lanes[i] = single[i] = kinds[(first + static_cast<std::size_t>(i)) % kinds.size()];
+            inputs[i] = frame_inputs(af, Controls{0.1 * i, -0.2, 0.15, 0.25 * i}, 500.0 * i);
+            batch.states[i] = &lanes[i];
+            batch.inputs[i] = &inputs[i];
+            batch.substeps[i] = 1 + i;
+          }
+          for (int frame = 0; frame < 20; ++frame) {
+            advance_frame(af, batch, renormalise, frame_s);
+            for (int i = 0; i < count; ++i) {
+              for (int k = 0; k < batch.substeps[i]; ++k) {
+                heun_step(af, inputs[i], OrientationMethod::quaternion, renormalise,
+                          frame_s / batch.substeps[i], single[i]);
+              }
+            }
+          }
+          for (int i = 0; i < count; ++i) {
+            const State &x = lanes[i], &y = single[i];
+            SCOPED_TRACE(testing::Message()
+                         << "lane " << i << " of " << count << ", kind "
+                         << (first + static_cast<std::size_t>(i)) % kinds.size());
+            EXPECT_EQ(x.velocity_body_mps, y.velocity_body_mps);
+            EXPECT_EQ(x.body_rates_rps, y.body_rates_rps);
+            EXPECT_EQ(x.attitude, y.attitude);
+            EXPECT_EQ(x.position_ned_m, y.position_ned_m);
+            EXPECT_EQ(x.rpm, y.rpm);
+            EXPECT_TRUE(is_finite(x));
+          }
+        }
+      }
     }
   }
 }

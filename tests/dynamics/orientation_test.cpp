@@ -101,8 +101,6 @@ TEST(Orientation, DcmAgreesWithEigenAngleAxisAndRotatesBodyToNed) {
   // a nose pitched up 30 deg points north and up (negative down)
   const Eigen::Vector3d nose = dcm_from_euler({0, 30 * kDeg, 0}) * Eigen::Vector3d::UnitX();
   EXPECT_NEAR(nose.z(), -0.5, kMatrixTol);
-  // the third row is the down axis in body axes
-  EXPECT_LT((down_in_body(q) - eigen_dcm.row(2).transpose()).cwiseAbs().maxCoeff(), kMatrixTol);
 }
 
 TEST(Orientation, EulerExtractionRoundTripsAndBothFormsAgree) {

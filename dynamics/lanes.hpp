@@ -1,0 +1,117 @@
+#pragma once
+// Several aircraft per instruction. The flight model's arithmetic is written once for a number
+// type T that is either double (one aircraft) or Lanes (kLanes aircraft, one in each lane of a
+// GCC vector, so that one AVX2 instruction works on all of them). The functions here give the
+// two types one vocabulary: sqrt_of, abs_of, max_of, select, all_of, any_of and lane access.
+//
+// Each operation on Lanes is the IEEE operation on every lane, so lane i gets exactly the bits
+// that the same code gives for double on aircraft i (the model is built without floating-point
+// contraction: dynamics/CMakeLists.txt). Conditions are masks: a comparison of Lanes gives a
+// LaneMask (all ones in a lane where it holds), combined with & and |, never && and ||.
+//
+// Everything taking or returning Lanes is always inlined: such a function has no out-of-line
+// copy whose calling convention could differ between the x86-64-v3 and baseline builds.
+
+#include <cmath>
+#include <cstdint>
+
+namespace disnode::dyn {
+
+// Aircraft per Lanes value: 4 doubles fill an AVX2 register (two SSE2 registers on the baseline).
+inline constexpr int kLanes = 8;
+
+// One double per aircraft.
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+// One condition per aircraft: all ones where it holds, 0 where it does not.
+using LaneMask = std::int64_t __attribute__((vector_size(kLanes * sizeof(double))));
+
+// The condition type of number type T: bool for double, LaneMask for Lanes.
+template <class T>
+using MaskOf = decltype(T{} < T{});
+
+// Aircraft in one value of type T.
+template <class T>
+inline constexpr int kLaneCount = 1;
+template <>
+inline constexpr int kLaneCount<Lanes> = kLanes;
+
+// Every lane set to x.
+[[gnu::always_inline]] inline Lanes broadcast(double x) {
+  Lanes out{};
+  for (int i = 0; i < kLanes; ++i) out[i] = x;
+  return out;
+}
+
+[[gnu::always_inline]] inline double sqrt_of(double x) {
+  return std::sqrt(x);
+}
+[[gnu::always_inline]] inline Lanes sqrt_of(Lanes x) {
+  for (int i = 0; i < kLanes; ++i) x[i] = std::sqrt(x[i]);  // one vsqrtpd: needs -fno-math-errno
+  return x;
+}
+
+[[gnu::always_inline]] inline double abs_of(double x) {
+  return std::abs(x);
+}
+[[gnu::always_inline]] inline Lanes abs_of(Lanes x) {
+  return reinterpret_cast<Lanes>(reinterpret_cast<LaneMask>(x) & INT64_MAX);  // clears the sign
+}
+
+// The larger of a and b; b where they are unordered (as std::max(a, b) with a NaN a).
+[[gnu::always_inline]] inline double max_of(double a, double b) {
+  return a < b ? b : a;
+}
+[[gnu::always_inline]] inline Lanes max_of(Lanes a, Lanes b) {
+  return a < b ? b : a;
+}
+
+// a where the condition holds, else b.
+[[gnu::always_inline]] inline double select(bool condition, double a, double b) {
+  return condition ? a : b;
+}
+[[gnu::always_inline]] inline Lanes select(LaneMask condition, Lanes a, Lanes b) {
+  return condition ? a : b;
+}
+
+[[gnu::always_inline]] inline bool all_of(bool condition) {
+  return condition;
+}
+[[gnu::always_inline]] inline bool all_of(LaneMask condition) {
+  bool all = true;
+  for (int i = 0; i < kLanes; ++i) all = all && condition[i] != 0;
+  return all;
+}
+
+[[gnu::always_inline]] inline bool any_of(bool condition) {
+  return condition;
+}
+[[gnu::always_inline]] inline bool any_of(LaneMask condition) {
+  bool any = false;
+  for (int i = 0; i < kLanes; ++i) any = any || condition[i] != 0;
+  return any;
+}
+
+// Lane i of a value (the value itself for double).
+[[gnu::always_inline]] inline double lane(double x, int) {
+  return x;
+}
+[[gnu::always_inline]] inline double lane(Lanes x, int i) {
+  return x[i];
+}
+[[gnu::always_inline]] inline bool lane(bool condition, int) {
+  return condition;
+}
+[[gnu::always_inline]] inline bool lane(LaneMask condition, int i) {
+  return condition[i] != 0;
+}
+
+// Sets lane i of x to value.
+[[gnu::always_inline]] inline void set_lane(double& x, int, double value) {
+  x = value;
+}
+[[gnu::always_inline]] inline void set_lane(Lanes& x, int i, double value) {
+  x[i] = value;
+}
+
+}  // namespace disnode::dyn

@@ -1,0 +1,337 @@
+#pragma once
+// The flight model written once for a number type T: double for one aircraft (heun_step and
+// evaluate, dynamics/model.cpp), Lanes for kLanes aircraft at a time (advance_frame,
+// dynamics/model_lanes.cpp). Internal to those two files; the API is dynamics/model.hpp, whose
+// comments say what each equation is.
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <type_traits>
+#include <utility>
+
+#include "dynamics/engine.hpp"
+#include "dynamics/fast_atan2.hpp"
+#include "dynamics/lanes.hpp"
+#include "dynamics/model.hpp"
+#include "dynamics/orientation.hpp"
+
+namespace disnode::dyn::kernel {
+
+// The numbers one Heun step integrates, as indices into Vars: body velocity, body rates,
+// position, engine speed, then the two attitudes; each orientation method integrates its own
+// (the quaternion (8.12) or the Euler angles (6.1-6.3)) and holds the other.
+enum Var : int {
+  kU,
+  kV,
+  kW,
+  kP,
+  kQ,
+  kR,
+  kNorth,
+  kEast,
+  kDown,
+  kRpm,
+  kQ0,
+  kQ1,
+  kQ2,
+  kQ3,
+  kPsi,
+  kTheta,
+  kPhi,
+  kVarCount
+};
+
+// The state of one aircraft (T = double) or of one aircraft per lane (T = Lanes).
+template <class T>
+using Vars = std::array<T, kVarCount>;
+
+// Calls f(std::integral_constant<int, k>) for every variable k: indices known at compile time,
+// so that the compiler keeps a Vars in registers rather than in memory.
+template <class F, int... K>
+[[gnu::always_inline]] inline void for_each_var(F f, std::integer_sequence<int, K...>) {
+  (f(std::integral_constant<int, K>{}), ...);
+}
+template <class F>
+[[gnu::always_inline]] inline void for_each_var(F f) {
+  for_each_var(f, std::make_integer_sequence<int, kVarCount>{});
+}
+
+// True when method M integrates variable k.
+template <OrientationMethod M>
+constexpr bool integrates(int k) {
+  return k <= kRpm || (M == OrientationMethod::quaternion ? k <= kQ3 : k >= kPsi);
+}
+
+inline Vars<double> vars_of(const State& s) {
+  return {s.velocity_body_mps[0], s.velocity_body_mps[1],
+          s.velocity_body_mps[2], s.body_rates_rps[0],
+          s.body_rates_rps[1],    s.body_rates_rps[2],
+          s.position_ned_m[0],    s.position_ned_m[1],
+          s.position_ned_m[2],    s.rpm,
+          s.attitude[0],          s.attitude[1],
+          s.attitude[2],          s.attitude[3],
+          s.euler.psi_rad,        s.euler.theta_rad,
+          s.euler.phi_rad};
+}
+
+inline State state_of(const Vars<double>& x) {
+  State s;
+  s.velocity_body_mps = {x[kU], x[kV], x[kW]};
+  s.body_rates_rps = {x[kP], x[kQ], x[kR]};
+  s.position_ned_m = {x[kNorth], x[kEast], x[kDown]};
+  s.rpm = x[kRpm];
+  s.attitude = {x[kQ0], x[kQ1], x[kQ2], x[kQ3]};
+  s.euler = {x[kPsi], x[kTheta], x[kPhi]};
+  return s;
+}
+
+// Writes lane i of x into a state: what method M integrates, leaving the other attitude as it is.
+// Field by field, so that the state is not rebuilt and copied.
+template <OrientationMethod M, class T>
+[[gnu::always_inline]] inline void store_lane(const Vars<T>& x, int i, State& s) {
+  s.velocity_body_mps = {lane(x[kU], i), lane(x[kV], i), lane(x[kW], i)};
+  s.body_rates_rps = {lane(x[kP], i), lane(x[kQ], i), lane(x[kR], i)};
+  s.position_ned_m = {lane(x[kNorth], i), lane(x[kEast], i), lane(x[kDown], i)};
+  s.rpm = lane(x[kRpm], i);
+  if constexpr (M == OrientationMethod::quaternion) {
+    s.attitude = {lane(x[kQ0], i), lane(x[kQ1], i), lane(x[kQ2], i), lane(x[kQ3], i)};
+  } else {
+    s.euler = {lane(x[kPsi], i), lane(x[kTheta], i), lane(x[kPhi], i)};
+  }
+}
+
+// What a frame holds constant, per aircraft or per lane (FrameInputs without the bookkeeping).
+template <class T>
+struct Inputs {
+  T density_kgpm3, density_ratio, half_rho_area;
+  T elevator_rad, aileron_rad, rudder_rad, rpm_desired;
+};
+
+inline Inputs<double> inputs_of(const FrameInputs& in) {
+  return {in.density_kgpm3, in.density_ratio, in.half_rho_area, in.elevator_rad,
+          in.aileron_rad,   in.rudder_rad,    in.rpm_desired};
+}
+
+// One evaluation of the model, as Evaluation but for number type T.
+template <class T>
+struct Rates {
+  Vars<T> rate{};  // d/dt of every variable; 0 for the attitude the method does not carry
+  T airspeed_mps{}, alpha_rad{}, beta_rad{}, alpha_dot_rps{}, thrust_n{};
+  std::array<T, 3> force_body_n{}, moment_body_nm{};
+};
+
+// Aerodynamic angles and their cosines and sines.
+struct AeroAngles {
+  double alpha_rad = 0, beta_rad = 0;
+  double cos_alpha = 1, sin_alpha = 0, cos_beta = 1, sin_beta = 0;
+};
+
+// The aerodynamic angles of any body velocity: the general atan2, and the cosines and sines
+// from the velocities with care for |(U, W)| = 0 or |(U, V)| = 0
+[[gnu::cold]] inline AeroAngles aero_angles(double u, double v, double w) {
+  AeroAngles a;
+  a.alpha_rad = fast_atan2(w, u);
+  a.beta_rad = fast_atan2(v, u);
+  const double speed_uw = std::sqrt(u * u + w * w), speed_uv = std::sqrt(u * u + v * v);
+  if (speed_uw > 0 && speed_uv > 0) {
+    const double inv_product = 1 / (speed_uw * speed_uv);
+    const double inv_uw = speed_uv * inv_product, inv_uv = speed_uw * inv_product;
+    a.cos_alpha = u * inv_uw;
+    a.sin_alpha = w * inv_uw;
+    a.cos_beta = u * inv_uv;
+    a.sin_beta = v * inv_uv;
+  } else if (speed_uw > 0) {
+    a.cos_alpha = u / speed_uw;
+    a.sin_alpha = w / speed_uw;
+  } else if (speed_uv > 0) {
+    a.cos_beta = u / speed_uv;
+    a.sin_beta = v / speed_uv;
+  }
+  return a;
+}
+
+// The rate of change of a state for one orientation method: evaluate() for number type T.
+template <OrientationMethod M, class T>
+[[gnu::always_inline]] inline Rates<T> rates_of(const Airframe& af, const Inputs<T>& in,
+                                                const Vars<T>& s) {
+  Rates<T> ev;
+  const T u = s[kU], v = s[kV], w = s[kW], p = s[kP], q = s[kQ], r = s[kR];
+
+  // attitude: body-to-NED matrix row by row, (8.10) or (4.1)-(4.3), and the attitude's own rate
+  std::array<T, 9> c;
+  if constexpr (M == OrientationMethod::quaternion) {
+    const std::array<T, 4> attitude{s[kQ0], s[kQ1], s[kQ2], s[kQ3]};
+    c = dcm_rows(attitude);
+    const std::array<T, 4> attitude_rate = quaternion_rate(attitude, p, q, r);  // (8.12)-(8.13)
+    ev.rate[kQ0] = attitude_rate[0];
+    ev.rate[kQ1] = attitude_rate[1];
+    ev.rate[kQ2] = attitude_rate[2];
+    ev.rate[kQ3] = attitude_rate[3];
+  } else {
+    static_assert(std::is_same_v<T, double>, "the Euler method flies one aircraft at a time");
+    const EulerAngles e{s[kPsi], s[kTheta], s[kPhi]};
+    const Eigen::Matrix3d m = dcm_from_euler(e);
+    c = {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
+    const EulerAngles e_rate = euler_rates(e, {p, q, r});  // (6.1)-(6.3)
+    ev.rate[kPsi] = e_rate.psi_rad;
+    ev.rate[kTheta] = e_rate.theta_rad;
+    ev.rate[kPhi] = e_rate.phi_rad;
+  }
+  ev.rate[kNorth] = c[0] * u + c[1] * v + c[2] * w;  // (4.4) with (7.1)
+  ev.rate[kEast] = c[3] * u + c[4] * v + c[5] * w;
+  ev.rate[kDown] = c[6] * u + c[7] * v + c[8] * w;
+  const T vt = sqrt_of(u * u + v * v + w * w);
+  ev.airspeed_mps = vt;
+
+  // a scripted aircraft keeps its body velocity and rates
+  if (af.scripted) return ev;
+
+  // aerodynamic angles: in ordinary flight (U > 0, |W|, |V| <= U tan(pi/8)) both are
+  // atan(ratio) from one reciprocal of U, and their cosines and sines come from the velocities
+  // with one division; any other lane takes the general aero_angles()
+  const T speed_uw = sqrt_of(u * u + w * w), speed_uv = sqrt_of(u * u + v * v);
+  const MaskOf<T> ordinary = (u > 0.0) & (abs_of(w) <= kTanPi8 * u) & (abs_of(v) <= kTanPi8 * u);
+  const T inv_u = 1.0 / u;
+  T alpha = atan_reduced(w * inv_u), beta = atan_reduced(v * inv_u);
+  const T inv_product = 1.0 / (speed_uw * speed_uv);
+  const T inv_uw = speed_uv * inv_product, inv_uv = speed_uw * inv_product;
+  T cos_alpha = u * inv_uw, sin_alpha = w * inv_uw, cos_beta = u * inv_uv, sin_beta = v * inv_uv;
+  if (!all_of(ordinary)) {
+    for (int i = 0; i < kLaneCount<T>; ++i) {
+      if (lane(ordinary, i)) continue;
+      const AeroAngles a = aero_angles(lane(u, i), lane(v, i), lane(w, i));
+      set_lane(alpha, i, a.alpha_rad);
+      set_lane(beta, i, a.beta_rad);
+      set_lane(cos_alpha, i, a.cos_alpha);
+      set_lane(sin_alpha, i, a.sin_alpha);
+      set_lane(cos_beta, i, a.cos_beta);
+      set_lane(sin_beta, i, a.sin_beta);
+    }
+  }
+  ev.alpha_rad = alpha;
+  ev.beta_rad = beta;
+
+  // engine: thrust at the current rpm (11.2), slipstream over the tail
+  const T rpm_fraction = s[kRpm] * af.inv_max_rpm;
+  T tail_speed_mps = vt;
+  if (af.propulsion == Propulsion::jet) {
+    ev.thrust_n = jet_thrust_n(af.mil_thrust_n, rpm_fraction, in.density_ratio);
+  } else {
+    ev.thrust_n = propeller_thrust_n(af.full_thrust_power_w * rpm_fraction * in.density_ratio, vt,
+                                     in.density_kgpm3, af.disc_area_m2);
+    tail_speed_mps += slipstream_increment_mps(ev.thrust_n, vt, in.density_kgpm3, af.disc_area_m2);
+  }
+
+  // dynamic pressure: Q-bar S, Q-bar S / Vt for the rate terms, k Q-bar S for the controls
+  const T qs = in.half_rho_area * vt * vt;
+  const T qs_per_v = in.half_rho_area * vt;
+  const T qs_tail = in.half_rho_area * tail_speed_mps * tail_speed_mps;  // k of (3.3)
+  const AeroCoefficients& k = af.aero;
+  const T de = in.elevator_rad, da = in.aileron_rad, dr = in.rudder_rad;
+
+  // Below, alpha and then alpha-dot come last in every sum: they end the longest chains of
+  // dependent operations (a division, the arctangent, another division), and what does not
+  // depend on them is ready by the time they are.
+
+  // lift, drag and side force without the alpha-dot term (3.3)-(3.5)
+  const T lift_static =
+      (qs * k.cl0 + qs_per_v * af.half_chord_m * k.cl_q * q + qs_tail * k.cl_elevator * de) +
+      qs * k.cl_alpha * alpha;
+  const T drag = (qs * k.cd0 + qs_tail * k.cd_elevator * de) + qs * k.cd_alpha * alpha;  // (3.4)
+  const T side = qs * (k.cy_beta * beta + k.cy_rudder * dr);                             // (3.5)
+
+  // body forces (3.6)-(3.8) and totals (3.12)-(3.14) without the alpha-dot term
+  const T fx_static =
+      (ev.thrust_n - side * sin_beta) + (lift_static * sin_alpha - drag * cos_alpha);
+  const T fy = side * cos_beta;
+  const T fz_static = -lift_static * cos_alpha - drag * sin_alpha;
+
+  // linear accelerations (3.18)-(3.20) without the alpha-dot term; gravity from (8.10)
+  const double inv_m = af.inv_mass_per_kg;
+  const T u_dot_static = (v * r - w * q + kGravityMps2 * c[6]) + fx_static * inv_m;
+  const T v_dot = w * p - u * r + kGravityMps2 * c[7] + fy * inv_m;
+  const T w_dot_static = (u * q - v * p + kGravityMps2 * c[8]) + fz_static * inv_m;
+
+  // alpha-dot = (U W-dot - W U-dot) / (U^2 + W^2) with the lift K alpha-dot that both carry.
+  // Written out, U W-dot - W U-dot = Q |(U, W)|^2 - V (U P + W R) + U gz - W gx
+  // + (U FZ - W FX) / m, where U FZ - W FX = -L' |(U, W)| + W (SF sin(beta) - T) (drag drops
+  // out); with L' = L'_static + K alpha-dot this is linear in alpha-dot and solved for it (the
+  // divisor does not depend on alpha, so its reciprocal is ready early)
+  const T lift_per_alpha_dot = qs_per_v * af.half_chord_m * k.cl_alpha_dot;
+  const T speed_uw2 = speed_uw * speed_uw;
+  const T kinematic = q * speed_uw2 - v * (u * p + w * r) + kGravityMps2 * (u * c[8] - w * c[6]) +
+                      w * (side * sin_beta - ev.thrust_n) * inv_m;
+  const T speed_uw_per_m = speed_uw * inv_m;
+  const T inv_divisor = 1.0 / (speed_uw2 + lift_per_alpha_dot * speed_uw_per_m);
+  ev.alpha_dot_rps = select(speed_uw > kAlphaDotMinSpeedMps,
+                            (kinematic - lift_static * speed_uw_per_m) * inv_divisor, T{});
+  const T lift_dynamic = lift_per_alpha_dot * ev.alpha_dot_rps;  // (3.3), alpha-dot term
+  ev.force_body_n = {fx_static + lift_dynamic * sin_alpha, fy,
+                     fz_static - lift_dynamic * cos_alpha};
+  const T lift_dynamic_per_alpha_dot_per_m = lift_per_alpha_dot * inv_m;
+  ev.rate[kU] = u_dot_static + lift_dynamic_per_alpha_dot_per_m * sin_alpha * ev.alpha_dot_rps;
+  ev.rate[kV] = v_dot;
+  ev.rate[kW] = w_dot_static - lift_dynamic_per_alpha_dot_per_m * cos_alpha * ev.alpha_dot_rps;
+
+  // moments (3.9)-(3.11), totals (3.15)-(3.17)
+  const T rate_b = qs_per_v * af.half_span_m;
+  const T rate_c = qs_per_v * af.half_chord_m;
+  ev.moment_body_nm = {
+      af.span_m * (qs * (k.croll_beta * beta + k.croll_aileron * da + k.croll_rudder * dr) +
+                   rate_b * (k.croll_p * p + k.croll_r * r)),  // (3.9)
+      (af.chord_m * (qs * k.cm0 + rate_c * k.cm_q * q + qs_tail * k.cm_elevator * de) +
+       af.chord_m * qs * k.cm_alpha * alpha) +
+          af.chord_m * rate_c * k.cm_alpha_dot * ev.alpha_dot_rps,  // (3.10)
+      af.span_m * (qs * (k.cn_beta * beta + k.cn_aileron * da + k.cn_rudder * dr) +
+                   rate_b * (k.cn_p * p + k.cn_r * r))};  // (3.11)
+
+  // angular accelerations (3.21)-(3.28) and engine spool (11.1)
+  const std::array<T, 3> rate_dot = angular_acceleration(af.inertia, {p, q, r}, ev.moment_body_nm);
+  ev.rate[kP] = rate_dot[0];
+  ev.rate[kQ] = rate_dot[1];
+  ev.rate[kR] = rate_dot[2];
+  ev.rate[kRpm] = rpm_rate(s[kRpm], in.rpm_desired, af.spool_rate_per_s);
+  return ev;
+}
+
+// x + h dx for every variable the method integrates; the others are copied.
+template <OrientationMethod M, class T>
+[[gnu::always_inline]] inline Vars<T> advanced(const Vars<T>& x, const Vars<T>& dx, T h) {
+  Vars<T> out = x;
+  for_each_var([&](auto k) {
+    if constexpr (integrates<M>(k)) out[k] = x[k] + h * dx[k];
+  });
+  return out;
+}
+
+// One Heun step (3.29) of h seconds: heun_step() for number type T.
+template <OrientationMethod M, class T>
+[[gnu::always_inline]] inline Vars<T> heun_stepped(const Airframe& af, const Inputs<T>& in,
+                                                   bool renormalise, T h, const Vars<T>& x) {
+  // predictor: x* = x + f(x) h; the Euler method's pitch skips the gimbal band
+  const Vars<T> rate0 = rates_of<M>(af, in, x).rate;
+  Vars<T> predicted = advanced<M>(x, rate0, h);
+  if constexpr (M == OrientationMethod::euler) {
+    predicted[kTheta] = pitch_past_gimbal_band(x[kTheta], predicted[kTheta]);
+  }
+
+  // corrector: x + (f(x) + f(x*)) h / 2
+  const Vars<T> rate1 = rates_of<M>(af, in, predicted).rate;
+  const T half_h = 0.5 * h;
+  Vars<T> out = advanced<M>(advanced<M>(x, rate0, half_h), rate1, half_h);
+  if constexpr (M == OrientationMethod::euler) {
+    out[kTheta] = pitch_past_gimbal_band(x[kTheta], out[kTheta]);
+  } else if (renormalise) {
+    const T norm2 =
+        (out[kQ0] * out[kQ0] + out[kQ1] * out[kQ1]) + (out[kQ2] * out[kQ2] + out[kQ3] * out[kQ3]);
+    const T scale = select(norm2 > 0.0, 1.0 / sqrt_of(norm2), T{} + 1.0);
+    out[kQ0] *= scale;
+    out[kQ1] *= scale;
+    out[kQ2] *= scale;
+    out[kQ3] *= scale;
+  }
+  return out;
+}
+
+}  // namespace disnode::dyn::kernel
