@@ -4,7 +4,7 @@ add_library(disnode_dynamics STATIC ${sources})
 add_library(disnode::dynamics ALIAS disnode_dynamics)
 target_include_directories(disnode_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(disnode_dynamics PUBLIC Eigen3::Eigen)
-# dynamics/lanes.hpp passes GCC vectors of 4 doubles only to always-inlined functions, so the
+# dynamics/lanes.hpp passes GCC vectors of doubles only to always-inlined functions, so the
 # note that their calling convention differs with and without AVX does not apply
 target_compile_options(disnode_dynamics PUBLIC -Wno-psabi)
 # the flight model is built without floating-point contraction (no fused multiply-add), so that

@@ -1,7 +1,7 @@
 #pragma once
 // Several aircraft per instruction. The flight model's arithmetic is written once for a number
 // type T that is either double (one aircraft) or Lanes (kLanes aircraft, one in each lane of a
-// GCC vector, so that one AVX2 instruction works on all of them). The functions here give the
+// GCC vector, so that one AVX-512 instruction works on all of them). The functions here give the
 // two types one vocabulary: sqrt_of, abs_of, max_of, select, all_of, any_of and lane access.
 //
 // Each operation on Lanes is the IEEE operation on every lane, so lane i gets exactly the bits
@@ -17,7 +17,8 @@
 
 namespace disnode::dyn {
 
-// Aircraft per Lanes value: 4 doubles fill an AVX2 register (two SSE2 registers on the baseline).
+// Aircraft per Lanes value: 8 doubles fill an AVX-512 register (two AVX2 registers, four SSE2
+// ones on the baseline); measured faster than 4 on this project's machines (docs/performance.md).
 inline constexpr int kLanes = 8;
 
 // One double per aircraft.
