@@ -2,7 +2,7 @@
 // Several aircraft per instruction. The flight model's arithmetic is written once for a number
 // type T that is either double (one aircraft) or Lanes (kLanes aircraft, one in each lane of a
 // GCC vector, so that one AVX-512 instruction works on all of them). The functions here give the
-// two types one vocabulary: sqrt_of, abs_of, max_of, select, all_of, any_of and lane access.
+// two types one vocabulary: sqrt_of, abs_of, max_of, select, all_of and lane access.
 //
 // Each operation on Lanes is the IEEE operation on every lane, so lane i gets exactly the bits
 // that the same code gives for double on aircraft i (the model is built without floating-point
@@ -36,13 +36,6 @@ template <class T>
 inline constexpr int kLaneCount = 1;
 template <>
 inline constexpr int kLaneCount<Lanes> = kLanes;
-
-// Every lane set to x.
-[[gnu::always_inline]] inline Lanes broadcast(double x) {
-  Lanes out{};
-  for (int i = 0; i < kLanes; ++i) out[i] = x;
-  return out;
-}
 
 [[gnu::always_inline]] inline double sqrt_of(double x) {
   return std::sqrt(x);
@@ -82,15 +75,6 @@ inline constexpr int kLaneCount<Lanes> = kLanes;
   bool all = true;
   for (int i = 0; i < kLanes; ++i) all = all && condition[i] != 0;
   return all;
-}
-
-[[gnu::always_inline]] inline bool any_of(bool condition) {
-  return condition;
-}
-[[gnu::always_inline]] inline bool any_of(LaneMask condition) {
-  bool any = false;
-  for (int i = 0; i < kLanes; ++i) any = any || condition[i] != 0;
-  return any;
 }
 
 // Lane i of a value (the value itself for double).
