@@ -121,36 +121,6 @@ struct Rates {
   std::array<T, 3> force_body_n{}, moment_body_nm{};
 };
 
-// Aerodynamic angles and their cosines and sines.
-struct AeroAngles {
-  double alpha_rad = 0, beta_rad = 0;
-  double cos_alpha = 1, sin_alpha = 0, cos_beta = 1, sin_beta = 0;
-};
-
-// The aerodynamic angles of any body velocity: the general atan2, and the cosines and sines
-// from the velocities with care for |(U, W)| = 0 or |(U, V)| = 0
-[[gnu::cold]] inline AeroAngles aero_angles(double u, double v, double w) {
-  AeroAngles a;
-  a.alpha_rad = fast_atan2(w, u);
-  a.beta_rad = fast_atan2(v, u);
-  const double speed_uw = std::sqrt(u * u + w * w), speed_uv = std::sqrt(u * u + v * v);
-  if (speed_uw > 0 && speed_uv > 0) {
-    const double inv_product = 1 / (speed_uw * speed_uv);
-    const double inv_uw = speed_uv * inv_product, inv_uv = speed_uw * inv_product;
-    a.cos_alpha = u * inv_uw;
-    a.sin_alpha = w * inv_uw;
-    a.cos_beta = u * inv_uv;
-    a.sin_beta = v * inv_uv;
-  } else if (speed_uw > 0) {
-    a.cos_alpha = u / speed_uw;
-    a.sin_alpha = w / speed_uw;
-  } else if (speed_uv > 0) {
-    a.cos_beta = u / speed_uv;
-    a.sin_beta = v / speed_uv;
-  }
-  return a;
-}
-
 // The rate of change of a state for one orientation method: evaluate() for number type T.
 template <OrientationMethod M, class T>
 [[gnu::always_inline]] inline Rates<T> rates_of(const Airframe& af, const Inputs<T>& in,
@@ -188,8 +158,8 @@ template <OrientationMethod M, class T>
   if (af.scripted) return ev;
 
   // aerodynamic angles: in ordinary flight (U > 0, |W|, |V| <= U tan(pi/8)) both are
-  // atan(ratio) from one reciprocal of U, and their cosines and sines come from the velocities
-  // with one division; any other lane takes the general aero_angles()
+  // atan(ratio) from one reciprocal of U; their cosines and sines come from the velocities with
+  // one division
   const T speed_uw = sqrt_of(u * u + w * w), speed_uv = sqrt_of(u * u + v * v);
   const MaskOf<T> ordinary = (u > 0.0) & (abs_of(w) <= kTanPi8 * u) & (abs_of(v) <= kTanPi8 * u);
   const T inv_u = 1.0 / u;
@@ -198,15 +168,19 @@ template <OrientationMethod M, class T>
   const T inv_uw = speed_uv * inv_product, inv_uv = speed_uw * inv_product;
   T cos_alpha = u * inv_uw, sin_alpha = w * inv_uw, cos_beta = u * inv_uv, sin_beta = v * inv_uv;
   if (!all_of(ordinary)) {
+    // any other lane: the general atan2; the cosines and sines above hold unless |(U, W)| or
+    // |(U, V)| is 0, where that plane's angle is 0 (cosine 1, sine 0)
     for (int i = 0; i < kLaneCount<T>; ++i) {
       if (lane(ordinary, i)) continue;
-      const AeroAngles a = aero_angles(lane(u, i), lane(v, i), lane(w, i));
-      set_lane(alpha, i, a.alpha_rad);
-      set_lane(beta, i, a.beta_rad);
-      set_lane(cos_alpha, i, a.cos_alpha);
-      set_lane(sin_alpha, i, a.sin_alpha);
-      set_lane(cos_beta, i, a.cos_beta);
-      set_lane(sin_beta, i, a.sin_beta);
+      const double ui = lane(u, i), vi = lane(v, i), wi = lane(w, i);
+      set_lane(alpha, i, fast_atan2(wi, ui));
+      set_lane(beta, i, fast_atan2(vi, ui));
+      const double uw = lane(speed_uw, i), uv = lane(speed_uv, i);
+      if (uw > 0 && uv > 0) continue;
+      set_lane(cos_alpha, i, uw > 0 ? ui / uw : 1);
+      set_lane(sin_alpha, i, uw > 0 ? wi / uw : 0);
+      set_lane(cos_beta, i, uv > 0 ? ui / uv : 1);
+      set_lane(sin_beta, i, uv > 0 ? vi / uv : 0);
     }
   }
   ev.alpha_rad = alpha;
