@@ -78,10 +78,14 @@ struct BatchLanes {
     const Airframe& airframe, const LaneBatch& batch, bool renormalise, double frame_dt_s) {
   assert(batch.count >= 1 && batch.count <= kLanes);
   BatchLanes b = load(batch, frame_dt_s);
-  const int most_substeps = *std::max_element(batch.substeps, batch.substeps + batch.count);
-  for (int step = 0; step < most_substeps; ++step) {
+  const auto [fewest, most] = std::minmax_element(batch.substeps, batch.substeps + batch.count);
+  for (int step = 0; step < *most; ++step) {
     const Vars<Lanes> next =
         heun_stepped<OrientationMethod::quaternion>(airframe, b.in, renormalise, b.h, b.x);
+    if (step < *fewest) {
+      b.x = next;
+      continue;
+    }
     // a lane whose aircraft has had all its sub-steps keeps its state
     const LaneMask stepping = static_cast<double>(step) < b.substeps;
     for_each_var([&](auto k) { b.x[k] = select(stepping, next[k], b.x[k]); });
