@@ -93,6 +93,13 @@ void Fleet::finish_frame(Aircraft& a, const State& before) {
 void Fleet::advance(double frame_dt_s) {
   const bool renormalise = options_.renormalise_quaternion;
 
+  // one aircraft by itself: n steps of heun_step
+  const auto fly_alone = [&](Aircraft& a, int n) {
+    for (int k = 0; k < n; ++k) {
+      heun_step(airframes_[a.airframe], a.inputs, a.method, renormalise, frame_dt_s / n, a.state);
+    }
+  };
+
   // quaternion-carried aircraft of one airframe fly kLanes at a time; a lone one by itself
   LaneBatch batch;
   std::size_t batch_airframe = 0;
@@ -100,15 +107,10 @@ void Fleet::advance(double frame_dt_s) {
   std::array<State, kLanes>& before = batch_before_;
   const auto fly_batch = [&] {
     if (batch.count == 0) return;
-    const Airframe& airframe = airframes_[batch_airframe];
     if (batch.count == 1) {
-      const int n = batch.substeps[0];
-      for (int k = 0; k < n; ++k) {
-        heun_step(airframe, *batch.inputs[0], OrientationMethod::quaternion, renormalise,
-                  frame_dt_s / n, *batch.states[0]);
-      }
+      fly_alone(aircraft_[members[0]], batch.substeps[0]);
     } else {
-      advance_frame(airframe, batch, renormalise, frame_dt_s);
+      advance_frame(airframes_[batch_airframe], batch, renormalise, frame_dt_s);
     }
     for (int k = 0; k < batch.count; ++k) finish_frame(aircraft_[members[k]], before[k]);
     batch.count = 0;
@@ -120,9 +122,7 @@ void Fleet::advance(double frame_dt_s) {
     const int n = prepare_frame(a);
     if (a.method == OrientationMethod::euler) {
       const State before_a = a.state;
-      for (int k = 0; k < n; ++k) {
-        heun_step(airframes_[a.airframe], a.inputs, a.method, renormalise, frame_dt_s / n, a.state);
-      }
+      fly_alone(a, n);
       finish_frame(a, before_a);
       continue;
     }
