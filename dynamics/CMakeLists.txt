@@ -8,12 +8,12 @@ target_link_libraries(disnode_dynamics PUBLIC Eigen3::Eigen)
 # note that their calling convention differs with and without AVX does not apply
 target_compile_options(disnode_dynamics PUBLIC -Wno-psabi)
 # the flight model is built without floating-point contraction (no fused multiply-add), so that
-# its x86-64-v4, x86-64-v3 and baseline clones (model.cpp, model_lanes.cpp) give the same bits and an aircraft flown in a
-# lane of advance_frame() gets the bits of heun_step(); without errno from sqrt, so that a
-# sqrt of Lanes is one instruction
-set_source_files_properties(model_lanes.cpp trim.cpp fleet.cpp scripted_flight.cpp orientation.cpp atmosphere.cpp
-  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
-# and without the auto-vectoriser's packing of the one-aircraft step into short vectors, which
+# its x86-64-v4, x86-64-v3 and baseline clones (model.cpp, model_lanes.cpp) give the same bits
+# and an aircraft flown in a lane of advance_frame() gets the bits of heun_step(); and without
+# errno from sqrt, so that a sqrt of Lanes is one instruction
+set_source_files_properties(model_lanes.cpp trim.cpp fleet.cpp scripted_flight.cpp
+  orientation.cpp atmosphere.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+# the one-aircraft step also without the auto-vectoriser's packing into short vectors, which
 # measured slower (110 against 93 ns a step); advance_frame's vectors are written out, not found
 set_source_files_properties(model.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-tree-slp-vectorize")

@@ -8,7 +8,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
-#include <utility>
 #include <vector>
 
 #include "tests/dynamics/a4_spec.hpp"
