@@ -362,5 +362,62 @@ TEST(Fleet, SameRunTwiceIsBitIdentical) {
   EXPECT_TRUE(bit_identical(a, b));
 }
 
+TEST(Fleet, EachAircraftFliesAsIfAlone) {
+  // thirteen aircraft added interleaved: nine piloted A-4s on quaternions (a batch of eight and
+  // one left over), one on Euler angles, one scripted, two propeller aircraft; each at its own
+  // speed (so with its own sub-steps per frame) and with its own moving controls
+  AircraftSpec prop = test::a4_spec();
+  prop.type = 7;
+  prop.propulsion = Propulsion::propeller;
+  prop.power_w = 1.5e6;
+  prop.propeller_diameter_m = 3;
+  struct Entry {
+    AircraftSpec spec;
+    InitialState initial;
+    OrientationMethod method = OrientationMethod::quaternion;
+  };
+  std::vector<Entry> entries;
+  for (int k = 0; k < 13; ++k) {
+    const bool propeller = k % 5 == 3;
+    Entry e{propeller ? prop : test::a4_spec(), test::a4_cruise()};
+    e.initial.id = k;
+    e.initial.velocity_body_mps = {propeller ? 60.0 + 5 * k : 130.0 + 7 * k, 0, 0};
+    e.initial.position_ned_m = {100.0 * k, 0, -1000.0 - 50 * k};
+    if (k == 4) e.method = OrientationMethod::euler;
+    if (k == 6) {
+      e.initial.status = FlightStatus::level_turn;
+      e.initial.bank_rad = 0.4;
+    }
+    entries.push_back(e);
+  }
+  // aircraft k's controls in a frame; i is its index in the fleet
+  auto fly = [](Fleet& fleet, std::size_t i, std::size_t k, int frame) {
+    Controls c = fleet.controls(i);
+    c.aileron = 0.2 * std::sin(0.05 * frame + static_cast<double>(k));
+    c.elevator += 0.002 * std::cos(0.03 * frame * static_cast<double>(k + 1));
+    fleet.set_controls(i, c);
+  };
+
+  Fleet together;
+  std::vector<Fleet> alone(entries.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    together.add(entries[i].spec, entries[i].initial, entries[i].method);
+    alone[i].add(entries[i].spec, entries[i].initial, entries[i].method);
+  }
+  for (int frame = 0; frame < 300; ++frame) {
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      fly(together, i, i, frame);
+      fly(alone[i], 0, i, frame);
+      alone[i].advance(kFrameS);
+    }
+    together.advance(kFrameS);
+  }
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    EXPECT_TRUE(bit_identical(numbers_of(together.state(i)), numbers_of(alone[i].state(0))))
+        << "aircraft " << i;
+    EXPECT_FALSE(together.snapshot(i).frozen) << "aircraft " << i;
+  }
+}
+
 }  // namespace
 }  // namespace disnode::dyn
