@@ -95,9 +95,9 @@ void Fleet::advance(double frame_dt_s) {
 
   // one aircraft by itself: n steps of heun_step
   const auto fly_alone = [&](Aircraft& a, int n) {
-    for (int k = 0; k < n; ++k) {
-      heun_step(airframes_[a.airframe], a.inputs, a.method, renormalise, frame_dt_s / n, a.state);
-    }
+    const double h = frame_dt_s / n;
+    for (int k = 0; k < n; ++k)
+      heun_step(airframes_[a.airframe], a.inputs, a.method, renormalise, h, a.state);
   };
 
   // quaternion-carried aircraft of one airframe fly kLanes at a time; a lone one by itself

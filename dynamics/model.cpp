@@ -19,6 +19,9 @@ Inertia make_inertia(double ixx_kgm2, double iyy_kgm2, double izz_kgm2, double i
   in.ixz_kgm2 = ixz_kgm2;
   in.inv_det = 1 / (ixx_kgm2 * izz_kgm2 - ixz_kgm2 * ixz_kgm2);  // (3.26), (3.28)
   in.inv_iyy = 1 / iyy_kgm2;
+  in.izz_minus_iyy = izz_kgm2 - iyy_kgm2;
+  in.iyy_minus_ixx = iyy_kgm2 - ixx_kgm2;
+  in.ixx_minus_izz = ixx_kgm2 - izz_kgm2;
   return in;
 }
 

@@ -48,6 +48,7 @@ struct Inertia {
   double ixx_kgm2 = 1, iyy_kgm2 = 1, izz_kgm2 = 1, ixz_kgm2 = 0;
   double inv_det = 1;  // 1 / (Ixx Izz - Ixz^2), the denominator of (3.26) and (3.28)
   double inv_iyy = 1;  // 1 / Iyy of (3.27)
+  double izz_minus_iyy = 0, iyy_minus_ixx = 0, ixx_minus_izz = 0;  // of (3.21)-(3.23)
   bool operator==(const Inertia&) const = default;
 };
 
@@ -60,10 +61,10 @@ template <class T>
 [[gnu::always_inline]] inline std::array<T, 3> angular_acceleration(
     const Inertia& in, const std::array<T, 3>& rates, const std::array<T, 3>& moments) {
   const T p = rates[0], q = rates[1], r = rates[2];
-  const T l2 = moments[0] + in.ixz_kgm2 * p * q - (in.izz_kgm2 - in.iyy_kgm2) * r * q;
-  const T n1 = moments[2] - (in.iyy_kgm2 - in.ixx_kgm2) * p * q - in.ixz_kgm2 * r * q;
+  const T l2 = moments[0] + in.ixz_kgm2 * p * q - in.izz_minus_iyy * r * q;
+  const T n1 = moments[2] - in.iyy_minus_ixx * p * q - in.ixz_kgm2 * r * q;
   return {(l2 * in.izz_kgm2 + n1 * in.ixz_kgm2) * in.inv_det,  // (3.26), corrected sign
-          (moments[1] - (in.ixx_kgm2 - in.izz_kgm2) * p * r - in.ixz_kgm2 * (p * p - r * r)) *
+          (moments[1] - in.ixx_minus_izz * p * r - in.ixz_kgm2 * (p * p - r * r)) *
               in.inv_iyy,                                       // (3.27)
           (n1 * in.ixx_kgm2 + l2 * in.ixz_kgm2) * in.inv_det};  // (3.28)
 }
@@ -134,11 +135,13 @@ void heun_step(const Airframe& airframe, const FrameInputs& inputs, OrientationM
                bool renormalise, double dt_s, State& state);
 
 // Up to kLanes aircraft of one airframe, all carried by quaternions, for advance_frame().
+// Only the first count entries of each array are read (and the fleet fills only those, each
+// frame: so they are not cleared).
 struct LaneBatch {
-  int count = 0;                           // aircraft in the batch, 1..kLanes
-  State* states[kLanes] = {};              // advanced in place
-  const FrameInputs* inputs[kLanes] = {};  // each aircraft's air and controls
-  int substeps[kLanes] = {};               // each aircraft's sub-steps this frame
+  int count = 0;                      // aircraft in the batch, 1..kLanes
+  State* states[kLanes];              // advanced in place
+  const FrameInputs* inputs[kLanes];  // each aircraft's air and controls
+  int substeps[kLanes];               // each aircraft's sub-steps this frame
 };
 
 // Advances the aircraft of a batch by one frame of frame_dt_s seconds, each in its own number of

@@ -293,7 +293,10 @@ template <OrientationMethod M, class T>
   // corrector: x + (f(x) + f(x*)) h / 2
   const Vars<T> rate1 = rates_of<M>(af, in, predicted).rate;
   const T half_h = 0.5 * h;
-  Vars<T> out = advanced<M>(advanced<M>(x, rate0, half_h), rate1, half_h);
+  Vars<T> out = x;
+  for_each_var([&](auto k) {
+    if constexpr (integrates<M>(k)) out[k] = x[k] + half_h * (rate0[k] + rate1[k]);
+  });
   if constexpr (M == OrientationMethod::euler) {
     out[kTheta] = pitch_past_gimbal_band(x[kTheta], out[kTheta]);
   } else if (renormalise) {
