@@ -76,7 +76,7 @@ template <class T>
 // dcm_rows() as an Eigen matrix.
 inline Eigen::Matrix3d dcm_from_quaternion(const Quaternion& q) {
   const std::array<double, 9> c = dcm_rows<double>({q[0], q[1], q[2], q[3]});
-  return Eigen::Matrix3d{{c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}};
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c.data());
 }
 
 // Body-to-NED direction cosine matrix of Euler angles, Rz(psi) Ry(theta) Rx(phi) (4.1-4.3).
