@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -83,11 +82,8 @@ int Fleet::prepare_frame(Aircraft& a) const {
   return substeps_per_frame(airframe, a.state.velocity_body_mps.norm());
 }
 
-void Fleet::finish_frame(Aircraft& a, const State& before) {
-  if (!is_finite(a.state)) {
-    a.state = before;
-    a.freeze_reason = "the state became non-finite; frozen at the last finite state";
-  }
+void Fleet::freeze(Aircraft& a) {
+  a.freeze_reason = "a step would have made the state non-finite; frozen at the last finite state";
 }
 
 void Fleet::advance(double frame_dt_s) {
@@ -96,23 +92,28 @@ void Fleet::advance(double frame_dt_s) {
   // one aircraft by itself: n steps of heun_step
   const auto fly_alone = [&](Aircraft& a, int n) {
     const double h = frame_dt_s / n;
-    for (int k = 0; k < n; ++k)
-      heun_step(airframes_[a.airframe], a.inputs, a.method, renormalise, h, a.state);
+    for (int k = 0; k < n; ++k) {
+      if (!heun_step(airframes_[a.airframe], a.inputs, a.method, renormalise, h, a.state)) {
+        freeze(a);
+        return;
+      }
+    }
   };
 
   // quaternion-carried aircraft of one airframe fly kLanes at a time; a lone one by itself
   LaneBatch batch;
   std::size_t batch_airframe = 0;
   std::size_t members[kLanes];
-  std::array<State, kLanes>& before = batch_before_;
   const auto fly_batch = [&] {
-    if (batch.count == 0) return;
     if (batch.count == 1) {
       fly_alone(aircraft_[members[0]], batch.substeps[0]);
-    } else {
-      advance_frame(airframes_[batch_airframe], batch, renormalise, frame_dt_s);
+    } else if (batch.count > 1) {
+      const unsigned stopped =
+          advance_frame(airframes_[batch_airframe], batch, renormalise, frame_dt_s);
+      for (int k = 0; k < batch.count; ++k) {
+        if (stopped >> k & 1) freeze(aircraft_[members[k]]);
+      }
     }
-    for (int k = 0; k < batch.count; ++k) finish_frame(aircraft_[members[k]], before[k]);
     batch.count = 0;
   };
 
@@ -121,15 +122,12 @@ void Fleet::advance(double frame_dt_s) {
     if (a.freeze_reason != nullptr) continue;
     const int n = prepare_frame(a);
     if (a.method == OrientationMethod::euler) {
-      const State before_a = a.state;
       fly_alone(a, n);
-      finish_frame(a, before_a);
       continue;
     }
     if (batch.count > 0 && a.airframe != batch_airframe) fly_batch();
     batch_airframe = a.airframe;
     members[batch.count] = i;
-    before[batch.count] = a.state;
     batch.states[batch.count] = &a.state;
     batch.inputs[batch.count] = &a.inputs;
     batch.substeps[batch.count] = n;

@@ -9,11 +9,11 @@
 //   const dyn::Snapshot s = fleet.snapshot(i);        // every CSV column, SI
 //
 // Piloted aircraft (status 0) fly the aerodynamic model; autonomous ones (status 1, 2) their
-// script (dynamics/scripted_flight.hpp). advance() allocates nothing. An aircraft whose state
-// goes non-finite is frozen at its last finite state and never advanced again.
+// script (dynamics/scripted_flight.hpp). advance() allocates nothing. An aircraft whose next
+// step would make its state non-finite is frozen at its last finite state and never advanced
+// again.
 
 #include <Eigen/Core>
-#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -99,8 +99,8 @@ class Fleet {
   };
   // refreshes the air of a and returns its sub-steps for this frame
   int prepare_frame(Aircraft& a) const;
-  // freezes a at `before` if its state went non-finite
-  static void finish_frame(Aircraft& a, const State& before);
+  // marks a frozen: its next step would have been non-finite
+  static void freeze(Aircraft& a);
 
   FleetOptions options_;
   std::vector<Airframe> airframes_;  // each distinct airframe once
@@ -108,7 +108,6 @@ class Fleet {
   // aircraft indices by airframe, then method: the quaternion-carried aircraft of one airframe
   // are neighbours here and fly kLanes at a time (advance_frame)
   std::vector<std::size_t> order_;
-  std::array<State, kLanes> batch_before_;  // advance()'s copies, to fall back on if non-finite
   double time_s_ = 0;
 };
 

@@ -12,6 +12,8 @@
 // Everything taking or returning Lanes is always inlined: such a function has no out-of-line
 // copy whose calling convention could differ between the x86-64-v3 and baseline builds.
 
+#include <emmintrin.h>
+
 #include <cmath>
 #include <cstdint>
 
@@ -23,6 +25,9 @@ inline constexpr int kLanes = 8;
 
 // One double per aircraft.
 using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+// Two numbers of one aircraft side by side, in one SSE2 register.
+using Pair = double __attribute__((vector_size(2 * sizeof(double))));
 
 // One condition per aircraft: all ones where it holds, 0 where it does not.
 using LaneMask = std::int64_t __attribute__((vector_size(kLanes * sizeof(double))));
@@ -43,6 +48,10 @@ inline constexpr int kLaneCount<Lanes> = kLanes;
 [[gnu::always_inline]] inline Lanes sqrt_of(Lanes x) {
   for (int i = 0; i < kLanes; ++i) x[i] = std::sqrt(x[i]);  // one vsqrtpd: needs -fno-math-errno
   return x;
+}
+
+[[gnu::always_inline]] inline Pair sqrt_of(Pair x) {
+  return reinterpret_cast<Pair>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x)));  // one sqrtpd
 }
 
 [[gnu::always_inline]] inline double abs_of(double x) {

@@ -17,11 +17,15 @@ Inertia make_inertia(double ixx_kgm2, double iyy_kgm2, double izz_kgm2, double i
   in.iyy_kgm2 = iyy_kgm2;
   in.izz_kgm2 = izz_kgm2;
   in.ixz_kgm2 = ixz_kgm2;
-  in.inv_det = 1 / (ixx_kgm2 * izz_kgm2 - ixz_kgm2 * ixz_kgm2);  // (3.26), (3.28)
-  in.inv_iyy = 1 / iyy_kgm2;
   in.izz_minus_iyy = izz_kgm2 - iyy_kgm2;
   in.iyy_minus_ixx = iyy_kgm2 - ixx_kgm2;
-  in.ixx_minus_izz = ixx_kgm2 - izz_kgm2;
+  const double inv_det = 1 / (ixx_kgm2 * izz_kgm2 - ixz_kgm2 * ixz_kgm2);  // (3.26), (3.28)
+  in.ixx_per_det = ixx_kgm2 * inv_det;
+  in.izz_per_det = izz_kgm2 * inv_det;
+  in.ixz_per_det = ixz_kgm2 * inv_det;
+  in.inv_iyy = 1 / iyy_kgm2;  // (3.27)
+  in.ixx_minus_izz_per_iyy = (ixx_kgm2 - izz_kgm2) * in.inv_iyy;
+  in.ixz_per_iyy = ixz_kgm2 * in.inv_iyy;
   return in;
 }
 
@@ -35,10 +39,23 @@ Airframe make_airframe(const AircraftSpec& spec) {
   a.area_m2 = spec.area_m2;
   a.span_m = spec.span_m;
   a.chord_m = spec.chord_m;
-  a.half_span_m = 0.5 * spec.span_m;
-  a.half_chord_m = 0.5 * spec.chord_m;
   a.inertia = make_inertia(spec.ixx_kgm2, spec.iyy_kgm2, spec.izz_kgm2, spec.ixz_kgm2);
   a.aero = spec.aero;
+  const AeroCoefficients& k = spec.aero;
+  ScaledCoefficients& scaled = a.scaled;
+  const double half_span_m = 0.5 * spec.span_m, half_chord_m = 0.5 * spec.chord_m;
+  scaled.lift_q = half_chord_m * k.cl_q;
+  scaled.lift_alpha_dot = half_chord_m * k.cl_alpha_dot;
+  scaled.roll_beta = a.span_m * k.croll_beta;
+  scaled.roll_p = a.span_m * half_span_m * k.croll_p;
+  scaled.roll_r = a.span_m * half_span_m * k.croll_r;
+  scaled.pitch_0 = a.chord_m * k.cm0;
+  scaled.pitch_alpha = a.chord_m * k.cm_alpha;
+  scaled.pitch_q = a.chord_m * half_chord_m * k.cm_q;
+  scaled.pitch_alpha_dot = a.chord_m * half_chord_m * k.cm_alpha_dot;
+  scaled.yaw_beta = a.span_m * k.cn_beta;
+  scaled.yaw_p = a.span_m * half_span_m * k.cn_p;
+  scaled.yaw_r = a.span_m * half_span_m * k.cn_r;
   a.mil_thrust_n = spec.mil_thrust_n;
   a.full_thrust_power_w = spec.propeller_efficiency * spec.power_w;
   const double radius_m = 0.5 * spec.propeller_diameter_m;
@@ -60,10 +77,25 @@ void set_air(const Airframe& airframe, double altitude_m, FrameInputs& in) {
   in.half_rho_area = 0.5 * in.density_kgpm3 * airframe.area_m2;
 }
 
+void set_deflections(const Airframe& airframe, double elevator_rad, double aileron_rad,
+                     double rudder_rad, FrameInputs& in) {
+  in.elevator_rad = elevator_rad;
+  in.aileron_rad = aileron_rad;
+  in.rudder_rad = rudder_rad;
+  const AeroCoefficients& k = airframe.aero;
+  in.lift_elevator = k.cl_elevator * elevator_rad;
+  in.drag_elevator = k.cd_elevator * elevator_rad;
+  in.side_rudder = k.cy_rudder * rudder_rad;
+  in.roll_controls =
+      airframe.span_m * (k.croll_aileron * aileron_rad + k.croll_rudder * rudder_rad);
+  in.pitch_elevator = airframe.chord_m * k.cm_elevator * elevator_rad;
+  in.yaw_controls = airframe.span_m * (k.cn_aileron * aileron_rad + k.cn_rudder * rudder_rad);
+}
+
 void set_controls(const Airframe& airframe, const Controls& controls, FrameInputs& in) {
-  in.elevator_rad = surface_deflection_rad(controls.elevator, airframe.elevator_limit_rad);
-  in.aileron_rad = surface_deflection_rad(controls.aileron, airframe.aileron_limit_rad);
-  in.rudder_rad = surface_deflection_rad(controls.rudder, airframe.rudder_limit_rad);
+  set_deflections(airframe, surface_deflection_rad(controls.elevator, airframe.elevator_limit_rad),
+                  surface_deflection_rad(controls.aileron, airframe.aileron_limit_rad),
+                  surface_deflection_rad(controls.rudder, airframe.rudder_limit_rad), in);
   in.rpm_desired = std::clamp(controls.throttle, 0.0, 1.0) * airframe.max_rpm;  // (11.1)
 }
 
@@ -101,22 +133,30 @@ Evaluation evaluate(const Airframe& airframe, const FrameInputs& inputs, Orienta
              : evaluate_as<OrientationMethod::euler>(airframe, inputs, state);
 }
 
-// built for x86-64-v3 (AVX2) and the baseline; the loader picks what the CPU has. Without
-// contraction both give the same bits.
-[[gnu::target_clones("arch=x86-64-v3", "default")]] void heun_step(const Airframe& airframe,
-                                                                   const FrameInputs& inputs,
-                                                                   OrientationMethod method,
-                                                                   bool renormalise, double dt_s,
-                                                                   State& state) {
-  const Inputs<double> in = inputs_of(inputs);
-  const Vars<double> x = vars_of(state);
-  if (method == OrientationMethod::quaternion) {
-    constexpr OrientationMethod kMethod = OrientationMethod::quaternion;
-    store_lane<kMethod>(heun_stepped<kMethod>(airframe, in, renormalise, dt_s, x), 0, state);
-  } else {
-    constexpr OrientationMethod kMethod = OrientationMethod::euler;
-    store_lane<kMethod>(heun_stepped<kMethod>(airframe, in, renormalise, dt_s, x), 0, state);
-  }
+namespace {
+
+// heun_step() for one orientation method, inlined into each clone of heun_step()
+template <OrientationMethod M>
+[[gnu::always_inline]] inline bool heun_step_as(const Airframe& airframe, const FrameInputs& inputs,
+                                                bool renormalise, double dt_s, State& state) {
+  const Vars<double> x =
+      heun_stepped<M>(airframe, inputs_of(inputs), renormalise, dt_s, vars_of(state));
+  if (!all_finite<M>(x)) return false;
+  store_lane<M>(x, 0, state);
+  return true;
+}
+
+}  // namespace
+
+// built for x86-64-v4 (AVX-512: 32 registers, so fewer spills), x86-64-v3 (AVX2) and the
+// baseline; the loader picks what the CPU has. Without contraction all give the same bits.
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] bool heun_step(
+    const Airframe& airframe, const FrameInputs& inputs, OrientationMethod method, bool renormalise,
+    double dt_s, State& state) {
+  return method == OrientationMethod::quaternion
+             ? heun_step_as<OrientationMethod::quaternion>(airframe, inputs, renormalise, dt_s,
+                                                           state)
+             : heun_step_as<OrientationMethod::euler>(airframe, inputs, renormalise, dt_s, state);
 }
 
 int substeps_per_frame(const Airframe& airframe, double airspeed_mps) {
@@ -126,12 +166,8 @@ int substeps_per_frame(const Airframe& airframe, double airspeed_mps) {
 }
 
 bool is_finite(const State& s) {
-  // a sum is finite only if every term is (inf - inf and nan propagate); summed as a tree
-  const Eigen::Vector3d vectors = s.velocity_body_mps + s.body_rates_rps + s.position_ned_m;
-  const Eigen::Vector4d attitude =
-      s.attitude + Eigen::Vector4d(s.euler.psi_rad, s.euler.theta_rad, s.euler.phi_rad, s.rpm);
-  return std::isfinite((vectors[0] + vectors[1]) + (vectors[2] + attitude[0]) +
-                       ((attitude[1] + attitude[2]) + attitude[3]));
+  const Vars<double> x = vars_of(s);
+  return all_finite<OrientationMethod::quaternion>(x) && all_finite<OrientationMethod::euler>(x);
 }
 
 }  // namespace disnode::dyn

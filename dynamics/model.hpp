@@ -43,12 +43,14 @@ struct State {
   double rpm = 0;
 };
 
-// Inertia constants of (3.21)-(3.28): the inertias and the reciprocals the solution needs.
+// Inertia constants of (3.21)-(3.28): the inertias and the quotients the solution needs.
 struct Inertia {
   double ixx_kgm2 = 1, iyy_kgm2 = 1, izz_kgm2 = 1, ixz_kgm2 = 0;
-  double inv_det = 1;  // 1 / (Ixx Izz - Ixz^2), the denominator of (3.26) and (3.28)
-  double inv_iyy = 1;  // 1 / Iyy of (3.27)
-  double izz_minus_iyy = 0, iyy_minus_ixx = 0, ixx_minus_izz = 0;  // of (3.21)-(3.23)
+  double izz_minus_iyy = 0, iyy_minus_ixx = 0;  // of (3.21) and (3.23)
+  // Ixx, Izz and Ixz over the determinant Ixx Izz - Ixz^2 of (3.26) and (3.28)
+  double ixx_per_det = 1, izz_per_det = 1, ixz_per_det = 0;
+  // 1, Ixx - Izz and Ixz over Iyy, of (3.27)
+  double inv_iyy = 1, ixx_minus_izz_per_iyy = 0, ixz_per_iyy = 0;
   bool operator==(const Inertia&) const = default;
 };
 
@@ -61,22 +63,35 @@ template <class T>
 [[gnu::always_inline]] inline std::array<T, 3> angular_acceleration(
     const Inertia& in, const std::array<T, 3>& rates, const std::array<T, 3>& moments) {
   const T p = rates[0], q = rates[1], r = rates[2];
-  const T l2 = moments[0] + in.ixz_kgm2 * p * q - in.izz_minus_iyy * r * q;
-  const T n1 = moments[2] - in.iyy_minus_ixx * p * q - in.ixz_kgm2 * r * q;
-  return {(l2 * in.izz_kgm2 + n1 * in.ixz_kgm2) * in.inv_det,  // (3.26), corrected sign
-          (moments[1] - in.ixx_minus_izz * p * r - in.ixz_kgm2 * (p * p - r * r)) *
-              in.inv_iyy,                                       // (3.27)
-          (n1 * in.ixx_kgm2 + l2 * in.ixz_kgm2) * in.inv_det};  // (3.28)
+  const T l2 = moments[0] + (in.ixz_kgm2 * p - in.izz_minus_iyy * r) * q;
+  const T n1 = moments[2] - (in.iyy_minus_ixx * p + in.ixz_kgm2 * r) * q;
+  return {l2 * in.izz_per_det + n1 * in.ixz_per_det,  // (3.26), corrected sign
+          moments[1] * in.inv_iyy -
+              (in.ixx_minus_izz_per_iyy * p * r + in.ixz_per_iyy * (p - r) * (p + r)),  // (3.27)
+          n1 * in.ixx_per_det + l2 * in.ixz_per_det};                                   // (3.28)
 }
+
+// Stability derivatives of (3.3)-(3.11) with the lengths they are always multiplied by, so that
+// a term is Q-bar S or Q-bar S / Vt times one of these times a state variable: the rate and
+// alpha-dot derivatives with c/2 or b/2, the moment derivatives with c or b.
+struct ScaledCoefficients {
+  double lift_q = 0, lift_alpha_dot = 0;         // c/2 CLq, c/2 CLalpha-dot
+  double roll_beta = 0, roll_p = 0, roll_r = 0;  // b Clbeta, b^2/2 Clp, b^2/2 Clr
+  double pitch_0 = 0, pitch_alpha = 0;           // c Cm0, c Cmalpha
+  double pitch_q = 0, pitch_alpha_dot = 0;       // c^2/2 Cmq, c^2/2 Cmalpha-dot
+  double yaw_beta = 0, yaw_p = 0, yaw_r = 0;     // b Cnbeta, b^2/2 Cnp, b^2/2 Cnr
+  bool operator==(const ScaledCoefficients&) const = default;
+};
 
 // Constants of one aircraft derived once from its specification.
 struct Airframe {
   bool scripted = false;  // autonomous: no aerodynamics, constant body velocity and rates
   Propulsion propulsion = Propulsion::jet;
   double mass_kg = 1, inv_mass_per_kg = 1;
-  double area_m2 = 0, span_m = 0, chord_m = 0, half_span_m = 0, half_chord_m = 0;
+  double area_m2 = 0, span_m = 0, chord_m = 0;
   Inertia inertia;
   AeroCoefficients aero;
+  ScaledCoefficients scaled;
   double mil_thrust_n = 0;         // jet
   double full_thrust_power_w = 0;  // propeller: eta * P at max_rpm and sea level
   double disc_area_m2 = 0;         // propeller disc, 0 when the diameter is not known
@@ -99,6 +114,10 @@ struct FrameInputs {
   double density_ratio = 1;  // rho / rho0 of (11.2)
   double half_rho_area = 0;  // rho S / 2, so that Q-bar S = half_rho_area Vt^2
   double elevator_rad = 0, aileron_rad = 0, rudder_rad = 0;
+  // the deflections' terms of (3.3)-(3.5) and (3.9)-(3.11): CL_de de, CD_de de, CY_dr dr,
+  // b (Cl_da da + Cl_dr dr), c Cm_de de, b (Cn_da da + Cn_dr dr)
+  double lift_elevator = 0, drag_elevator = 0, side_rudder = 0;
+  double roll_controls = 0, pitch_elevator = 0, yaw_controls = 0;
   double rpm_desired = 0;  // throttle * max_rpm (11.1)
 };
 
@@ -109,6 +128,10 @@ inline double surface_deflection_rad(double stick, double limit_rad) {
 
 // Sets the air of frame inputs to the standard atmosphere at an altitude (m, positive up).
 void set_air(const Airframe& airframe, double altitude_m, FrameInputs& inputs);
+
+// Sets the surface deflections (rad) of frame inputs, and their terms.
+void set_deflections(const Airframe& airframe, double elevator_rad, double aileron_rad,
+                     double rudder_rad, FrameInputs& inputs);
 
 // Sets the surface deflections and rpm demand of frame inputs from stick and throttle.
 void set_controls(const Airframe& airframe, const Controls& controls, FrameInputs& inputs);
@@ -130,8 +153,9 @@ Evaluation evaluate(const Airframe& airframe, const FrameInputs& inputs, Orienta
                     const State& state);
 
 // Advances a state by one Heun predictor-corrector step of dt_s seconds (3.29); with
-// renormalise the quaternion is scaled back to unit length after the step.
-void heun_step(const Airframe& airframe, const FrameInputs& inputs, OrientationMethod method,
+// renormalise the quaternion is scaled back to unit length after the step. Returns false, and
+// leaves the state as it was, when the step would make a number of it non-finite.
+bool heun_step(const Airframe& airframe, const FrameInputs& inputs, OrientationMethod method,
                bool renormalise, double dt_s, State& state);
 
 // Up to kLanes aircraft of one airframe, all carried by quaternions, for advance_frame().
@@ -146,9 +170,11 @@ struct LaneBatch {
 
 // Advances the aircraft of a batch by one frame of frame_dt_s seconds, each in its own number of
 // Heun steps of frame_dt_s / substeps: the same bits as that many heun_step calls per aircraft
-// (quaternion method), with one instruction doing the work of all kLanes aircraft.
-void advance_frame(const Airframe& airframe, const LaneBatch& batch, bool renormalise,
-                   double frame_dt_s);
+// (quaternion method), with one instruction doing the work of all kLanes aircraft. An aircraft
+// stops, as heun_step would leave it, at a step that would make its state non-finite; bit i of
+// the result is set when aircraft i stopped so.
+unsigned advance_frame(const Airframe& airframe, const LaneBatch& batch, bool renormalise,
+                       double frame_dt_s);
 
 // Number of aero sub-steps in one frame at an airspeed (Fig. 16): ceil(timestep_factor * Vt),
 // at least 1 and at most kMaxSubsteps.

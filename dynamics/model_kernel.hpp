@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 #include <utility>
 
@@ -105,12 +106,13 @@ template <OrientationMethod M, class T>
 template <class T>
 struct Inputs {
   T density_kgpm3, density_ratio, half_rho_area;
-  T elevator_rad, aileron_rad, rudder_rad, rpm_desired;
+  T lift_elevator, drag_elevator, side_rudder, roll_controls, pitch_elevator, yaw_controls;
+  T rpm_desired;
 };
 
 inline Inputs<double> inputs_of(const FrameInputs& in) {
-  return {in.density_kgpm3, in.density_ratio, in.half_rho_area, in.elevator_rad,
-          in.aileron_rad,   in.rudder_rad,    in.rpm_desired};
+  return {in.density_kgpm3, in.density_ratio, in.half_rho_area,  in.lift_elevator, in.drag_elevator,
+          in.side_rudder,   in.roll_controls, in.pitch_elevator, in.yaw_controls,  in.rpm_desired};
 }
 
 // One evaluation of the model, as Evaluation but for number type T.
@@ -120,6 +122,35 @@ struct Rates {
   T airspeed_mps{}, alpha_rad{}, beta_rad{}, alpha_dot_rps{}, thrust_n{};
   std::array<T, 3> force_body_n{}, moment_body_nm{};
 };
+
+// The aerodynamic angle in a plane through the body x axis, from U and that plane's cross
+// velocity X (W for alpha, V for beta): the speed |(U, X)|, the angle atan(X / U) as ordinary
+// flight has it, and its cosine U / |(U, X)| and sine X / |(U, X)|.
+template <class V>
+struct Plane {
+  V speed, angle, cos, sin;
+};
+
+// The plane of cross velocity x (V is T, or Pair with both planes of one aircraft).
+template <class T, class V>
+[[gnu::always_inline]] inline Plane<V> plane_of(T u, T inv_u, V x) {
+  const V speed = sqrt_of(u * u + x * x);
+  const V inv_speed = 1.0 / speed;
+  return {speed, atan_reduced(x * inv_u), u * inv_speed, x * inv_speed};
+}
+
+// The planes of alpha and beta. One aircraft computes them side by side in a Pair, which gives
+// the bits of computing them one after the other, as kLanes aircraft do.
+template <class T>
+[[gnu::always_inline]] inline std::array<Plane<T>, 2> planes_of(T u, T inv_u, T w, T v) {
+  if constexpr (std::is_same_v<T, double>) {
+    const Plane<Pair> both = plane_of(u, inv_u, Pair{w, v});
+    return {Plane<T>{both.speed[0], both.angle[0], both.cos[0], both.sin[0]},
+            Plane<T>{both.speed[1], both.angle[1], both.cos[1], both.sin[1]}};
+  } else {
+    return {plane_of(u, inv_u, w), plane_of(u, inv_u, v)};
+  }
+}
 
 // The rate of change of a state for one orientation method: evaluate() for number type T.
 template <OrientationMethod M, class T>
@@ -158,15 +189,13 @@ template <OrientationMethod M, class T>
   if (af.scripted) return ev;
 
   // aerodynamic angles: in ordinary flight (U > 0, |W|, |V| <= U tan(pi/8)) both are
-  // atan(ratio) from one reciprocal of U; their cosines and sines come from the velocities with
-  // one division
-  const T speed_uw = sqrt_of(u * u + w * w), speed_uv = sqrt_of(u * u + v * v);
+  // atan(ratio) from one reciprocal of U; their cosines and sines come from the velocities
   const MaskOf<T> ordinary = (u > 0.0) & (abs_of(w) <= kTanPi8 * u) & (abs_of(v) <= kTanPi8 * u);
-  const T inv_u = 1.0 / u;
-  T alpha = atan_reduced(w * inv_u), beta = atan_reduced(v * inv_u);
-  const T inv_product = 1.0 / (speed_uw * speed_uv);
-  const T inv_uw = speed_uv * inv_product, inv_uv = speed_uw * inv_product;
-  T cos_alpha = u * inv_uw, sin_alpha = w * inv_uw, cos_beta = u * inv_uv, sin_beta = v * inv_uv;
+  const auto [alpha_plane, beta_plane] = planes_of(u, 1.0 / u, w, v);
+  const T speed_uw = alpha_plane.speed, speed_uv = beta_plane.speed;
+  T alpha = alpha_plane.angle, beta = beta_plane.angle;
+  T cos_alpha = alpha_plane.cos, sin_alpha = alpha_plane.sin;
+  T cos_beta = beta_plane.cos, sin_beta = beta_plane.sin;
   if (!all_of(ordinary)) {
     // any other lane: the general atan2; the cosines and sines above hold unless |(U, W)| or
     // |(U, V)| is 0, where that plane's angle is 0 (cosine 1, sine 0)
@@ -202,18 +231,17 @@ template <OrientationMethod M, class T>
   const T qs_per_v = in.half_rho_area * vt;
   const T qs_tail = in.half_rho_area * tail_speed_mps * tail_speed_mps;  // k of (3.3)
   const AeroCoefficients& k = af.aero;
-  const T de = in.elevator_rad, da = in.aileron_rad, dr = in.rudder_rad;
+  const ScaledCoefficients& scaled = af.scaled;
 
   // Below, alpha and then alpha-dot come last in every sum: they end the longest chains of
   // dependent operations (a division, the arctangent, another division), and what does not
   // depend on them is ready by the time they are.
 
   // lift, drag and side force without the alpha-dot term (3.3)-(3.5)
-  const T lift_static =
-      (qs * k.cl0 + qs_per_v * af.half_chord_m * k.cl_q * q + qs_tail * k.cl_elevator * de) +
-      qs * k.cl_alpha * alpha;
-  const T drag = (qs * k.cd0 + qs_tail * k.cd_elevator * de) + qs * k.cd_alpha * alpha;  // (3.4)
-  const T side = qs * (k.cy_beta * beta + k.cy_rudder * dr);                             // (3.5)
+  const T lift_static = (qs * k.cl0 + qs_per_v * (scaled.lift_q * q) + qs_tail * in.lift_elevator) +
+                        qs * k.cl_alpha * alpha;
+  const T drag = (qs * k.cd0 + qs_tail * in.drag_elevator) + qs * k.cd_alpha * alpha;  // (3.4)
+  const T side = qs * (k.cy_beta * beta + in.side_rudder);                             // (3.5)
 
   // body forces (3.6)-(3.8) and totals (3.12)-(3.14) without the alpha-dot term
   const T fx_static =
@@ -227,38 +255,33 @@ template <OrientationMethod M, class T>
   const T v_dot = w * p - u * r + kGravityMps2 * c[7] + fy * inv_m;
   const T w_dot_static = (u * q - v * p + kGravityMps2 * c[8]) + fz_static * inv_m;
 
-  // alpha-dot = (U W-dot - W U-dot) / (U^2 + W^2) with the lift K alpha-dot that both carry.
-  // Written out, U W-dot - W U-dot = Q |(U, W)|^2 - V (U P + W R) + U gz - W gx
-  // + (U FZ - W FX) / m, where U FZ - W FX = -L' |(U, W)| + W (SF sin(beta) - T) (drag drops
-  // out); with L' = L'_static + K alpha-dot this is linear in alpha-dot and solved for it (the
-  // divisor does not depend on alpha, so its reciprocal is ready early)
-  const T lift_per_alpha_dot = qs_per_v * af.half_chord_m * k.cl_alpha_dot;
-  const T speed_uw2 = speed_uw * speed_uw;
-  const T kinematic = q * speed_uw2 - v * (u * p + w * r) + kGravityMps2 * (u * c[8] - w * c[6]) +
-                      w * (side * sin_beta - ev.thrust_n) * inv_m;
-  const T speed_uw_per_m = speed_uw * inv_m;
-  const T inv_divisor = 1.0 / (speed_uw2 + lift_per_alpha_dot * speed_uw_per_m);
+  // alpha-dot = (U W-dot - W U-dot) / (U^2 + W^2), where U-dot and W-dot carry the lift
+  // K alpha-dot: U-dot = U-dot_static + (K alpha-dot / m) sin(alpha) and W-dot = W-dot_static -
+  // (K alpha-dot / m) cos(alpha), so U W-dot - W U-dot = U W-dot_static - W U-dot_static -
+  // K alpha-dot |(U, W)| / m, linear in alpha-dot and solved for it (the divisor does not depend
+  // on alpha, so its reciprocal is ready early)
+  const T lift_per_alpha_dot = qs_per_v * scaled.lift_alpha_dot;
+  const T lift_per_alpha_dot_per_m = lift_per_alpha_dot * inv_m;
+  const T inv_divisor = 1.0 / (speed_uw * speed_uw + lift_per_alpha_dot_per_m * speed_uw);
   ev.alpha_dot_rps = select(speed_uw > kAlphaDotMinSpeedMps,
-                            (kinematic - lift_static * speed_uw_per_m) * inv_divisor, T{});
+                            (u * w_dot_static - w * u_dot_static) * inv_divisor, T{});
   const T lift_dynamic = lift_per_alpha_dot * ev.alpha_dot_rps;  // (3.3), alpha-dot term
   ev.force_body_n = {fx_static + lift_dynamic * sin_alpha, fy,
                      fz_static - lift_dynamic * cos_alpha};
-  const T lift_dynamic_per_alpha_dot_per_m = lift_per_alpha_dot * inv_m;
-  ev.rate[kU] = u_dot_static + lift_dynamic_per_alpha_dot_per_m * sin_alpha * ev.alpha_dot_rps;
+  const T lift_dynamic_per_m = lift_per_alpha_dot_per_m * ev.alpha_dot_rps;
+  ev.rate[kU] = u_dot_static + lift_dynamic_per_m * sin_alpha;
   ev.rate[kV] = v_dot;
-  ev.rate[kW] = w_dot_static - lift_dynamic_per_alpha_dot_per_m * cos_alpha * ev.alpha_dot_rps;
+  ev.rate[kW] = w_dot_static - lift_dynamic_per_m * cos_alpha;
 
   // moments (3.9)-(3.11), totals (3.15)-(3.17)
-  const T rate_b = qs_per_v * af.half_span_m;
-  const T rate_c = qs_per_v * af.half_chord_m;
   ev.moment_body_nm = {
-      af.span_m * (qs * (k.croll_beta * beta + k.croll_aileron * da + k.croll_rudder * dr) +
-                   rate_b * (k.croll_p * p + k.croll_r * r)),  // (3.9)
-      (af.chord_m * (qs * k.cm0 + rate_c * k.cm_q * q + qs_tail * k.cm_elevator * de) +
-       af.chord_m * qs * k.cm_alpha * alpha) +
-          af.chord_m * rate_c * k.cm_alpha_dot * ev.alpha_dot_rps,  // (3.10)
-      af.span_m * (qs * (k.cn_beta * beta + k.cn_aileron * da + k.cn_rudder * dr) +
-                   rate_b * (k.cn_p * p + k.cn_r * r))};  // (3.11)
+      qs * (scaled.roll_beta * beta + in.roll_controls) +
+          qs_per_v * (scaled.roll_p * p + scaled.roll_r * r),  // (3.9)
+      (qs * scaled.pitch_0 + qs_tail * in.pitch_elevator + qs_per_v * (scaled.pitch_q * q)) +
+          qs * scaled.pitch_alpha * alpha +
+          qs_per_v * scaled.pitch_alpha_dot * ev.alpha_dot_rps,  // (3.10)
+      qs * (scaled.yaw_beta * beta + in.yaw_controls) +
+          qs_per_v * (scaled.yaw_p * p + scaled.yaw_r * r)};  // (3.11)
 
   // angular accelerations (3.21)-(3.28) and engine spool (11.1)
   const std::array<T, 3> rate_dot = angular_acceleration(af.inertia, {p, q, r}, ev.moment_body_nm);
@@ -277,6 +300,17 @@ template <OrientationMethod M, class T>
     if constexpr (integrates<M>(k)) out[k] = x[k] + h * dx[k];
   });
   return out;
+}
+
+// Where every variable that method M integrates is finite (a sum is finite only if every term
+// is: infinities and NaN propagate; a finite sum past the largest double counts as not finite).
+template <OrientationMethod M, class T>
+[[gnu::always_inline]] inline MaskOf<T> all_finite(const Vars<T>& x) {
+  T sum{};
+  for_each_var([&](auto k) {
+    if constexpr (integrates<M>(k)) sum += x[k];
+  });
+  return abs_of(sum) <= std::numeric_limits<double>::max();
 }
 
 // One Heun step (3.29) of h seconds: heun_step() for number type T.

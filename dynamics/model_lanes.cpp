@@ -54,9 +54,12 @@ struct BatchLanes {
   b.in.density_kgpm3 = lanes_of([&](int i) { return in(i).density_kgpm3; });
   b.in.density_ratio = lanes_of([&](int i) { return in(i).density_ratio; });
   b.in.half_rho_area = lanes_of([&](int i) { return in(i).half_rho_area; });
-  b.in.elevator_rad = lanes_of([&](int i) { return in(i).elevator_rad; });
-  b.in.aileron_rad = lanes_of([&](int i) { return in(i).aileron_rad; });
-  b.in.rudder_rad = lanes_of([&](int i) { return in(i).rudder_rad; });
+  b.in.lift_elevator = lanes_of([&](int i) { return in(i).lift_elevator; });
+  b.in.drag_elevator = lanes_of([&](int i) { return in(i).drag_elevator; });
+  b.in.side_rudder = lanes_of([&](int i) { return in(i).side_rudder; });
+  b.in.roll_controls = lanes_of([&](int i) { return in(i).roll_controls; });
+  b.in.pitch_elevator = lanes_of([&](int i) { return in(i).pitch_elevator; });
+  b.in.yaw_controls = lanes_of([&](int i) { return in(i).yaw_controls; });
   b.in.rpm_desired = lanes_of([&](int i) { return in(i).rpm_desired; });
   b.substeps = lanes_of([&](int i) { return static_cast<double>(batch.substeps[from(i)]); });
   b.h = frame_dt_s / b.substeps;
@@ -74,23 +77,29 @@ struct BatchLanes {
 
 // built for x86-64-v4 (AVX-512: 32 registers, so fewer spills), x86-64-v3 (AVX2) and the
 // baseline; the loader picks what the CPU has. Without contraction all give the same bits.
-[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] void advance_frame(
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] unsigned advance_frame(
     const Airframe& airframe, const LaneBatch& batch, bool renormalise, double frame_dt_s) {
   assert(batch.count >= 1 && batch.count <= kLanes);
   BatchLanes b = load(batch, frame_dt_s);
   const auto [fewest, most] = std::minmax_element(batch.substeps, batch.substeps + batch.count);
+  LaneMask flying = ~LaneMask{};  // every lane: none has stopped at a non-finite step
   for (int step = 0; step < *most; ++step) {
     const Vars<Lanes> next =
         heun_stepped<OrientationMethod::quaternion>(airframe, b.in, renormalise, b.h, b.x);
-    if (step < *fewest) {
+    const LaneMask finite = all_finite<OrientationMethod::quaternion>(next);
+    if (step < *fewest && all_of(finite)) {
       b.x = next;
       continue;
     }
-    // a lane whose aircraft has had all its sub-steps keeps its state
-    const LaneMask stepping = static_cast<double>(step) < b.substeps;
-    for_each_var([&](auto k) { b.x[k] = select(stepping, next[k], b.x[k]); });
+    // a lane keeps its state once its aircraft has had all its sub-steps, or has stopped
+    const LaneMask stepping = (static_cast<double>(step) < b.substeps) & flying;
+    flying &= finite | ~stepping;
+    for_each_var([&](auto k) { b.x[k] = select(stepping & finite, next[k], b.x[k]); });
   }
   store(b.x, batch);
+  unsigned stopped = 0;
+  for (int i = 0; i < batch.count; ++i) stopped |= lane(flying, i) ? 0u : 1u << i;
+  return stopped;
 }
 
 }  // namespace disnode::dyn

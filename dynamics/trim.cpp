@@ -28,7 +28,7 @@ Condition condition(const Airframe& af, const FrameInputs& air, double airspeed_
   c.state.position_ned_m = position_ned_m;
   c.state.rpm = x[2] * af.max_rpm;
   c.inputs = air;
-  c.inputs.elevator_rad = x[1];
+  set_deflections(af, x[1], 0, 0, c.inputs);
   c.inputs.rpm_desired = c.state.rpm;
   return c;
 }

@@ -7,41 +7,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <numbers>
 #include <vector>
 
 #include "tests/dynamics/a4_spec.hpp"
+#include "tests/dynamics/state_bits.hpp"
 
 namespace disnode::dyn {
 namespace {
 
+using test::bit_identical;
+using test::numbers_of;
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kFrameS = 1.0 / 60;
-
-// every number of a state, in order, for bitwise comparison (State has padding)
-std::vector<double> numbers_of(const State& s) {
-  return {s.velocity_body_mps[0],
-          s.velocity_body_mps[1],
-          s.velocity_body_mps[2],
-          s.body_rates_rps[0],
-          s.body_rates_rps[1],
-          s.body_rates_rps[2],
-          s.attitude[0],
-          s.attitude[1],
-          s.attitude[2],
-          s.attitude[3],
-          s.euler.psi_rad,
-          s.euler.theta_rad,
-          s.euler.phi_rad,
-          s.position_ned_m[0],
-          s.position_ned_m[1],
-          s.position_ned_m[2],
-          s.rpm};
-}
-bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
 
 // a fleet of one A-4 at 150 m/s, 1000 m, trimmed
 Fleet trimmed_a4(OrientationMethod method = OrientationMethod::quaternion) {

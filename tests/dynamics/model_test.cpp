@@ -11,9 +11,13 @@
 #include <vector>
 
 #include "tests/dynamics/a4_spec.hpp"
+#include "tests/dynamics/state_bits.hpp"
 
 namespace disnode::dyn {
 namespace {
+
+using test::bit_identical;
+using test::numbers_of;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -392,6 +396,56 @@ TEST(Model, LanesGiveTheBitsOfSingleSteps) {
       }
     }
   }
+}
+
+TEST(Model, AStepThatWouldBeNonFiniteLeavesTheStateAsItWas) {
+  const Airframe af = make_airframe(test::a4_spec());
+  State s = busy_state();
+  s.velocity_body_mps[0] = 1e200;  // its square overflows
+  const State before = s;
+  EXPECT_FALSE(heun_step(af, busy_inputs(af), OrientationMethod::quaternion, false, 0.01, s));
+  EXPECT_FALSE(heun_step(af, busy_inputs(af), OrientationMethod::euler, false, 0.01, s));
+  EXPECT_TRUE(bit_identical(numbers_of(s), numbers_of(before)));
+  State fine = busy_state();
+  EXPECT_TRUE(heun_step(af, busy_inputs(af), OrientationMethod::quaternion, false, 0.01, fine));
+}
+
+TEST(Model, LanesStopWhereSingleStepsStop) {
+  // frames of 100 s, in 1 to 4 sub-steps: the aircraft diverge, each at its own sub-step
+  const Airframe af = make_airframe(test::a4_spec());
+  const std::vector<State> kinds = states_of_every_kind();
+  constexpr int kCount = 4;
+  State lanes[kCount], single[kCount];
+  const FrameInputs inputs = busy_inputs(af);
+  LaneBatch batch;
+  batch.count = kCount;
+  for (int i = 0; i < kCount; ++i) {
+    lanes[i] = single[i] = kinds[static_cast<std::size_t>(i)];
+    batch.states[i] = &lanes[i];
+    batch.inputs[i] = &inputs;
+    batch.substeps[i] = 1 + i;
+  }
+  unsigned stopped = 0;
+  for (int frame = 0; frame < 50 && stopped == 0; ++frame) {
+    stopped = advance_frame(af, batch, false, 100.0);
+    unsigned expected = 0;
+    for (int i = 0; i < kCount; ++i) {
+      for (int k = 0; k < batch.substeps[i]; ++k) {
+        if (!heun_step(af, inputs, OrientationMethod::quaternion, false, 100.0 / (1 + i),
+                       single[i])) {
+          expected |= 1u << i;
+          break;
+        }
+      }
+    }
+    EXPECT_EQ(stopped, expected) << "frame " << frame;
+    for (int i = 0; i < kCount; ++i) {
+      EXPECT_TRUE(bit_identical(numbers_of(lanes[i]), numbers_of(single[i])))
+          << "lane " << i << ", frame " << frame;
+      EXPECT_TRUE(is_finite(lanes[i]));
+    }
+  }
+  EXPECT_NE(stopped, 0u);  // some aircraft did diverge
 }
 
 TEST(Model, RenormalisationKeepsTheQuaternionUnit) {
