@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "dynamics/engine.hpp"
 #include "dynamics/model_kernel.hpp"
 
 namespace disnode::dyn {
@@ -73,7 +74,11 @@ Airframe make_airframe(const AircraftSpec& spec) {
 void set_air(const Airframe& airframe, double altitude_m, FrameInputs& in) {
   in.air_altitude_m = altitude_m;
   in.density_kgpm3 = isa_density(altitude_m);
-  in.density_ratio = in.density_kgpm3 / kSeaLevelDensityKgpm3;
+  const double density_ratio = in.density_kgpm3 / kSeaLevelDensityKgpm3;
+  in.engine_output_per_rpm =
+      airframe.propulsion == Propulsion::jet
+          ? jet_thrust_n(airframe.mil_thrust_n, airframe.inv_max_rpm, density_ratio)
+          : airframe.full_thrust_power_w * airframe.inv_max_rpm * density_ratio;
   in.half_rho_area = 0.5 * in.density_kgpm3 * airframe.area_m2;
 }
 

@@ -111,8 +111,10 @@ inline constexpr double kAirRefreshAltitudeM = 0.1;
 struct FrameInputs {
   double air_altitude_m = 0;  // where the air below was looked up
   double density_kgpm3 = kSeaLevelDensityKgpm3;
-  double density_ratio = 1;  // rho / rho0 of (11.2)
   double half_rho_area = 0;  // rho S / 2, so that Q-bar S = half_rho_area Vt^2
+  // what the engine gives per rpm in this air (11.2): a jet's thrust (N), a propeller's thrust
+  // power eta P rho / rho0 (W)
+  double engine_output_per_rpm = 0;
   double elevator_rad = 0, aileron_rad = 0, rudder_rad = 0;
   // the deflections' terms of (3.3)-(3.5) and (3.9)-(3.11): CL_de de, CD_de de, CY_dr dr,
   // b (Cl_da da + Cl_dr dr), c Cm_de de, b (Cn_da da + Cn_dr dr)

@@ -105,14 +105,15 @@ template <OrientationMethod M, class T>
 // What a frame holds constant, per aircraft or per lane (FrameInputs without the bookkeeping).
 template <class T>
 struct Inputs {
-  T density_kgpm3, density_ratio, half_rho_area;
+  T density_kgpm3, half_rho_area, engine_output_per_rpm;
   T lift_elevator, drag_elevator, side_rudder, roll_controls, pitch_elevator, yaw_controls;
   T rpm_desired;
 };
 
 inline Inputs<double> inputs_of(const FrameInputs& in) {
-  return {in.density_kgpm3, in.density_ratio, in.half_rho_area,  in.lift_elevator, in.drag_elevator,
-          in.side_rudder,   in.roll_controls, in.pitch_elevator, in.yaw_controls,  in.rpm_desired};
+  return {in.density_kgpm3, in.half_rho_area, in.engine_output_per_rpm, in.lift_elevator,
+          in.drag_elevator, in.side_rudder,   in.roll_controls,         in.pitch_elevator,
+          in.yaw_controls,  in.rpm_desired};
 }
 
 // One evaluation of the model, as Evaluation but for number type T.
@@ -215,21 +216,22 @@ template <OrientationMethod M, class T>
   ev.alpha_rad = alpha;
   ev.beta_rad = beta;
 
-  // engine: thrust at the current rpm (11.2), slipstream over the tail
-  const T rpm_fraction = s[kRpm] * af.inv_max_rpm;
-  T tail_speed_mps = vt;
-  if (af.propulsion == Propulsion::jet) {
-    ev.thrust_n = jet_thrust_n(af.mil_thrust_n, rpm_fraction, in.density_ratio);
-  } else {
-    ev.thrust_n = propeller_thrust_n(af.full_thrust_power_w * rpm_fraction * in.density_ratio, vt,
-                                     in.density_kgpm3, af.disc_area_m2);
-    tail_speed_mps += slipstream_increment_mps(ev.thrust_n, vt, in.density_kgpm3, af.disc_area_m2);
-  }
-
-  // dynamic pressure: Q-bar S, Q-bar S / Vt for the rate terms, k Q-bar S for the controls
+  // dynamic pressure: Q-bar S, and Q-bar S / Vt for the rate terms
   const T qs = in.half_rho_area * vt * vt;
   const T qs_per_v = in.half_rho_area * vt;
-  const T qs_tail = in.half_rho_area * tail_speed_mps * tail_speed_mps;  // k of (3.3)
+
+  // engine: thrust at the current rpm (11.2); k Q-bar S for the controls, k of (3.3) 1 but in a
+  // propeller's slipstream
+  T qs_tail = qs;
+  const T engine_output = s[kRpm] * in.engine_output_per_rpm;
+  if (af.propulsion == Propulsion::jet) {
+    ev.thrust_n = engine_output;
+  } else {
+    ev.thrust_n = propeller_thrust_n(engine_output, vt, in.density_kgpm3, af.disc_area_m2);
+    const T tail_speed_mps =
+        vt + slipstream_increment_mps(ev.thrust_n, vt, in.density_kgpm3, af.disc_area_m2);
+    qs_tail = in.half_rho_area * tail_speed_mps * tail_speed_mps;
+  }
   const AeroCoefficients& k = af.aero;
   const ScaledCoefficients& scaled = af.scaled;
 

@@ -52,8 +52,8 @@ struct BatchLanes {
   b.x[kQ3] = lanes_of([&](int i) { return state(i).attitude[3]; });
   b.x[kPsi] = b.x[kTheta] = b.x[kPhi] = Lanes{};  // the quaternion method holds the Euler angles
   b.in.density_kgpm3 = lanes_of([&](int i) { return in(i).density_kgpm3; });
-  b.in.density_ratio = lanes_of([&](int i) { return in(i).density_ratio; });
   b.in.half_rho_area = lanes_of([&](int i) { return in(i).half_rho_area; });
+  b.in.engine_output_per_rpm = lanes_of([&](int i) { return in(i).engine_output_per_rpm; });
   b.in.lift_elevator = lanes_of([&](int i) { return in(i).lift_elevator; });
   b.in.drag_elevator = lanes_of([&](int i) { return in(i).drag_elevator; });
   b.in.side_rudder = lanes_of([&](int i) { return in(i).side_rudder; });
