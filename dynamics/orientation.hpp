@@ -45,13 +45,11 @@ template <class T>
                                                                bool drift_correction = true) {
   const T lambda = drift_correction
                        ? 1.0 - ((q[0] * q[0] + q[1] * q[1]) + (q[2] * q[2] + q[3] * q[3]))
-                       : T{};  // (8.13)
-  // halving the rates first gives the bits of halving each sum: scaling by 2 is exact
-  const T hp = 0.5 * p, hq = 0.5 * r_q, hr = 0.5 * r;
-  return {-(q[1] * hp + q[2] * hq + q[3] * hr) + lambda * q[0],  // (8.12)
-          (q[0] * hp + q[2] * hr - q[3] * hq) + lambda * q[1],
-          (q[0] * hq + q[3] * hp - q[1] * hr) + lambda * q[2],
-          (q[0] * hr + q[1] * hq - q[2] * hp) + lambda * q[3]};
+                       : T{};                                         // (8.13)
+  return {-0.5 * (q[1] * p + q[2] * r_q + q[3] * r) + lambda * q[0],  // (8.12)
+          0.5 * (q[0] * p + q[2] * r - q[3] * r_q) + lambda * q[1],
+          0.5 * (q[0] * r_q + q[3] * p - q[1] * r) + lambda * q[2],
+          0.5 * (q[0] * r + q[1] * r_q - q[2] * p) + lambda * q[3]};
 }
 
 // quaternion_rate() of Eigen types.
@@ -67,20 +65,12 @@ inline Quaternion quaternion_derivative(const Quaternion& q, const Eigen::Vector
 // Lanes.
 template <class T>
 [[gnu::always_inline]] inline std::array<T, 9> dcm_rows(const std::array<T, 4>& q) {
-  // the products 2 qi qj as (2 qi) qj, which has the bits of 2 (qi qj)
   const T q00 = q[0] * q[0], q11 = q[1] * q[1], q22 = q[2] * q[2], q33 = q[3] * q[3];
-  const T twice_q0 = q[0] + q[0], twice_q1 = q[1] + q[1], twice_q2 = q[2] + q[2];
-  const T q01 = twice_q0 * q[1], q02 = twice_q0 * q[2], q03 = twice_q0 * q[3];
-  const T q12 = twice_q1 * q[2], q13 = twice_q1 * q[3], q23 = twice_q2 * q[3];
-  return {q00 + q11 - q22 - q33,
-          q12 - q03,
-          q02 + q13,  // (8.10)
-          q12 + q03,
-          q00 - q11 + q22 - q33,
-          q23 - q01,
-          q13 - q02,
-          q23 + q01,
-          q00 - q11 - q22 + q33};
+  const T q01 = q[0] * q[1], q02 = q[0] * q[2], q03 = q[0] * q[3];
+  const T q12 = q[1] * q[2], q13 = q[1] * q[3], q23 = q[2] * q[3];
+  return {q00 + q11 - q22 - q33, 2.0 * (q12 - q03),     2.0 * (q02 + q13),  // (8.10)
+          2.0 * (q12 + q03),     q00 - q11 + q22 - q33, 2.0 * (q23 - q01),
+          2.0 * (q13 - q02),     2.0 * (q23 + q01),     q00 - q11 - q22 + q33};
 }
 
 // dcm_rows() as an Eigen matrix.
