@@ -2,7 +2,9 @@
 // Several aircraft per instruction. The flight model's arithmetic is written once for a number
 // type T that is either double (one aircraft) or Lanes (kLanes aircraft, one in each lane of a
 // GCC vector, so that one AVX-512 instruction works on all of them). The functions here give the
-// two types one vocabulary: sqrt_of, abs_of, max_of, select, all_of and lane access.
+// two types one vocabulary: sqrt_of, abs_of, max_of, select, all_of and lane access. One
+// aircraft may also put two of its numbers side by side in a Pair, where the same code does
+// the work of both at once (the alpha and beta planes of dynamics/model_kernel.hpp).
 //
 // Each operation on Lanes is the IEEE operation on every lane, so lane i gets exactly the bits
 // that the same code gives for double on aircraft i (the model is built without floating-point
