@@ -14,6 +14,7 @@
 #include <string>
 #include <tuple>
 
+#include "render/error.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "render/snapshot.hpp"
@@ -21,6 +22,17 @@
 namespace disnode::render::test {
 
 inline constexpr double kDeg = std::numbers::pi / 180.0;
+
+// the message of the Error that f throws, or "" when it throws none
+template <typename F>
+inline std::string error_of(F f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // Body-to-NED attitude from 3-2-1 Euler angles: yaw about z, then pitch about the new y, then
 // roll about the new x.

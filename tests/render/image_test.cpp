@@ -15,6 +15,8 @@
 namespace disnode::render {
 namespace {
 
+using test::error_of;
+
 // a 5x3 image where every pixel differs
 Image pattern() {
   Image image = Image::filled(5, 3, {});
@@ -32,17 +34,6 @@ Image pattern() {
 std::vector<unsigned char> file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// the message of the Error that f throws, or "" when it throws none
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(Image, FilledSetAndAtAddressRowsFromTheTop) {

@@ -17,6 +17,8 @@
 namespace disnode::render {
 namespace {
 
+using test::error_of;
+
 using Eigen::Vector3d;
 using test::kDeg;
 
@@ -29,17 +31,6 @@ constexpr int kGoldenWidth = 128, kGoldenHeight = 96;
 
 Eigen::Vector3d rgb(const Rgba8& p) {
   return {double(p.r), double(p.g), double(p.b)};
-}
-
-// the message of the Error that f throws, or "" when it throws none
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(Renderer, SkyAboveTheHorizonAndGroundBelowInLevelFlight) {
