@@ -17,9 +17,8 @@
 namespace disnode::render {
 namespace {
 
-using test::error_of;
-
 using Eigen::Vector3d;
+using test::error_of;
 using test::kDeg;
 
 constexpr int kWidth = 640, kHeight = 480;
