@@ -75,6 +75,7 @@ void set_air(const Airframe& airframe, double altitude_m, FrameInputs& in) {
   in.air_altitude_m = altitude_m;
   in.density_kgpm3 = isa_density(altitude_m);
   const double density_ratio = in.density_kgpm3 / kSeaLevelDensityKgpm3;
+  // (11.2) is linear in rpm: its value at one rpm
   in.engine_output_per_rpm =
       airframe.propulsion == Propulsion::jet
           ? jet_thrust_n(airframe.mil_thrust_n, airframe.inv_max_rpm, density_ratio)
@@ -168,11 +169,6 @@ int substeps_per_frame(const Airframe& airframe, double airspeed_mps) {
   const double n = std::ceil(airframe.timestep_factor * airspeed_mps);  // Fig. 16
   if (!(n >= 1)) return 1;
   return n >= kMaxSubsteps ? kMaxSubsteps : static_cast<int>(n);
-}
-
-bool is_finite(const State& s) {
-  const Vars<double> x = vars_of(s);
-  return all_finite<OrientationMethod::quaternion>(x) && all_finite<OrientationMethod::euler>(x);
 }
 
 }  // namespace disnode::dyn

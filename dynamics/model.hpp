@@ -182,7 +182,4 @@ unsigned advance_frame(const Airframe& airframe, const LaneBatch& batch, bool re
 // at least 1 and at most kMaxSubsteps.
 int substeps_per_frame(const Airframe& airframe, double airspeed_mps);
 
-// True when every number of the state is finite.
-bool is_finite(const State& state);
-
 }  // namespace disnode::dyn

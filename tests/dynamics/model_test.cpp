@@ -17,6 +17,7 @@ namespace disnode::dyn {
 namespace {
 
 using test::bit_identical;
+using test::is_finite;
 using test::numbers_of;
 
 constexpr double kPi = std::numbers::pi;

@@ -1,7 +1,8 @@
 #pragma once
-// Bitwise comparison of model states, for the tests that check that two ways of flying give the
-// same bits.
+// Model states number by number: bitwise comparison, for the tests that check that two ways of
+// flying give the same bits, and finiteness.
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -28,6 +29,14 @@ inline std::vector<double> numbers_of(const State& s) {
           s.position_ned_m[1],
           s.position_ned_m[2],
           s.rpm};
+}
+
+// true when every number of a state is finite
+inline bool is_finite(const State& s) {
+  for (const double x : numbers_of(s)) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
 }
 
 inline bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
