@@ -14,7 +14,7 @@ std::string to_string(const SourceLocation& where) {
 }
 
 ParseError::ParseError(SourceLocation where, std::string message)
-    : std::runtime_error(to_string(where) + ": " + message),
+    : InputError(to_string(where) + ": " + message),
       where_(std::move(where)),
       message_(std::move(message)) {}
 

@@ -3,8 +3,9 @@
 // from. what() reads "FILE:LINE: message" ("FILE: message" when no line applies).
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
+
+#include "dynamics/error.hpp"
 
 namespace disnode::config {
 
@@ -14,7 +15,7 @@ struct SourceLocation {
   int line = 0;
 };
 
-class ParseError : public std::runtime_error {
+class ParseError : public InputError {
  public:
   // An error at `where`; `message` says what was expected there.
   ParseError(SourceLocation where, std::string message);

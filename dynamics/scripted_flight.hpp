@@ -15,18 +15,18 @@
 //                                  (a climb needs less lift than the level turn at that bank)
 
 #include <Eigen/Core>
-#include <stdexcept>
 
 #include "dynamics/aircraft.hpp"
+#include "dynamics/error.hpp"
 #include "dynamics/orientation.hpp"
 
 namespace disnode::dyn {
 
 // A flight record whose script cannot be flown (zero airspeed, bank at or past 90 deg, a load
 // factor no steady climbing turn has); what() says which and why.
-class ScriptError : public std::runtime_error {
+class ScriptError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // The constant motion of a scripted aircraft.

@@ -6,9 +6,9 @@
 // central-difference Jacobian and Eigen's LU solve; the engine runs at the rpm the throttle
 // demands (11.1), so rpm-dot = 0 too.
 
-#include <stdexcept>
 
 #include "dynamics/aircraft.hpp"
+#include "dynamics/error.hpp"
 #include "dynamics/model.hpp"
 
 namespace disnode::dyn {
@@ -18,9 +18,9 @@ namespace disnode::dyn {
 inline constexpr double kTrimAlphaLimitRad = 0.3;
 
 // A trim that failed; what() gives the aircraft, airspeed, altitude and what was out of range.
-class TrimError : public std::runtime_error {
+class TrimError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // The trimmed flight condition.

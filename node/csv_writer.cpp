@@ -2,8 +2,8 @@
 
 #include <cerrno>
 #include <cstring>
-#include <stdexcept>
 
+#include "dynamics/error.hpp"
 #include "node/usage_error.hpp"
 
 namespace disnode::node {
@@ -78,7 +78,7 @@ void CsvWriter::end_row() {
 void CsvWriter::flush() {
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() ||
       std::fflush(file_) != 0) {
-    throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+    throw RunError(path_ + ": write failed: " + std::strerror(errno));
   }
   buffer_.clear();
 }

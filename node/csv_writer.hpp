@@ -28,7 +28,7 @@ class CsvWriter {
   void field_fixed6(double value);
   // Ends the row.
   void end_row();
-  // Writes out what is buffered; throws std::runtime_error if the write fails.
+  // Writes out what is buffered; throws RunError if the write fails.
   void flush();
 
  private:

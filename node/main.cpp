@@ -10,19 +10,14 @@
 #include <string>
 #include <tuple>
 
-#include "config/parse_error.hpp"
-#include "dynamics/scripted_flight.hpp"
-#include "dynamics/trim.hpp"
+#include "dynamics/error.hpp"
 #include "node/fly.hpp"
 #include "node/inspect.hpp"
-#include "node/pcap.hpp"
 #include "node/record.hpp"
 #include "node/replay.hpp"
 #include "node/run.hpp"
 #include "node/snapshot.hpp"
 #include "node/transport.hpp"
-#include "node/usage_error.hpp"
-#include "render/error.hpp"
 
 namespace {
 
@@ -30,17 +25,7 @@ using disnode::dyn::OrientationMethod;
 using namespace disnode::node;
 
 constexpr int kBadInput = 2;
-
-// Errors that mean the input was wrong, as opposed to a failure while running.
-bool is_bad_input(const std::exception& e) {
-  return dynamic_cast<const disnode::config::ParseError*>(&e) != nullptr ||
-         dynamic_cast<const disnode::dyn::TrimError*>(&e) != nullptr ||
-         dynamic_cast<const disnode::dyn::ScriptError*>(&e) != nullptr ||
-         dynamic_cast<const UsageError*>(&e) != nullptr ||
-         dynamic_cast<const TransportError*>(&e) != nullptr ||
-         dynamic_cast<const PcapError*>(&e) != nullptr ||
-         dynamic_cast<const disnode::render::Error*>(&e) != nullptr;
-}
+constexpr int kFailure = 1;
 
 // An optional path option (CLI11 2.1 takes a std::filesystem::path for a container).
 CLI::Option* add_path_option(CLI::App* app, const std::string& name,
@@ -304,10 +289,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kBadInput;
-  } catch (const std::exception& e) {
-    // an option's value can be refused while parsing (UsageError), like any bad input later
+  } catch (const disnode::InputError& e) {
+    // every library's bad input (a file, an option's value refused while parsing, a setting)
     std::fprintf(stderr, "error: %s\n", e.what());
-    return is_bad_input(e) ? kBadInput : 1;
+    return kBadInput;
+  } catch (const std::exception& e) {
+    // a failure while running: disnode::RunError, or one from a library below
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kFailure;
   }
   return 0;
 }

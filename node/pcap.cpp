@@ -123,7 +123,7 @@ std::string to_string(const Ipv4Endpoint& e) {
 }
 
 PcapError::PcapError(const std::filesystem::path& path, const std::string& message)
-    : std::runtime_error(path.string() + ": " + message), path_(path) {}
+    : InputError(path.string() + ": " + message), path_(path) {}
 
 void PcapWriter::Closer::operator()(pcap* handle) const noexcept {
   pcap_close(handle);
@@ -190,12 +190,13 @@ void PcapWriter::write(double time_s, const Ipv4Endpoint& source, const Ipv4Endp
   header.len = static_cast<bpf_u_int32>(total);
   pcap_dump(reinterpret_cast<u_char*>(dumper_.get()), &header,
             reinterpret_cast<const u_char*>(packet_.data()));
-  if (std::ferror(pcap_dump_file(dumper_.get())) != 0) throw PcapError(path_, "write failed");
+  if (std::ferror(pcap_dump_file(dumper_.get())) != 0)
+    throw RunError(path_.string() + ": write failed");
   ++records_;
 }
 
 void PcapWriter::flush() {
-  if (pcap_dump_flush(dumper_.get()) != 0) throw PcapError(path_, "write failed");
+  if (pcap_dump_flush(dumper_.get()) != 0) throw RunError(path_.string() + ": write failed");
 }
 
 PcapReader::PcapReader(const std::filesystem::path& path) : path_(path) {

@@ -10,9 +10,10 @@
 #include <filesystem>
 #include <memory>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "dynamics/error.hpp"
 
 // libpcap's handles, declared so that this header need not include <pcap/pcap.h>
 struct pcap;
@@ -31,8 +32,9 @@ struct Ipv4Endpoint {
 // "a.b.c.d:port".
 std::string to_string(const Ipv4Endpoint& endpoint);
 
-// A pcap file that cannot be opened, read or written; what() starts with the path.
-class PcapError : public std::runtime_error {
+// A pcap file that cannot be opened or read, or holds what it should not; what() starts with the
+// path. A write that fails is a RunError.
+class PcapError : public InputError {
  public:
   PcapError(const std::filesystem::path& path, const std::string& message);
   // The file concerned.

@@ -16,10 +16,11 @@
 #include <cstdint>
 #include <ctime>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include "dynamics/error.hpp"
 
 namespace disnode::node {
 
@@ -49,9 +50,9 @@ struct TransportSettings {
 };
 
 // Bad settings or a socket that cannot be set up; what() is a sentence for the user.
-class TransportError : public std::runtime_error {
+class TransportError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // Running totals since the transport was opened.

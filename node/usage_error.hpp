@@ -2,13 +2,13 @@
 // Bad input from the command line or the environment (an unwritable path, a bad address): the
 // program prints what() and exits with status 2, like a configuration file error.
 
-#include <stdexcept>
+#include "dynamics/error.hpp"
 
 namespace disnode::node {
 
-class UsageError : public std::runtime_error {
+class UsageError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 }  // namespace disnode::node

@@ -74,10 +74,10 @@ void write_png(const std::filesystem::path& path, const Image& image) {
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGBA;
   if (!png_image_write_to_stdio(&png, file.get(), 0, image.rgba.data(), 0, nullptr)) {
-    throw Error("cannot write PNG " + path.string() + ": " + png.message);
+    throw RunError("cannot write PNG " + path.string() + ": " + png.message);
   }
   if (std::fflush(file.get()) != 0) {
-    throw Error("cannot write PNG " + path.string() + ": " + std::strerror(errno));
+    throw RunError("cannot write PNG " + path.string() + ": " + std::strerror(errno));
   }
 }
 
