@@ -103,20 +103,30 @@ SendReason SendScheduler::update(const EntityTruth& truth) {
     reason = SendReason::heartbeat;
   }
 
-  // fixed rate: its own schedule, whose slot is used up even when another rule sends
-  if (fixed_period_s_ > 0 && has_sent_ && t >= next_fixed_time_s_ - kTimeTolS) {
-    if (reason == SendReason::none) reason = SendReason::fixed_rate;
+  // fixed rate: its own schedule
+  const bool fixed_due = fixed_period_s_ > 0 && has_sent_ && t >= next_fixed_time_s_ - kTimeTolS;
+  if (reason == SendReason::none && fixed_due) reason = SendReason::fixed_rate;
+  if (reason == SendReason::none) return reason;
+
+  // a send: remember what the receivers held before (take_back) and now dead-reckon from; the
+  // fixed-rate slot is used up even when another rule sends
+  before_ = {has_sent_, sent_time_s_, next_fixed_time_s_, sent_};
+  if (fixed_due) {
     const double slots = std::floor((t + kTimeTolS - next_fixed_time_s_) / fixed_period_s_) + 1.0;
     next_fixed_time_s_ += slots * fixed_period_s_;
   }
-
-  // a send: remember what the receivers now dead-reckon from
-  if (reason == SendReason::none) return reason;
   if (!has_sent_) next_fixed_time_s_ = t + fixed_period_s_;
   sent_ = kinematics_for_pdu(truth, policy_.algorithm);
   sent_time_s_ = t;
   has_sent_ = true;
   return reason;
+}
+
+void SendScheduler::take_back() {
+  has_sent_ = before_.has_sent;
+  sent_time_s_ = before_.time_s;
+  next_fixed_time_s_ = before_.next_fixed_time_s;
+  sent_ = before_.kinematics;
 }
 
 }  // namespace disnode::dyn

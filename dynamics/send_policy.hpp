@@ -71,6 +71,11 @@ class SendScheduler {
   // Checks the rules against this frame's truth; on a send, last_sent() becomes the PDU content.
   SendReason update(const EntityTruth& truth);
 
+  // Undoes the send the last update() decided, which never reached the network (the kernel
+  // refused it): the receivers still hold the report before it, so the next frame is judged
+  // against that and the same rules send its state instead.
+  void take_back();
+
   // Whether anything has been sent yet.
   bool has_sent() const { return has_sent_; }
   // What the last PDU carried (the frames policy().algorithm needs).
@@ -90,6 +95,13 @@ class SendScheduler {
   double sent_time_s_ = 0;
   double next_fixed_time_s_ = 0;
   DrKinematics sent_;
+
+  // the state before the last send, for take_back()
+  struct Before {
+    bool has_sent = false;
+    double time_s = 0, next_fixed_time_s = 0;
+    DrKinematics kinematics;
+  } before_;
 };
 
 }  // namespace disnode::dyn

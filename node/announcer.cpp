@@ -31,6 +31,7 @@ Announcer::Announcer(const LocalFlight& flight, const config::NetworkSettings& n
     pdu.marking.assign(setup.marking);
   }
   sent_.assign(outgoing_.size(), 0);
+  last_reason_.assign(outgoing_.size(), dyn::SendReason::none);
 }
 
 std::span<const std::byte> Announcer::update(std::size_t i, const dyn::EntityTruth& truth,
@@ -38,7 +39,14 @@ std::span<const std::byte> Announcer::update(std::size_t i, const dyn::EntityTru
   reason = schedulers_[i].update(truth);
   if (reason == dyn::SendReason::none) return {};
   ++reasons_[static_cast<std::size_t>(reason)];
+  last_reason_[i] = reason;
   return encode(i, schedulers_[i].last_sent(), truth.time_s);
+}
+
+void Announcer::take_back(std::size_t i) {
+  schedulers_[i].take_back();
+  --sent_[i];
+  --reasons_[static_cast<std::size_t>(last_reason_[i])];
 }
 
 std::span<const std::byte> Announcer::deactivate(std::size_t i, const dyn::EntityTruth& truth) {

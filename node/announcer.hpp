@@ -30,6 +30,10 @@ class Announcer {
   std::span<const std::byte> update(std::size_t i, const dyn::EntityTruth& truth,
                                     dyn::SendReason& reason);
 
+  // Takes back aircraft i's PDU of the last update(), which the network refused: the next
+  // update() judges the send rules as if it had never been sent, and the counts forget it.
+  void take_back(std::size_t i);
+
   // The encoded last PDU of aircraft i, its appearance marked deactivated.
   std::span<const std::byte> deactivate(std::size_t i, const dyn::EntityTruth& truth);
 
@@ -48,6 +52,7 @@ class Announcer {
   std::vector<dyn::SendScheduler> schedulers_;
   std::vector<pdu::EntityState> outgoing_;
   std::vector<std::uint64_t> sent_;
+  std::vector<dyn::SendReason> last_reason_;
   std::array<std::uint64_t, 7> reasons_{};
   std::array<std::byte, pdu::kMaxPduSize> buffer_{};
 };

@@ -80,6 +80,7 @@ void CsvWriter::flush() {
       std::fflush(file_) != 0) {
     throw RunError(path_ + ": write failed: " + std::strerror(errno));
   }
+  flushed_bytes_ += buffer_.size();
   buffer_.clear();
 }
 

@@ -2,6 +2,7 @@
 // A buffered CSV writer for the logs: numbers in their shortest round-trip form, no locale.
 
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -30,6 +31,8 @@ class CsvWriter {
   void end_row();
   // Writes out what is buffered; throws RunError if the write fails.
   void flush();
+  // Bytes written so far, header and buffered rows included.
+  std::uint64_t bytes() const { return flushed_bytes_ + buffer_.size(); }
 
  private:
   void separator();
@@ -38,6 +41,7 @@ class CsvWriter {
   bool owns_file_ = false;
   std::string path_;
   std::string buffer_;
+  std::uint64_t flushed_bytes_ = 0;
   bool row_started_ = false;
 };
 

@@ -28,11 +28,13 @@ void EntityTable::take(RemoteEntity& e, const pdu::EntityState& pdu, double fram
   e.last_heard_unix_s = frame_unix_s;
   ++e.pdus;
   e.report = read_kinematics(pdu);
-  // place the track at this frame: an absolute timestamp says how old the report is; a relative
-  // one (the sender's own clock) cannot, so it is taken as current
+  // place the track at this frame: an absolute timestamp says how old the report is (a report
+  // taken between frames is up to a frame newer than the last one, and is dead-reckoned back to
+  // it; a clock further ahead is taken as that); a relative one (the sender's own clock)
+  // cannot, so it is taken as current
   double age_s = 0;
   if (pdu::timestamp_reference(pdu.header.timestamp) == pdu::TimeReference::absolute) {
-    age_s = std::max(0.0, timestamp_age_s(pdu.header.timestamp, frame_unix_s));
+    age_s = std::max(-settings_.frame_step_s, timestamp_age_s(pdu.header.timestamp, frame_unix_s));
   }
   e.track.reset(e.report, settings_.frame_step_s, age_s);
 }

@@ -1,25 +1,26 @@
 #include "node/json_text.hpp"
 
-#include <cstdio>
+#include <nlohmann/json.hpp>
 
 namespace disnode::node {
 
-std::string json_string(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
+std::string utf8_from_latin1(std::string_view bytes) {
+  std::string out;
+  out.reserve(bytes.size());
+  for (const char c : bytes) {
     const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
+    if (u < 0x80) {
       out += c;
-    } else if (u < 0x20 || u >= 0x7F) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\u%04x", u);
-      out += escaped;
     } else {
-      out += c;
+      out += static_cast<char>(0xC0 | (u >> 6));
+      out += static_cast<char>(0x80 | (u & 0x3F));
     }
   }
-  return out + "\"";
+  return out;
+}
+
+std::string json_string(std::string_view text) {
+  return nlohmann::json(utf8_from_latin1(text)).dump(-1, ' ', true);
 }
 
 }  // namespace disnode::node

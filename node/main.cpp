@@ -3,6 +3,7 @@
 // (command line, configuration or data files).
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -134,6 +135,13 @@ void add_run(CLI::App& app, RunOptions& o) {
       ->check(CLI::Range(1.0, 1000.0));
   add_path_option(run, "--log", o.node.log_dir,
                   "Write local.csv, remote.csv, events.csv and summary.json into this directory");
+  run->add_option("--log-limit", o.node.log_limit_bytes,
+                  "Most bytes the three CSV logs may take together (suffixes K, M, G: powers "
+                  "of 1024); rows past it are not written and are counted in summary.json")
+      ->transform(CLI::AsSizeValue(false))
+      ->check(CLI::Range(std::uint64_t{1} << 16, std::uint64_t{1} << 50))
+      ->default_str("1G")
+      ->needs("--log");
   run->add_option_function<std::string>(
       "--render",
       [&o](const std::string& dir) {

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "dynamics/error.hpp"
 #include "node/dis_mapping.hpp"
 #include "node/json_text.hpp"
 #include "node/snapshot.hpp"
@@ -61,13 +63,14 @@ DrErrorStats combined(DrErrorStats a, const DrErrorStats& b) {
 
 }  // namespace
 
-Node::Node(const config::Exercise& exercise, const NodeOptions& options)
+Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
+           const NodeOptions& options)
     : network_(with_overrides(exercise.network, options)),
       frame_step_s_(1.0 / options.rate_hz),
       plane_(plane_of(exercise.origin)),
       flight_(exercise, dyn::OrientationMethod::quaternion),
       announcer_(flight_, network_, pdu::TimeReference::absolute),
-      transport_(transport_settings(network_)),
+      transport_(io, transport_settings(network_)),
       table_(EntityTableSettings{.entity_limit = network_.entity_limit,
                                  .frame_step_s = frame_step_s_,
                                  .timeout_s = 2.4 * network_.send_policy.heartbeat_s}) {
@@ -76,7 +79,9 @@ Node::Node(const config::Exercise& exercise, const NodeOptions& options)
         "network.heartbeat_s: a node needs a heartbeat (peers time entities out "
         "after 2.4 heartbeats)");
   }
-  if (options.log_dir) logs_ = std::make_unique<RunLogs>(*options.log_dir);
+  if (options.log_dir) {
+    logs_ = std::make_unique<RunLogs>(*options.log_dir, plane_, options.log_limit_bytes);
+  }
   if (options.render) {
     check_view(options.render->view, flight_);
     render_ = std::make_unique<RenderWorker>(*options.render);
@@ -89,26 +94,28 @@ Node::Node(const config::Exercise& exercise, const NodeOptions& options)
                network_.group, network_.port, network_.interface_address);
 }
 
-void Node::frame(double unix_s) {
+void Node::frame(double unix_s, std::uint64_t frames) {
+  // local aircraft: through the frames skipped, if any, then on to this one
   if (!started_) {
     start_unix_s_ = unix_s;
     started_ = true;
   } else {
+    for (std::uint64_t k = 1; k < frames; ++k) {
+      flight_.apply_controls(flight_.fleet().time_s());
+      flight_.fleet().advance(frame_step_s_);
+    }
     flight_.fleet().advance(frame_step_s_);
   }
   const double sim_t_s = flight_.fleet().time_s();
 
   // remote entities: dead reckoning to this frame; the silent ones go
-  table_.advance(unix_s, [&](const RemoteEntity& e) { note_left(e, unix_s, "timed out"); });
-
-  // what the network brought since the last frame
-  transport_.receive_all([&](const Datagram& d) { receive(d, unix_s); }, kMaxDatagramsPerFrame);
-  const std::uint64_t dropped = transport_.counters().datagrams_dropped;
-  if (dropped != dropped_logged_) {
-    if (logs_) logs_->event(unix_s, EventKind::dropped, {}, dropped - dropped_logged_);
-    dropped_logged_ = dropped;
-    counters_.dropped = dropped;
+  for (std::uint64_t k = 0; k < frames; ++k) {
+    table_.advance(unix_s, [&](const RemoteEntity& e) { note_left(e, unix_s, "timed out"); });
   }
+  table_unix_s_ = unix_s;
+
+  // what the network brought since the last look
+  take_waiting();
 
   // local aircraft: controls for the coming step, then tell the others what changed
   flight_.apply_controls(sim_t_s);
@@ -118,7 +125,7 @@ void Node::frame(double unix_s) {
     dyn::SendReason reason{};
     const std::span<const std::byte> pdu =
         announcer_.update(i, ecef_truth(s, plane_, unix_s), reason);
-    if (!pdu.empty()) send(i, pdu, unix_s);
+    if (!pdu.empty() && !send(i, pdu, unix_s)) announcer_.take_back(i);
     if (logs_) logs_->local(unix_s, s);
   }
 
@@ -128,15 +135,25 @@ void Node::frame(double unix_s) {
     render_->offer(world_view_->update(sim_t_s, flight_, &table_, plane_));
   }
 
-  // remote entities as this node draws them
+  // remote entities as this node draws them, and the frame's rows off to the log writer
   if (logs_) {
     for (const RemoteEntity& e : table_.entities()) {
-      const Eigen::Quaterniond attitude_ned = plane_.ned_attitude_from_ecef(e.track.orientation());
-      logs_->remote(unix_s, e.id, plane_.ned_from_ecef(e.track.location_world_m()),
-                    dyn::euler_from_dcm(attitude_ned.toRotationMatrix()));
+      logs_->remote(unix_s, e.id, e.track.location_world_m(), e.track.orientation());
     }
+    logs_->end_frame();
   }
   ++counters_.frames;
+}
+
+void Node::take_waiting() {
+  transport_.receive_all([&](const Datagram& d) { receive(d, table_unix_s_); },
+                         kMaxDatagramsPerFrame);
+  const std::uint64_t dropped = transport_.counters().datagrams_dropped;
+  if (dropped != dropped_logged_) {
+    if (logs_) logs_->event(table_unix_s_, EventKind::dropped, {}, dropped - dropped_logged_);
+    dropped_logged_ = dropped;
+    counters_.dropped = dropped;
+  }
 }
 
 void Node::receive(const Datagram& datagram, double unix_s) {
@@ -206,18 +223,32 @@ void Node::receive(const Datagram& datagram, double unix_s) {
   }
 }
 
-void Node::send(std::size_t i, std::span<const std::byte> pdu, double unix_s) {
-  transport_.send(pdu);
+bool Node::send(std::size_t i, std::span<const std::byte> pdu, double unix_s) {
+  const pdu::EntityId& id = announcer_.pdu(i).entity_id;
+  if (transport_.send(pdu)) {
+    ++counters_.send_errors;
+    if (logs_) logs_->event(unix_s, EventKind::send_error, id, pdu.size());
+    return false;
+  }
   ++counters_.pdus_sent;
   counters_.bytes_sent += pdu.size();
-  if (logs_) logs_->event(unix_s, EventKind::sent, announcer_.pdu(i).entity_id, pdu.size());
+  if (logs_) logs_->event(unix_s, EventKind::sent, id, pdu.size());
+  return true;
 }
 
 void Node::deactivate(double unix_s) {
+  // the last word of each aircraft: a full buffer gets a little time to drain, not a loss
+  constexpr int kTries = 20;
+  constexpr auto kWait = std::chrono::milliseconds(10);
   const dyn::Fleet& fleet = flight_.fleet();
   for (std::size_t i = 0; i < fleet.size(); ++i) {
-    send(i, announcer_.deactivate(i, ecef_truth(fleet.snapshot(i), plane_, unix_s)), unix_s);
+    const std::span<const std::byte> pdu =
+        announcer_.deactivate(i, ecef_truth(fleet.snapshot(i), plane_, unix_s));
+    for (int attempt = 1; !send(i, pdu, unix_s) && attempt < kTries; ++attempt) {
+      transport_.wait_writable(kWait);
+    }
   }
+  if (logs_) logs_->end_frame();
 }
 
 RemoteRecord& Node::record(const RemoteEntity& e, double unix_s) {
@@ -260,67 +291,100 @@ void Node::finish(double unix_s) {
                  render_->frames_skipped());
   }
   if (!logs_) return;
-  logs_->flush();
+
+  // the summary is written even when a log failed, then the failure is reported
+  std::string log_failure;
+  try {
+    logs_->close();
+  } catch (const RunError& e) {
+    log_failure = e.what();
+  }
   write_summary(logs_->dir() / "summary.json", unix_s);
+  if (!log_failure.empty()) throw RunError(log_failure);
 }
 
 void Node::write_summary(const std::filesystem::path& path, double unix_s) const {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) throw UsageError(path.string() + ": cannot write");
+  using nlohmann::json;
   const NodeCounters& c = counters_;
-  const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
-  std::fprintf(f, "{\n  \"site\": %u, \"application\": %u, \"exercise_id\": %u,\n", network_.site,
-               network_.application, network_.exercise_id);
-  std::fprintf(f, "  \"start_unix_s\": %.6f, \"end_unix_s\": %.6f, \"duration_s\": %.6f,\n",
-               start_unix_s_, unix_s, unix_s - start_unix_s_);
-  std::fprintf(f, "  \"frames\": %llu, \"late_frames\": %llu,\n", u(c.frames), u(c.late_frames));
+  json summary = {
+      {"site", network_.site},
+      {"application", network_.application},
+      {"exercise_id", network_.exercise_id},
+      {"start_unix_s", start_unix_s_},
+      {"end_unix_s", unix_s},
+      {"duration_s", unix_s - start_unix_s_},
+      {"frames", c.frames},
+      {"late_frames", c.late_frames},
+      {"frames_skipped", c.frames_skipped},
+      {"pdus_sent", c.pdus_sent},
+      {"bytes_sent", c.bytes_sent},
+      {"send_errors", c.send_errors},
+      {"pdus_received", c.pdus_received},
+      {"bytes_received", c.bytes_received},
+      {"malformed", c.malformed},
+      {"dropped", c.dropped},
+      {"refused", c.refused},
+      {"foreign", c.foreign},
+      {"other_pdu_types", c.other_pdu_types},
+      {"own", c.own},
+      {"duplicates", c.duplicates},
+      {"stale", c.stale},
+      {"entities_seen", history_.size() + history_overflow_},
+      {"entities_present", table_.size()},
+  };
   if (render_) {
-    std::fprintf(f, "  \"frames_rendered\": %llu, \"frames_render_skipped\": %llu,\n",
-                 u(render_->frames_written()), u(render_->frames_skipped()));
+    summary["frames_rendered"] = render_->frames_written();
+    summary["frames_render_skipped"] = render_->frames_skipped();
   }
-  std::fprintf(f,
-               "  \"pdus_sent\": %llu, \"bytes_sent\": %llu, \"pdus_received\": %llu, "
-               "\"bytes_received\": %llu,\n",
-               u(c.pdus_sent), u(c.bytes_sent), u(c.pdus_received), u(c.bytes_received));
-  std::fprintf(f,
-               "  \"malformed\": %llu, \"dropped\": %llu, \"refused\": %llu, \"foreign\": %llu, "
-               "\"other_pdu_types\": %llu, \"own\": %llu, \"duplicates\": %llu, \"stale\": "
-               "%llu,\n",
-               u(c.malformed), u(c.dropped), u(c.refused), u(c.foreign), u(c.other_pdu_types),
-               u(c.own), u(c.duplicates), u(c.stale));
-  std::fprintf(f, "  \"entities_seen\": %llu, \"entities_present\": %zu,\n",
-               u(history_.size() + history_overflow_), table_.size());
-  std::fprintf(f, "  \"send_reasons\": {");
-  const auto& reasons = announcer_.reasons();
-  for (std::size_t r = 1; r < reasons.size(); ++r) {
-    std::fprintf(f, "%s\"%s\": %llu", r > 1 ? ", " : "",
-                 dyn::to_string(static_cast<dyn::SendReason>(r)), u(reasons[r]));
+
+  // what the logs wrote and what they could not, per file
+  const LogCounts logs = logs_->counts();
+  json& log = summary["log"];
+  log["bytes_written"] = logs.bytes_written;
+  for (std::size_t f = 0; f < kLogFileNames.size(); ++f) {
+    log["files"][kLogFileNames[f]] = {{"rows_written", logs.written[f]},
+                                      {"rows_dropped_queue_full", logs.dropped_queue_full[f]},
+                                      {"rows_dropped_limit", logs.dropped_limit[f]},
+                                      {"rows_dropped_write_error", logs.dropped_write_error[f]}};
   }
-  std::fprintf(f, "},\n  \"local\": [");
+
+  json& reasons = summary["send_reasons"];
+  reasons = json::object();
+  for (std::size_t r = 1; r < announcer_.reasons().size(); ++r) {
+    reasons[dyn::to_string(static_cast<dyn::SendReason>(r))] = announcer_.reasons()[r];
+  }
+  json& local = summary["local"];
+  local = json::array();
   for (std::size_t i = 0; i < announcer_.size(); ++i) {
     const pdu::EntityState& pdu = announcer_.pdu(i);
-    std::fprintf(f, "%s\n    {\"entity\": %u, \"marking\": %s, \"pdus_sent\": %llu}", i ? "," : "",
-                 pdu.entity_id.entity, json_string(pdu.marking.text()).c_str(),
-                 u(announcer_.sent(i)));
+    local.push_back({{"entity", pdu.entity_id.entity},
+                     {"marking", utf8_from_latin1(pdu.marking.text())},
+                     {"pdus_sent", announcer_.sent(i)}});
   }
-  std::fprintf(f, "\n  ],\n  \"remote\": [");
-  bool first = true;
-  for (const auto& [k, r] : history_) {
-    std::fprintf(f,
-                 "%s\n    {\"site\": %u, \"application\": %u, \"entity\": %u, \"marking\": %s, "
-                 "\"state\": \"%s\", \"pdus\": %llu, \"first_seen_unix_s\": %.6f, "
-                 "\"last_seen_unix_s\": %.6f,\n     \"dr_error\": {\"samples\": %llu, "
-                 "\"position_rms_m\": %.6g, \"position_max_m\": %.6g, \"orientation_rms_deg\": "
-                 "%.6g, \"orientation_max_deg\": %.6g}}",
-                 first ? "" : ",", r.id.site, r.id.application, r.id.entity,
-                 json_string(r.marking).c_str(), r.state.c_str(), u(r.pdus), r.first_seen_unix_s,
-                 r.last_seen_unix_s, u(r.error.samples), r.error.rms_position_m(),
-                 r.error.max_position_m, r.error.rms_orientation_rad() * kRadToDeg,
-                 r.error.max_orientation_rad * kRadToDeg);
-    first = false;
+  json& remote = summary["remote"];
+  remote = json::array();
+  for (const auto& [key, r] : history_) {
+    remote.push_back({{"site", r.id.site},
+                      {"application", r.id.application},
+                      {"entity", r.id.entity},
+                      {"marking", utf8_from_latin1(r.marking)},
+                      {"state", r.state},
+                      {"pdus", r.pdus},
+                      {"first_seen_unix_s", r.first_seen_unix_s},
+                      {"last_seen_unix_s", r.last_seen_unix_s},
+                      {"dr_error",
+                       {{"samples", r.error.samples},
+                        {"position_rms_m", r.error.rms_position_m()},
+                        {"position_max_m", r.error.max_position_m},
+                        {"orientation_rms_deg", r.error.rms_orientation_rad() * kRadToDeg},
+                        {"orientation_max_deg", r.error.max_orientation_rad * kRadToDeg}}}});
   }
-  std::fprintf(f, "\n  ]\n}\n");
-  std::fclose(f);
+
+  // strict JSON: a non-finite number (a peer's absurd report) is written as null
+  std::ofstream out(path);
+  out << summary.dump(2, ' ', true) << '\n';
+  out.close();
+  if (!out) throw RunError(path.string() + ": cannot write the summary");
 }
 
 }  // namespace disnode::node

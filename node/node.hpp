@@ -1,7 +1,8 @@
 #pragma once
 // One disnode process in an exercise: it flies its local aircraft, sends their Entity State PDUs
 // as the send policy says, takes everyone else's from the network and dead-reckons them each
-// frame. Node::frame() is one frame; node/run.cpp paces frames in real time.
+// frame. Node::frame() is one frame and Node::take_waiting() takes what arrived between frames;
+// node/run.cpp calls them from its event loop in real time.
 
 #include <array>
 #include <cstdint>
@@ -28,11 +29,12 @@ namespace disnode::node {
 
 // Settings of a node beyond its exercise file.
 struct NodeOptions {
-  double rate_hz = 60.0;                         // frame rate
-  std::optional<std::filesystem::path> log_dir;  // --log DIR
-  std::optional<std::uint16_t> site;             // replaces [network] site
-  std::optional<std::uint16_t> application;      // replaces [network] application
-  std::optional<RenderOptions> render;           // --render DIR and its settings
+  double rate_hz = 60.0;                                  // frame rate
+  std::optional<std::filesystem::path> log_dir;           // --log DIR
+  std::uint64_t log_limit_bytes = kDefaultLogLimitBytes;  // --log-limit: the CSV files in all
+  std::optional<std::uint16_t> site;                      // replaces [network] site
+  std::optional<std::uint16_t> application;               // replaces [network] application
+  std::optional<RenderOptions> render;                    // --render DIR and its settings
 };
 
 // Most datagrams one frame takes off the socket; the rest wait for the next frame.
@@ -41,8 +43,10 @@ inline constexpr std::size_t kMaxDatagramsPerFrame = 20000;
 // Running totals of one node, reported in summary.json.
 struct NodeCounters {
   std::uint64_t frames = 0;
-  std::uint64_t late_frames = 0;  // started more than one frame period after their time
+  std::uint64_t late_frames = 0;     // started more than one frame period after their time
+  std::uint64_t frames_skipped = 0;  // passed while the process was held up: never run
   std::uint64_t pdus_sent = 0, bytes_sent = 0;
+  std::uint64_t send_errors = 0;  // PDUs the kernel refused (EAGAIN, ENOBUFS): sent again later
   std::uint64_t pdus_received = 0, bytes_received = 0;  // ESPDUs of this exercise from others
   std::uint64_t malformed = 0;                          // datagrams that do not decode
   std::uint64_t dropped = 0;                            // lost in the socket buffer (kernel count)
@@ -68,23 +72,33 @@ struct RemoteRecord {
 
 class Node {
  public:
-  // Sets up the local aircraft, the socket and the logs. Throws config::ParseError,
-  // dyn::TrimError, TransportError or UsageError on bad input.
-  Node(const config::Exercise& exercise, const NodeOptions& options);
+  // Sets up the local aircraft, the socket (on the event loop `io`) and the logs. Throws an
+  // InputError (config::ParseError, dyn::TrimError, TransportError, UsageError) on bad input.
+  Node(boost::asio::io_context& io, const config::Exercise& exercise, const NodeOptions& options);
 
-  // One frame at UNIX time unix_s (frame k is start + k / rate): dead-reckons the remote
-  // entities and drops the silent ones, takes what the network brought, advances the local
-  // aircraft and sends what the send policy says, writes the logs.
-  void frame(double unix_s);
+  // One frame at UNIX time unix_s, `frames` frame periods after the last one (more than one
+  // when frames were skipped: the local aircraft fly through them, with no PDUs and no log
+  // rows): dead-reckons the remote entities and drops the silent ones, takes what the network
+  // brought, advances the local aircraft and sends what the send policy says, hands the rows to
+  // the logs. Throws RunError when the logs failed.
+  void frame(double unix_s, std::uint64_t frames = 1);
 
-  // Sends each local aircraft's last ESPDU, marked deactivated, so peers drop it at once.
+  // Takes every datagram waiting on the socket (at most kMaxDatagramsPerFrame), placing
+  // reports at the last frame's time; for the event loop, between frames.
+  void take_waiting();
+
+  // Sends each local aircraft's last ESPDU, marked deactivated, so peers drop it at once;
+  // waits a little for a full socket buffer rather than lose one.
   void deactivate(double unix_s);
 
-  // Writes summary.json into the log directory (if any) and flushes the logs.
+  // Closes the logs and writes summary.json into the log directory (if any). Throws RunError
+  // when a log or the summary cannot be written.
   void finish(double unix_s);
 
   // Counts a frame that started more than one frame period after its time.
   void count_late_frame() { ++counters_.late_frames; }
+  // Counts frames that passed while the process was held up and were never run.
+  void count_skipped_frames(std::uint64_t n) { counters_.frames_skipped += n; }
 
   const NodeCounters& counters() const { return counters_; }
   const EntityTable& entities() const { return table_; }
@@ -96,7 +110,9 @@ class Node {
 
  private:
   void receive(const Datagram& datagram, double unix_s);
-  void send(std::size_t i, std::span<const std::byte> pdu, double unix_s);
+  void log_remote_entities(double unix_s);
+  // sends aircraft i's PDU; false (counted, logged) when the kernel refused it
+  bool send(std::size_t i, std::span<const std::byte> pdu, double unix_s);
   void note_left(const RemoteEntity& e, double unix_s, const char* state);
   RemoteRecord& record(const RemoteEntity& e, double unix_s);
   void write_summary(const std::filesystem::path& path, double unix_s) const;
@@ -119,6 +135,7 @@ class Node {
   RemoteRecord spare_record_;
   pdu::EntityState incoming_;  // decode buffer, reused
   double start_unix_s_ = 0;
+  double table_unix_s_ = 0;  // the time the remote entities' tracks are at: the last frame's
   bool started_ = false;
   double last_malformed_log_unix_s_ = -1e300;
   std::uint64_t malformed_unlogged_ = 0;

@@ -1,21 +1,139 @@
 #include "node/run.hpp"
 
+#include <signal.h>
 #include <spdlog/spdlog.h>
 #include <time.h>
 
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <chrono>
 #include <cmath>
+#include <exception>
+#include <limits>
 
-#include "node/stop_signal.hpp"
+#include "dynamics/error.hpp"
 
 namespace disnode::node {
 
 namespace {
+
+namespace asio = boost::asio;
+using Clock = asio::steady_timer::clock_type;  // CLOCK_MONOTONIC
 
 double unix_now_s() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+
+// The node's event loop: one io_context on this thread with the frame timer, the DIS socket's
+// readiness and SIGINT/SIGTERM; more sockets and servers can join it. Frame k is due at
+// start + k dt on the monotonic clock and stamped start_unix + k dt.
+class FrameLoop {
+ public:
+  FrameLoop(asio::io_context& io, Node& node, std::optional<double> duration_s)
+      : io_(io),
+        node_(node),
+        timer_(io),
+        signals_(io, SIGINT, SIGTERM),
+        dt_s_(node.frame_step_s()),
+        last_frame_(
+            duration_s ? static_cast<std::uint64_t>(std::llround(*duration_s / node.frame_step_s()))
+                       : std::numeric_limits<std::uint64_t>::max()) {}
+
+  // Runs frames until the duration ends or a signal comes; returns the signal (0 if none).
+  // The last frame's UNIX time is in last_unix_s(). Exceptions from a frame propagate.
+  int run() {
+    start_ = Clock::now();
+    start_unix_s_ = unix_now_s();
+    unix_s_ = start_unix_s_;
+    signals_.async_wait([this](const boost::system::error_code& ec, int signal) {
+      if (ec) return;
+      signal_ = signal;
+      stop();
+    });
+    // the first frame starts the clocks of the node's tables; datagrams are taken after it
+    on_frame_due(0);
+    wait_for_datagrams();
+    io_.run();
+    return signal_;
+  }
+
+  double last_unix_s() const { return unix_s_; }
+
+ private:
+  // when frame k is due
+  Clock::time_point due(std::uint64_t k) const {
+    return start_ + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(static_cast<double>(k) * dt_s_));
+  }
+
+  // the timer for frame k, at its absolute deadline (a wait already pending is cancelled)
+  void schedule(std::uint64_t k) {
+    next_frame_ = k;
+    timer_.expires_at(due(k));
+    timer_.async_wait([this, k](const boost::system::error_code& ec) {
+      if (!ec) on_frame_due(k);
+    });
+  }
+
+  // frame k is due: after a hold-up (a stopped process, an overloaded machine) the frames whose
+  // time has passed are skipped, not run back to back, and the present one is run
+  void on_frame_due(std::uint64_t k) {
+    const Clock::time_point now = Clock::now();
+    std::uint64_t present = k;
+    if (std::chrono::duration<double>(now - due(k)).count() > dt_s_) {
+      node_.count_late_frame();
+      const double behind_s = std::chrono::duration<double>(now - start_).count();
+      present = std::min(last_frame_, static_cast<std::uint64_t>(std::floor(behind_s / dt_s_)));
+      node_.count_skipped_frames(present - k);
+    }
+    unix_s_ = start_unix_s_ + static_cast<double>(present) * dt_s_;
+    node_.frame(unix_s_, ran_ ? present - last_run_ : 1);
+    ran_ = true;
+    last_run_ = present;
+    if (present >= last_frame_) {
+      stop();
+      return;
+    }
+    schedule(present + 1);
+  }
+
+  // datagrams are taken as they come, between frames, in recvmmsg batches; when the next frame
+  // is already due, it runs first (and takes them), so that every report is placed at a frame
+  // no older than the one before its timestamp
+  void wait_for_datagrams() {
+    node_.transport().async_wait_readable([this](const boost::system::error_code& ec) {
+      if (ec) return;
+      if (Clock::now() >= due(next_frame_)) {
+        on_frame_due(next_frame_);
+      } else {
+        node_.take_waiting();
+      }
+      if (!stopped_) wait_for_datagrams();
+    });
+  }
+
+  void stop() {
+    stopped_ = true;
+    timer_.cancel();
+    signals_.cancel();
+    node_.transport().cancel();
+  }
+
+  asio::io_context& io_;
+  Node& node_;
+  asio::steady_timer timer_;
+  asio::signal_set signals_;
+  double dt_s_;
+  std::uint64_t last_frame_;
+  Clock::time_point start_;
+  double start_unix_s_ = 0, unix_s_ = 0;
+  std::uint64_t last_run_ = 0, next_frame_ = 0;
+  bool ran_ = false, stopped_ = false;
+  int signal_ = 0;
+};
 
 }  // namespace
 
@@ -24,28 +142,32 @@ int run(const RunOptions& options) {
   for (const std::string& warning : exercise.warnings) spdlog::warn("{}", warning);
   NodeOptions node_options = options.node;
   if (options.render) node_options.render = options.render_options;
-  Node node(exercise, node_options);
-  install_stop_handlers();
+  asio::io_context io;
+  Node node(io, exercise, node_options);
+  FrameLoop loop(io, node, options.duration_s);
 
-  // frame k starts at start + k dt on the monotonic clock; its UNIX time follows the same grid
-  const double dt_s = node.frame_step_s();
-  const double start_mono_s = monotonic_now_s();
-  const double start_unix_s = unix_now_s();
-  const long last_frame = options.duration_s ? std::lround(*options.duration_s / dt_s) : -1;
-  double unix_s = start_unix_s;
-  for (long k = 0; last_frame < 0 || k <= last_frame; ++k) {
-    const double due_s = start_mono_s + static_cast<double>(k) * dt_s;
-    sleep_until_monotonic(due_s);
-    if (stop_signal() != 0) break;
-    if (monotonic_now_s() - due_s > dt_s) node.count_late_frame();
-    unix_s = start_unix_s + static_cast<double>(k) * dt_s;
-    node.frame(unix_s);
+  // every way out leaves the exercise cleanly: peers drop our aircraft at once, and the
+  // summary is written; a failure mid-run is reported after that
+  int signal = 0;
+  try {
+    signal = loop.run();
+  } catch (const std::exception&) {
+    const std::exception_ptr failure = std::current_exception();
+    try {
+      node.deactivate(loop.last_unix_s());
+    } catch (const std::exception& e) {
+      spdlog::error("while leaving after a failure: {}", e.what());
+    }
+    try {
+      node.finish(loop.last_unix_s());
+    } catch (const std::exception& e) {
+      spdlog::error("while leaving after a failure: {}", e.what());
+    }
+    std::rethrow_exception(failure);
   }
-
-  // leave the exercise cleanly: peers drop our aircraft at once
-  if (const int signal = stop_signal()) spdlog::info("signal {}: leaving", signal);
-  node.deactivate(unix_s);
-  node.finish(unix_s);
+  if (signal != 0) spdlog::info("signal {}: leaving", signal);
+  node.deactivate(loop.last_unix_s());
+  node.finish(loop.last_unix_s());
   return 0;
 }
 

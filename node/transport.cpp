@@ -126,6 +126,16 @@ sockaddr_in parse_peer(const std::string& text) {
   return make_sockaddr(*host, port);
 }
 
+// Whether fd became ready for `events` (POLLIN, POLLOUT) within the timeout.
+bool wait_for(int fd, short events, std::chrono::nanoseconds timeout) {
+  const auto wait = std::max(timeout, std::chrono::nanoseconds::zero());
+  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(wait);
+  const timespec limit{static_cast<time_t>(seconds.count()),
+                       static_cast<long>((wait - seconds).count())};
+  pollfd descriptor{fd, events, 0};
+  return ppoll(&descriptor, 1, &limit, nullptr) > 0 && (descriptor.revents & events) != 0;
+}
+
 std::chrono::system_clock::time_point to_time_point(const timespec& time) {
   return std::chrono::system_clock::time_point(
       std::chrono::duration_cast<std::chrono::system_clock::duration>(
@@ -134,7 +144,29 @@ std::chrono::system_clock::time_point to_time_point(const timespec& time) {
 
 }  // namespace
 
-Transport::Transport(const TransportSettings& settings) : socket_(io_context_) {
+// Where the datagrams of one transport go, and what it binds and joins.
+struct Transport::Addresses {
+  LocalInterface interface;
+  address_v4 bind_address;  // the group (or broadcast) address keeps other traffic out
+  address_v4 group;         // multicast only
+};
+
+Transport::Transport(asio::io_context& io, const TransportSettings& settings) : socket_(io) {
+  const Addresses addresses = plan_addresses(settings);
+  open_socket(settings, addresses);
+  bind_and_join(settings, addresses);
+  prepare_messages();
+}
+
+Transport::Transport(const TransportSettings& settings)
+    : Transport(std::make_unique<asio::io_context>(), settings) {}
+
+Transport::Transport(std::unique_ptr<asio::io_context> own_io, const TransportSettings& settings)
+    : Transport(*own_io, settings) {
+  own_io_ = std::move(own_io);
+}
+
+Transport::Addresses Transport::plan_addresses(const TransportSettings& settings) {
   // settings every mode uses
   validate_port(settings.port, "port");
   if (settings.ttl < 0 || settings.ttl > 255) {
@@ -144,13 +176,9 @@ Transport::Transport(const TransportSettings& settings) : socket_(io_context_) {
     throw TransportError("receive buffer of " + std::to_string(settings.receive_buffer_bytes) +
                          " bytes is out of range (1 to " + std::to_string(INT_MAX) + ")");
   }
-  const LocalInterface interface = resolve_interface(settings.interface);
-  interface_address_ = interface.address;
+  Addresses a{.interface = resolve_interface(settings.interface)};
+  interface_address_ = a.interface.address;
 
-  // where to send and which address to bind: binding the group (or broadcast) address keeps
-  // other traffic to the same port out of this socket
-  address_v4 bind_address;
-  address_v4 group;
   switch (settings.mode) {
     case TransportMode::multicast: {
       const std::optional<address_v4> parsed = parse_ipv4(settings.group);
@@ -161,25 +189,28 @@ Transport::Transport(const TransportSettings& settings) : socket_(io_context_) {
         throw TransportError("multicast group '" + settings.group +
                              "' is not a multicast address (224.0.0.0/4)");
       }
-      group = *parsed;
-      bind_address = group;
-      destinations_.push_back(make_sockaddr(group, settings.port));
+      a.group = *parsed;
+      a.bind_address = a.group;
+      destinations_.push_back(make_sockaddr(a.group, settings.port));
       break;
     }
     case TransportMode::broadcast: {
       // the directed broadcast address of the interface: 127.255.255.255 on lo (127.0.0.1/8)
-      bind_address = address_v4(interface.address.to_uint() | ~interface.netmask.to_uint());
-      destinations_.push_back(make_sockaddr(bind_address, settings.port));
+      a.bind_address = address_v4(a.interface.address.to_uint() | ~a.interface.netmask.to_uint());
+      destinations_.push_back(make_sockaddr(a.bind_address, settings.port));
       break;
     }
     case TransportMode::unicast: {
       if (settings.peers.empty()) throw TransportError("unicast mode needs at least one peer");
       for (const std::string& peer : settings.peers) destinations_.push_back(parse_peer(peer));
-      bind_address = interface.address;
+      a.bind_address = a.interface.address;
       break;
     }
   }
+  return a;
+}
 
+void Transport::open_socket(const TransportSettings& settings, const Addresses& addresses) {
   // the socket, shareable by several nodes on one host
   boost::system::error_code ec;
   socket_.open(udp::v4(), ec);
@@ -210,8 +241,8 @@ Transport::Transport(const TransportSettings& settings) : socket_(io_context_) {
   if (settings.mode == TransportMode::multicast) {
     // only the groups this socket joined, not every group joined on this port by anyone
     set_native_option(fd, IPPROTO_IP, IP_MULTICAST_ALL, 0, "IP_MULTICAST_ALL");
-    socket_.set_option(asio::ip::multicast::outbound_interface(interface.address), ec);
-    check(ec, "cannot set IP_MULTICAST_IF to " + interface.address.to_string());
+    socket_.set_option(asio::ip::multicast::outbound_interface(addresses.interface.address), ec);
+    check(ec, "cannot set IP_MULTICAST_IF to " + addresses.interface.address.to_string());
     socket_.set_option(asio::ip::multicast::hops(settings.ttl), ec);
     check(ec, "cannot set IP_MULTICAST_TTL");
     socket_.set_option(asio::ip::multicast::enable_loopback(settings.loop), ec);
@@ -221,16 +252,23 @@ Transport::Transport(const TransportSettings& settings) : socket_(io_context_) {
     socket_.set_option(udp::socket::broadcast(true), ec);
     check(ec, "cannot set SO_BROADCAST");
   }
+}
 
-  // bind, then join the group on the interface
-  const udp::endpoint local(bind_address, static_cast<std::uint16_t>(settings.port));
+void Transport::bind_and_join(const TransportSettings& settings, const Addresses& addresses) {
+  boost::system::error_code ec;
+  const udp::endpoint local(addresses.bind_address, static_cast<std::uint16_t>(settings.port));
   socket_.bind(local, ec);
-  check(ec, "cannot bind UDP " + bind_address.to_string() + ":" + std::to_string(settings.port));
+  check(ec, "cannot bind UDP " + addresses.bind_address.to_string() + ":" +
+                std::to_string(settings.port));
   if (settings.mode == TransportMode::multicast) {
-    socket_.set_option(asio::ip::multicast::join_group(group, interface.address), ec);
-    check(ec, "cannot join " + group.to_string() + " on " + interface.address.to_string());
+    socket_.set_option(
+        asio::ip::multicast::join_group(addresses.group, addresses.interface.address), ec);
+    check(ec, "cannot join " + addresses.group.to_string() + " on " +
+                  addresses.interface.address.to_string());
   }
+}
 
+void Transport::prepare_messages() {
   // the message headers point once and for all into preallocated storage
   receive_storage_.resize(kBatchDatagrams * kMaxDatagramBytes);
   for (std::size_t i = 0; i < kBatchDatagrams; ++i) {
@@ -258,8 +296,8 @@ std::error_code Transport::send_batch(std::span<const std::span<const std::byte>
   const auto flush = [&](std::size_t count) {
     std::size_t done = 0;
     while (done < count) {
-      const int sent =
-          sendmmsg(fd, send_headers_.data() + done, static_cast<unsigned>(count - done), 0);
+      const int sent = sendmmsg(fd, send_headers_.data() + done,
+                                static_cast<unsigned>(count - done), MSG_DONTWAIT);
       if (sent < 0) {
         if (errno == EINTR) continue;
         last_error = last_errno();
@@ -344,12 +382,11 @@ std::span<const Datagram> Transport::receive_batch(std::size_t max_datagrams) {
 }
 
 bool Transport::wait_readable(std::chrono::nanoseconds timeout) {
-  const auto wait = std::max(timeout, std::chrono::nanoseconds::zero());
-  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(wait);
-  const timespec limit{static_cast<time_t>(seconds.count()),
-                       static_cast<long>((wait - seconds).count())};
-  pollfd descriptor{socket_.native_handle(), POLLIN, 0};
-  return ppoll(&descriptor, 1, &limit, nullptr) > 0 && (descriptor.revents & POLLIN) != 0;
+  return wait_for(socket_.native_handle(), POLLIN, timeout);
+}
+
+bool Transport::wait_writable(std::chrono::nanoseconds timeout) {
+  return wait_for(socket_.native_handle(), POLLOUT, timeout);
 }
 
 void Transport::update_drop_count() {

@@ -15,9 +15,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <ctime>
+#include <memory>
 #include <span>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "dynamics/error.hpp"
@@ -77,18 +79,23 @@ struct Datagram {
 
 class Transport {
  public:
-  // Validates the settings and opens, configures and binds the socket; throws TransportError.
+  // Validates the settings and opens, configures and binds the socket on `io`, the event loop
+  // whose handlers await its readiness; throws TransportError.
+  Transport(boost::asio::io_context& io, const TransportSettings& settings);
+
+  // The same on an event loop of the transport's own, for tools and tests that poll the socket.
   explicit Transport(const TransportSettings& settings);
 
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;
 
-  // Sends one datagram to the group, the broadcast address or every peer; errors are counted and
-  // the last one returned, never thrown.
+  // Sends one datagram to the group, the broadcast address or every peer, never blocking: a
+  // datagram the kernel refuses (a full socket buffer: EAGAIN; a full device queue: ENOBUFS) is
+  // counted in send_errors and the last error returned, never thrown.
   std::error_code send(std::span<const std::byte> datagram);
 
-  // Sends several datagrams (sendmmsg, kBatchDatagrams per call) to every destination; errors
-  // are counted and the last one returned.
+  // Sends several datagrams (sendmmsg, kBatchDatagrams per call) to every destination, never
+  // blocking; errors are counted and the last one returned.
   std::error_code send_batch(std::span<const std::span<const std::byte>> datagrams);
 
   // Reads what is waiting, at most max_datagrams (capped at kBatchDatagrams), with one
@@ -102,6 +109,20 @@ class Transport {
 
   // Blocks until a datagram is waiting (true) or the timeout or a signal ends the wait (false).
   bool wait_readable(std::chrono::nanoseconds timeout);
+
+  // Blocks until the socket takes datagrams again (true) or the timeout or a signal ends the
+  // wait (false): for the last PDUs of a node, which must not be lost to a full buffer.
+  bool wait_writable(std::chrono::nanoseconds timeout);
+
+  // Calls handler(const boost::system::error_code&) on the event loop once a datagram is waiting
+  // (without reading it); cancel() ends the wait with operation_aborted.
+  template <typename Handler>
+  void async_wait_readable(Handler&& handler) {
+    socket_.async_wait(boost::asio::ip::udp::socket::wait_read, std::forward<Handler>(handler));
+  }
+
+  // Cancels a pending async_wait_readable.
+  void cancel() { socket_.cancel(); }
 
   // Reads the kernel's drop counter directly (SO_MEMINFO), catching drops that came after the
   // last datagram received; one syscall, for summaries.
@@ -121,6 +142,16 @@ class Transport {
   int native_handle() { return socket_.native_handle(); }
 
  private:
+  Transport(std::unique_ptr<boost::asio::io_context> own_io, const TransportSettings& settings);
+
+  // the steps of opening: where datagrams go and which address the socket binds; the socket and
+  // its options; the bind and the group membership; the preallocated message headers
+  struct Addresses;
+  Addresses plan_addresses(const TransportSettings& settings);
+  void open_socket(const TransportSettings& settings, const Addresses& addresses);
+  void bind_and_join(const TransportSettings& settings, const Addresses& addresses);
+  void prepare_messages();
+
   // adds the kernel's cumulative drop count (wrapping u32) to the counters
   void note_kernel_drops(std::uint32_t kernel_drops);
 
@@ -129,7 +160,7 @@ class Transport {
     std::array<std::byte, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))> bytes;
   };
 
-  boost::asio::io_context io_context_;
+  std::unique_ptr<boost::asio::io_context> own_io_;  // only when no event loop was given
   boost::asio::ip::udp::socket socket_;
   boost::asio::ip::address_v4 interface_address_;
   std::vector<sockaddr_in> destinations_;

@@ -31,6 +31,11 @@ foreach(lib pdu dynamics config render node)
   disnode_bench(${lib})
 endforeach()
 
+# the scripts a person runs: scripts/setup on a machine without its packages (stand-ins for
+# dpkg-query, apt-get, sudo and id)
+add_test(NAME scripts.setup COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/setup_test.py)
+set_tests_properties(scripts.setup PROPERTIES TIMEOUT 60)
+
 # end-to-end tests of the disnode program (scripts run by ctest)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -17,14 +18,18 @@
 
 namespace disnode::config::testing {
 
-// A fixture with its own empty folder, removed afterwards.
+// A fixture with its own empty folder, removed afterwards. The folder is one level below the
+// temporary directory, whatever the test's name (a parameterised suite is "Tables/Suite"), so
+// that removing it leaves nothing behind.
 class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("disnode_config_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" +
-            info->name());
+    std::string name = "disnode_config_" + std::to_string(::getpid()) + "_" +
+                       info->test_suite_name() + "_" + info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = std::filesystem::temp_directory_path() / name;
+    ASSERT_EQ(dir_.parent_path(), std::filesystem::temp_directory_path());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

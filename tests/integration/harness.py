@@ -39,6 +39,9 @@ PORTS = {
     "flood": ("239.78.4.1", 23440),
     "bad_config": ("239.78.5.1", 23450),
     "restart": ("239.78.6.1", 23460),
+    "lan": ("239.78.7.1", 23470),  # inside network namespaces of the test's own (netns.py)
+    "stall": ("239.78.8.1", 23480),
+    "log_failure": ("239.78.9.1", 23490),
 }
 
 FRAME_S = 1.0 / 60  # disnode run's default frame period
@@ -232,9 +235,12 @@ def write_exercise(source, target, network=None, aircraft=None):
 
 
 class Node:
-    """One `disnode run` process, its log folder and its output (stdout and stderr, one file)."""
+    """One `disnode run` process, its log folder and its output (stdout and stderr, one file).
+    `wrap`, when given, turns the command into the one to run (on a host of netns.Lan, say);
+    `preexec` runs in the child before the exec (limits for the test)."""
 
-    def __init__(self, disnode, exercise, folder, duration_s=None, site=None, extra=()):
+    def __init__(self, disnode, exercise, folder, duration_s=None, site=None, extra=(),
+                 wrap=None, preexec=None):
         self.folder = Path(folder)
         self.log = self.folder / "log"
         self.folder.mkdir(parents=True, exist_ok=True)
@@ -244,9 +250,12 @@ class Node:
         if site is not None:
             command += ["--site", str(site)]
         command += list(extra)
+        if wrap is not None:
+            command = wrap(command)
         self.out = open(self.folder / "output.txt", "wb")
         self.started_unix_s = time.time()
-        self.process = subprocess.Popen(command, stdout=self.out, stderr=subprocess.STDOUT)
+        self.process = subprocess.Popen(command, stdout=self.out, stderr=subprocess.STDOUT,
+                                        preexec_fn=preexec)
         self.signal_unix_s = None
 
     @property

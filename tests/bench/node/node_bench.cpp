@@ -81,7 +81,8 @@ void send_all(Transport& sender, const std::vector<std::vector<std::byte>>& data
 void BM_ReceiveLoopback(benchmark::State& state) {
   const auto burst = static_cast<int>(state.range(0));
   const config::Exercise exercise = bench_exercise(0, "239.77.2.1", 23210);
-  Node node(exercise, NodeOptions{});
+  boost::asio::io_context io;
+  Node node(io, exercise, NodeOptions{});
   TransportSettings sender_settings;
   sender_settings.group = "239.77.2.1";
   sender_settings.port = 23210;
@@ -128,7 +129,8 @@ void BM_Frame(benchmark::State& state) {
   const auto local = static_cast<int>(state.range(0));
   const auto remote = static_cast<int>(state.range(1));
   const config::Exercise exercise = bench_exercise(local, "239.77.2.2", 23211);
-  Node node(exercise, NodeOptions{});
+  boost::asio::io_context io;
+  Node node(io, exercise, NodeOptions{});
   TransportSettings sender_settings;
   sender_settings.group = "239.77.2.2";
   sender_settings.port = 23211;
