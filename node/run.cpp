@@ -74,7 +74,8 @@ class FrameLoop {
     next_frame_ = k;
     timer_.expires_at(due(k));
     timer_.async_wait([this, k](const boost::system::error_code& ec) {
-      if (!ec) on_frame_due(k);
+      // a wait that had already expired when the socket's handler ran frame k is stale
+      if (!ec && k == next_frame_) on_frame_due(k);
     });
   }
 

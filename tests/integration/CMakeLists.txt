@@ -4,10 +4,22 @@
 # them in parallel. Exit 77 (skipped): loopback multicast does not work on this host, or the
 # tshark capture is not run as root. Run one by hand with --keep to keep its logs:
 #   python3 tests/integration/loopback_test.py --disnode build/bin/disnode --keep
-set(integration_tests loopback tshark exercises flood bad_config restart)
+set(integration_tests loopback tshark exercises flood bad_config restart stall log_failure)
 foreach(test IN LISTS integration_tests)
   add_test(NAME integration.${test}
     COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.py --disnode $<TARGET_FILE:disnode>)
   set_tests_properties(integration.${test} PROPERTIES
     TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS integration)
+endforeach()
+
+# The node on a LAN: workstations as network namespaces of the test's own on one bridge, with
+# addresses in 198.18.0.0/24 (netns.py), removed when the test ends. Label `lan`; skipped (77)
+# when not root or when namespaces cannot be made.
+set(lan_cases four partition slow_link late_joiner shared_host)
+foreach(case IN LISTS lan_cases)
+  add_test(NAME integration.lan_${case}
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lan_test.py --disnode $<TARGET_FILE:disnode>
+            --case ${case})
+  set_tests_properties(integration.lan_${case} PROPERTIES
+    TIMEOUT 150 SKIP_RETURN_CODE 77 LABELS "integration;lan")
 endforeach()

@@ -1,0 +1,337 @@
+"""The node on a real network: workstations as network namespaces on one bridge (netns.py), each
+running `disnode run` on its own address in 198.18.0.0/24 with TTL 1, as on a LAN.
+
+    python3 tests/integration/lan_test.py --disnode build/bin/disnode --case four
+
+Cases (one ctest test each; each its own namespaces, so they may run in parallel):
+  four         four hosts, each its own aircraft: everyone sees everyone within the thresholds;
+               a fifth host that has not joined the group receives nothing; on the bridge every
+               packet carries TTL 1 and its sender's own address (tshark on the bridge)
+  partition    a host's cable out for 20 s: its aircraft leave the others' tables 12 +- 1 s
+               after the last PDU heard, and theirs leave its table; plugged back in, everyone
+               rejoins within one heartbeat (5 s); no node fails or logs an error
+  slow_link    a host flying 200 aircraft behind a 96 kbit/s token bucket: it keeps 60 Hz (late
+               frames under 2 %), counts what the kernel refuses, and within 12 s the others see
+               every aircraft
+  late_joiner  a host that starts 30 s after the others sees every aircraft within a heartbeat
+  shared_host  two nodes on one host and one on another: all see each other
+Skipped (77) when not root or when namespaces cannot be made here.
+"""
+
+import argparse
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import harness  # noqa: E402
+import netns  # noqa: E402
+
+GROUP, PORT = harness.PORTS["lan"]
+HEARTBEAT_S = harness.HEARTBEAT_S
+TIMEOUT_S = harness.TIMEOUT_S
+EXERCISES = harness.EXERCISES
+DEMO = ["node_a", "node_b", "node_c"]  # the demo's exercises, host k flies DEMO[(k-1) % 3]
+FRAME_S = harness.FRAME_S
+
+
+def lan_exercise(checks, lan, k, source=None, aircraft=None, name=None):
+    """An exercise for host k: the demo's (or `source`'s) aircraft, on host k's address, TTL 1."""
+    source = source or EXERCISES / f"{DEMO[(k - 1) % 3]}.toml"
+    target = checks.work / f"{name or f'ws{k}'}.toml"
+    network = {"group": GROUP, "port": PORT, "interface": lan.address(k), "ttl": 1}
+    return harness.write_exercise(source, target, network, aircraft)
+
+
+def start(checks, lan, k, name=None, site=None, duration_s=None, exercise=None):
+    """`disnode run` on host k as DIS site `site` (default k)."""
+    exercise = exercise or lan_exercise(checks, lan, k, name=name)
+    return checks.node(exercise, name or f"ws{k}", duration_s=duration_s, site=site or k,
+                       wrap=lambda argv: lan.on(k, argv))
+
+
+def local_keys(node):
+    """(site, application, entity) of a node's own aircraft, from its summary."""
+    s = node.summary()
+    return {(s["site"], s["application"], a["entity"]) for a in s["local"]}
+
+
+def seen_keys(node):
+    """Remote entities a node's summary lists with at least one PDU."""
+    return {harness.entity_key(r) for r in node.summary()["remote"] if r["pdus"] > 0}
+
+
+def no_errors(checks, nodes, status):
+    for n, rc in zip(nodes, status):
+        text = n.output()
+        bad = [line for line in text.splitlines() if "[error]" in line or "[critical]" in line]
+        checks.check(rc == 0 and not bad, f"{n.folder.name}: exits 0 and logs no error",
+                     f"exit {rc}; {bad[:2]}")
+
+
+def everyone_sees_everyone(checks, nodes):
+    for viewer in nodes:
+        others = set().union(*(local_keys(n) for n in nodes if n is not viewer))
+        missing = others - seen_keys(viewer)
+        checks.check(not missing, f"{viewer.folder.name} sees every other host's aircraft",
+                     f"{len(others) - len(missing)} of {len(others)}; missing {sorted(missing)}")
+
+
+# --- cases ----------------------------------------------------------------------------------
+
+
+def capture_on_bridge(checks, lan):
+    """tshark on the switch's bridge, writing a pcap, once it says it is capturing."""
+    pcap = checks.work / "bridge.pcap"
+    err_path = checks.work / "tshark.txt"
+    err = open(err_path, "wb")
+    tshark = subprocess.Popen(lan.on_switch(["tshark", "-i", "br0", "-f", f"udp port {PORT}",
+                                             "-w", str(pcap)]),
+                              stdout=subprocess.DEVNULL, stderr=err)
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline and tshark.poll() is None:
+        if b"Capturing on" in err_path.read_bytes():
+            return tshark, pcap
+        time.sleep(0.1)
+    tshark.kill()
+    raise RuntimeError(f"tshark did not start on the bridge: {err_path.read_text()}")
+
+
+def stop(process):
+    process.send_signal(signal.SIGINT)
+    try:
+        process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+
+
+def case_four(checks, lan):
+    duration_s = 14
+    tshark, pcap = capture_on_bridge(checks, lan)
+
+    # host 5 listens on the port without joining the group
+    listener = subprocess.Popen(lan.on(5, [sys.executable, "-c", (
+        "import socket, sys, time\n"
+        "s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)\n"
+        "s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)\n"
+        f"s.bind(('', {PORT})); s.settimeout(0.2); n = 0\n"
+        f"end = time.monotonic() + {duration_s + 4}\n"
+        "while time.monotonic() < end:\n"
+        "    try:\n"
+        "        s.recv(9000); n += 1\n"
+        "    except socket.timeout:\n"
+        "        pass\n"
+        "print(n)\n")]), stdout=subprocess.PIPE, text=True)
+
+    try:
+        nodes = [start(checks, lan, k, duration_s=duration_s) for k in range(1, 5)]
+        status = harness.wait_all(nodes, timeout_s=duration_s + 20)
+    finally:
+        time.sleep(0.5)
+        stop(tshark)
+    heard = int(listener.communicate(timeout=30)[0].strip() or -1)
+
+    no_errors(checks, nodes, status)
+    everyone_sees_everyone(checks, nodes)
+    truth = harness.Truth()
+    for n in nodes:
+        truth.add(n.summary()["site"], n.local())
+    for n in nodes:
+        harness.check_dead_reckoning(checks, n.folder.name, n, truth)
+    checks.check(heard == 0, "host 5, not in the group, receives nothing on the port",
+                 f"{heard} datagrams")
+
+    # the bridge: TTL 1, each sender's own address, every PDU the senders counted
+    fields = subprocess.run(["tshark", "-r", str(pcap), "-d", f"udp.port=={PORT},dis", "-T",
+                             "fields", "-E", "separator=,", "-e", "ip.src", "-e", "ip.dst",
+                             "-e", "ip.ttl", "-e", "dis.entity_id_site", "-e", "frame.time_epoch"],
+                            capture_output=True, text=True, check=True).stdout.splitlines()
+    rows = [line.split(",") for line in fields if line]
+    wrong = [r for r in rows if r[2] != "1" or r[1] != GROUP or r[0] != lan.address(int(r[3]))]
+    checks.check(rows and not wrong,
+                 "every packet on the bridge: TTL 1, to the group, from its site's host address",
+                 f"{len(rows)} packets, {len(wrong)} otherwise: {wrong[:2]}")
+    for n in nodes:
+        site = n.summary()["site"]
+        on_wire = sum(1 for r in rows if r[3] == str(site))
+        checks.check(on_wire == n.summary()["pdus_sent"],
+                     f"site {site}: PDUs on the bridge = its pdus_sent",
+                     f"{on_wire} on the bridge, {n.summary()['pdus_sent']} sent")
+    if rows:
+        times = [float(r[4]) for r in rows]
+        span = max(times) - min(times)
+        print(f"figure: {len(rows)} PDUs on the bridge in {span:.1f} s = "
+              f"{len(rows) / max(span, 1e-9):.2f} PDUs/s (four hosts, six aircraft)", flush=True)
+
+
+def events_of(node, kind, site=None):
+    return [e for e in node.events() if e["kind"] == kind and (site is None or e["site"] == site)]
+
+
+def case_partition(checks, lan):
+    cut_at_s, cut_s, after_s = 8.0, 20.0, 8.0
+    duration_s = cut_at_s + cut_s + after_s
+    nodes = [start(checks, lan, k, duration_s=duration_s) for k in range(1, 4)]
+    for n in nodes:
+        checks.check(n.wait_started(), f"{n.folder.name} started")
+    t0 = time.time()
+    harness.sleep_until(t0 + cut_at_s)
+    lan.set_link(3, False)
+    cut_unix_s = time.time()
+    harness.sleep_until(cut_unix_s + cut_s)
+    lan.set_link(3, True)
+    heal_unix_s = time.time()
+    status = harness.wait_all(nodes, timeout_s=duration_s + 20)
+    no_errors(checks, nodes, status)
+
+    cut, healed = nodes[2], nodes[:2]
+    drop_times = []
+    for viewer, sites in [(v, [3]) for v in healed] + [(cut, [1, 2])]:
+        for site in sites:
+            heard = [e["t"] for e in events_of(viewer, "received", site) if e["t"] < cut_unix_s]
+            left = [e["t"] for e in events_of(viewer, "left", site)
+                    if cut_unix_s < e["t"] < heal_unix_s + 1]
+            keys = {harness.entity_key(e) for e in events_of(viewer, "left", site)
+                    if cut_unix_s < e["t"] < heal_unix_s + 1}
+            expected = {k for n in nodes for k in local_keys(n) if k[0] == site}
+            if not heard or not left:
+                checks.check(False, f"{viewer.folder.name}: site {site} leaves during the cut",
+                             f"{len(heard)} PDUs before, {len(left)} left events")
+                continue
+            after = max(left) - max(heard)
+            drop_times.append(after)
+            checks.check(keys == expected and abs(after - TIMEOUT_S) <= 1.0,
+                         f"{viewer.folder.name}: site {site}'s aircraft leave "
+                         f"{TIMEOUT_S:.0f} +- 1 s after the last PDU heard",
+                         f"{after:.2f} s, {sorted(keys)}")
+            joined = [e["t"] for e in events_of(viewer, "joined", site) if e["t"] > heal_unix_s]
+            rejoined = {harness.entity_key(e) for e in events_of(viewer, "joined", site)
+                        if e["t"] > heal_unix_s}
+            late = max(joined) - heal_unix_s if joined else math.inf
+            checks.check(rejoined == expected and late <= HEARTBEAT_S + 0.5,
+                         f"{viewer.folder.name}: site {site}'s aircraft rejoin within a heartbeat "
+                         "of the cable going back in", f"{late:.2f} s, {sorted(rejoined)}")
+    if drop_times:
+        print(f"figure: dropped {min(drop_times):.2f}..{max(drop_times):.2f} s after the last "
+              f"PDU heard; link down {cut_s:.0f} s", flush=True)
+
+
+def autonomous_fleet(count):
+    """`count` A-4s in steady level turns, spread on a grid, one DIS entity each."""
+    return [{"id": i + 1, "type": 4, "status": 1, "airspeed_mps": 150.0, "bank_deg": 20.0,
+             "position_ned_m": [300.0 * (i % 20), 300.0 * (i // 20), -1500.0 - 10.0 * i],
+             "attitude_deg": [float(i * 7 % 360), 0.0, 0.0], "marking": f"FLEET {i + 1}"}
+            for i in range(count)]
+
+
+def case_slow_link(checks, lan):
+    aircraft, duration_s = 200, 18.0
+    lan.limit_egress(1, "96kbit")
+    watcher = start(checks, lan, 2, duration_s=duration_s + 2)
+    checks.check(watcher.wait_started(), "the watching host started")
+    fleet = lan_exercise(checks, lan, 1, source=EXERCISES / "node_a.toml",
+                         aircraft=autonomous_fleet(aircraft), name="fleet")
+    flyer = checks.node(fleet, "fleet", duration_s=duration_s, site=1,
+                        wrap=lambda argv: lan.on(1, argv))
+    checks.check(flyer.wait_started(), "the fleet's host started")
+    start_unix_s = time.time()
+    status = harness.wait_all([flyer, watcher], timeout_s=duration_s + 25)
+    no_errors(checks, [flyer, watcher], status)
+
+    s = flyer.summary()
+    late_fraction = s["late_frames"] / max(1, s["frames"])
+    checks.check(late_fraction < 0.02, "the capped host keeps 60 Hz (late frames under 2 %)",
+                 f"{s['late_frames']} late, {s['frames_skipped']} skipped of {s['frames']}")
+    refused = len(events_of(flyer, "send_error"))
+    checks.check(refused == s["send_errors"],
+                 "what the kernel refused is counted (send_error events = send_errors)",
+                 f"{refused} events, {s['send_errors']} counted")
+    joined = {}
+    for e in events_of(watcher, "joined", 1):
+        joined.setdefault(harness.entity_key(e), e["t"])
+    last = max(joined.values()) - start_unix_s if joined else math.inf
+    checks.check(len(joined) == aircraft and last <= 12.0,
+                 "within 12 s the other host sees every aircraft",
+                 f"{len(joined)} of {aircraft}, the last {last:.1f} s after the start")
+    qdisc = lan.tc_stats(1).split("\n")[1:3]
+    print(f"figure: capped link: {s['late_frames']} late frames of {s['frames']}, "
+          f"{s['send_errors']} sends refused, all {len(joined)} seen after {last:.1f} s; "
+          f"tbf: {' '.join(' '.join(qdisc).split())}", flush=True)
+
+
+def case_late_joiner(checks, lan):
+    late_s, stay_s = 30.0, 8.0
+    early = [start(checks, lan, k, duration_s=late_s + stay_s + 2) for k in (1, 2)]
+    for n in early:
+        checks.check(n.wait_started(), f"{n.folder.name} started")
+    harness.sleep_until(time.time() + late_s)
+    joiner = start(checks, lan, 3, duration_s=stay_s)
+    checks.check(joiner.wait_started(), "the late joiner started")
+    start_unix_s = time.time()
+    status = harness.wait_all(early + [joiner], timeout_s=late_s + stay_s + 25)
+    no_errors(checks, early + [joiner], status)
+    expected = local_keys(early[0]) | local_keys(early[1])
+    joined = {}
+    for e in events_of(joiner, "joined"):
+        joined.setdefault(harness.entity_key(e), e["t"])
+    last = max(joined.values()) - start_unix_s if joined else math.inf
+    checks.check(set(joined) == expected and last <= HEARTBEAT_S + 0.5,
+                 "the late joiner sees every aircraft within one heartbeat",
+                 f"{len(joined)} of {len(expected)}, the last {last:.2f} s after its start")
+    everyone_sees_everyone(checks, early + [joiner])
+
+
+def case_shared_host(checks, lan):
+    duration_s = 9
+    a = start(checks, lan, 1, name="ws1_a", site=1, duration_s=duration_s)
+    b = start(checks, lan, 1, name="ws1_b", site=2, duration_s=duration_s,
+              exercise=lan_exercise(checks, lan, 1, source=EXERCISES / "node_b.toml",
+                                    name="ws1_b"))
+    c = start(checks, lan, 2, name="ws2", site=3, duration_s=duration_s,
+              exercise=lan_exercise(checks, lan, 2, source=EXERCISES / "node_c.toml"))
+    status = harness.wait_all([a, b, c], timeout_s=duration_s + 20)
+    no_errors(checks, [a, b, c], status)
+    everyone_sees_everyone(checks, [a, b, c])
+
+
+CASES = {
+    "four": (case_four, 5),
+    "partition": (case_partition, 3),
+    "slow_link": (case_slow_link, 2),
+    "late_joiner": (case_late_joiner, 3),
+    "shared_host": (case_shared_host, 2),
+}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--disnode", required=True)
+    parser.add_argument("--case", required=True, choices=sorted(CASES))
+    parser.add_argument("--keep", action="store_true")
+    args = parser.parse_args()
+    body, hosts = CASES[args.case]
+    checks = harness.Checks(f"lan_{args.case}", args.disnode)
+    prefix = f"dn-{args.case.replace('_', '')[:6]}"
+    lan = netns.require_lan(prefix, hosts, harness.skip)
+    try:
+        body(checks, lan)
+    except Exception:
+        import traceback
+        traceback.print_exc()
+        checks.check(False, "the test ran to its end without an exception")
+    finally:
+        checks.stop_nodes()
+        lan.close()
+    left = [n for n in netns.namespaces() if n.startswith(prefix + "-")]
+    checks.check(not left, "every namespace the test made is gone", str(left))
+    return checks.finish(args.keep)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
