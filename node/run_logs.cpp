@@ -250,13 +250,12 @@ void RunLogs::close() {
   wake_.notify_one();
   if (writer_.joinable()) writer_.join();
   throw_if_failed();
-  try {
-    files_->flush();
-  } catch (const std::exception& e) {
-    throw RunError(e.what());
-  }
+  if (!files_) return;  // closed before
+  files_->flush();
+  const std::uint64_t bytes = files_->bytes();
+  files_.reset();
   std::lock_guard lock(mutex_);
-  counts_.bytes_written = files_->bytes();
+  counts_.bytes_written = bytes;
 }
 
 LogCounts RunLogs::counts() const {

@@ -175,6 +175,36 @@ TEST(SendPolicyRateChange, SwitchedOffTheOrientationErrorCatchesTheRollLater) {
   EXPECT_NEAR(sends[1].time_s, kRollStepS + 0.3, 1.5 * kFrameStepS);
 }
 
+TEST(SendPolicyTakeBack, ARefusedSendIsDecidedAgainTheNextFrame) {
+  // the roll step's rate-change PDU is refused by the network: the receivers still hold the
+  // report before it, so the next frame sends again, for the same reason, with its own state
+  SendScheduler scheduler(announcing(DrAlgorithm::rvb));
+  ASSERT_EQ(scheduler.update(roll_step(0)), SendReason::initial);
+  scheduler.take_back();
+  EXPECT_FALSE(scheduler.has_sent());
+  ASSERT_EQ(scheduler.update(roll_step(kFrameStepS)), SendReason::initial);
+  const DrKinematics held = scheduler.last_sent();
+
+  const int step_frame = static_cast<int>(std::lround(kRollStepS / kFrameStepS));
+  for (int k = 2; k < step_frame; ++k) {
+    ASSERT_EQ(scheduler.update(roll_step(k * kFrameStepS)), SendReason::none) << k;
+  }
+  ASSERT_EQ(scheduler.update(roll_step(step_frame * kFrameStepS)), SendReason::rate_change);
+  scheduler.take_back();
+  EXPECT_EQ(scheduler.last_sent().body_rates_rps, held.body_rates_rps);
+  EXPECT_EQ(scheduler.last_send_time_s(), kFrameStepS);
+  const EntityTruth next = roll_step((step_frame + 1) * kFrameStepS);
+  ASSERT_EQ(scheduler.update(next), SendReason::rate_change);
+  EXPECT_EQ(scheduler.last_send_time_s(), next.time_s);
+
+  // taken back, the next PDU's content is that frame's truth, as if the refused one never was
+  SendScheduler never_refused(announcing(DrAlgorithm::rvb));
+  never_refused.update(roll_step(kFrameStepS));
+  ASSERT_EQ(never_refused.update(next), SendReason::rate_change);
+  EXPECT_EQ(scheduler.last_sent().location_world_m, never_refused.last_sent().location_world_m);
+  EXPECT_EQ(scheduler.last_sent().body_rates_rps, never_refused.last_sent().body_rates_rps);
+}
+
 TEST(SendPolicyFixedRate, SendsAtThatRate) {
   // every other rule off
   SendPolicy policy{.algorithm = DrAlgorithm::rvb,

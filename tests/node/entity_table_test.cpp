@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "node/dis_mapping.hpp"
@@ -120,6 +121,29 @@ TEST(EntityTable, TracksFollowTheClosedFormFromALateReport) {
     const RemoteEntity& e = table.entities()[0];
     EXPECT_LT((e.track.location_world_m() - expected.location_world_m).norm(), kPosTol);
     EXPECT_LT(dyn::orientation_error_rad(e.track.orientation(), expected.orientation), 1e-9);
+  }
+}
+
+TEST(EntityTable, AReportTakenBetweenFramesIsPlacedBackAtTheLastFrame) {
+  // the event loop takes a report stamped 10 ms after the table's last frame, before the next
+  // frame: the track is dead-reckoned back 10 ms, and the next frame puts it where the report
+  // says it is a frame later; a report stamped further ahead than a frame counts as one frame
+  for (const double ahead_s : {0.01, kStep, 5.0}) {
+    SCOPED_TRACE(ahead_s);
+    EntityTable table({.entity_limit = 10, .frame_step_s = kStep, .timeout_s = 12});
+    Left left;
+    const pdu::EntityState pdu = report(1, kT0 + ahead_s);
+    table.apply(pdu, kT0, left);
+    const dyn::DrKinematics sent = read_kinematics(pdu);
+    const double age_s = std::max(-kStep, timestamp_age_s(pdu.header.timestamp, kT0));
+    ASSERT_NEAR(age_s, -std::min(ahead_s, kStep), 2 * pdu::kTimestampUnitS);
+    for (int frame = 0; frame <= 60; ++frame) {
+      if (frame > 0) table.advance(kT0 + frame * kStep, left);
+      const dyn::DrPose expected = dyn::dead_reckon(sent, age_s + frame * kStep);
+      const RemoteEntity& e = table.entities()[0];
+      EXPECT_LT((e.track.location_world_m() - expected.location_world_m).norm(), kPosTol);
+      EXPECT_LT(dyn::orientation_error_rad(e.track.orientation(), expected.orientation), 1e-9);
+    }
   }
 }
 
