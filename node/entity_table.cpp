@@ -19,7 +19,8 @@ EntityTable::EntityTable(const EntityTableSettings& settings) : settings_(settin
   index_.reserve(settings.entity_limit);
 }
 
-void EntityTable::take(RemoteEntity& e, const pdu::EntityState& pdu, double frame_unix_s) {
+void EntityTable::take(RemoteEntity& e, const pdu::EntityState& pdu,
+                       const dyn::DrKinematics& report, double frame_unix_s) {
   e.id = pdu.entity_id;
   e.entity_type = pdu.entity_type;
   e.force_id = pdu.force_id;
@@ -27,7 +28,7 @@ void EntityTable::take(RemoteEntity& e, const pdu::EntityState& pdu, double fram
   e.timestamp = pdu.header.timestamp;
   e.last_heard_unix_s = frame_unix_s;
   ++e.pdus;
-  e.report = read_kinematics(pdu);
+  e.report = report;
   // place the track at this frame: an absolute timestamp says how old the report is (a report
   // taken between frames is up to a frame newer than the last one, and is dead-reckoned back to
   // it; a clock further ahead is taken as that); a relative one (the sender's own clock)

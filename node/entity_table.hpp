@@ -80,8 +80,9 @@ class EntityTable {
   const EntityTableSettings& settings() const { return settings_; }
 
  private:
-  // restarts e's track from pdu, placed at frame_unix_s
-  void take(RemoteEntity& e, const pdu::EntityState& pdu, double frame_unix_s);
+  // restarts e's track from pdu (whose kinematics are `report`), placed at frame_unix_s
+  void take(RemoteEntity& e, const pdu::EntityState& pdu, const dyn::DrKinematics& report,
+            double frame_unix_s);
   // removes entities_[i], keeping the index right
   void remove(std::size_t i);
 
@@ -99,7 +100,7 @@ Arrival EntityTable::apply(const pdu::EntityState& pdu, double frame_unix_s, OnL
     if (entities_.size() >= settings_.entity_limit) return Arrival::refused;
     index_.emplace(pdu::entity_key(pdu.entity_id), entities_.size());
     RemoteEntity& e = entities_.emplace_back();
-    take(e, pdu, frame_unix_s);
+    take(e, pdu, read_kinematics(pdu), frame_unix_s);
     return Arrival::joined;
   }
   RemoteEntity& e = entities_[found->second];
@@ -117,7 +118,7 @@ Arrival EntityTable::apply(const pdu::EntityState& pdu, double frame_unix_s, OnL
   const dyn::DrPose predicted = dyn::dead_reckon(e.report, newer_by_s);
   e.error.add(dyn::position_error_m(predicted.location_world_m, next.location_world_m),
               dyn::orientation_error_rad(predicted.orientation, next.orientation));
-  take(e, pdu, frame_unix_s);
+  take(e, pdu, next, frame_unix_s);
   return Arrival::updated;
 }
 

@@ -5,7 +5,13 @@
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "config/aircraft_file.hpp"
@@ -124,16 +130,20 @@ void BM_ReceiveLoopback(benchmark::State& state) {
 BENCHMARK(BM_ReceiveLoopback)->Arg(1000)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // One frame of a node flying range(0) piloted A-4s while dead-reckoning range(1) remote
-// aircraft: model steps, send policy, sends, dead reckoning. Items are frames.
-void BM_Frame(benchmark::State& state) {
+// aircraft: model steps, send policy, sends, dead reckoning; with `log_dir`, also every log of
+// --log, written to files there by the log writer's thread. Items are frames.
+void run_frames(benchmark::State& state, const char* group, std::uint16_t port,
+                const std::optional<std::filesystem::path>& log_dir) {
   const auto local = static_cast<int>(state.range(0));
   const auto remote = static_cast<int>(state.range(1));
-  const config::Exercise exercise = bench_exercise(local, "239.77.2.2", 23211);
+  const config::Exercise exercise = bench_exercise(local, group, port);
   boost::asio::io_context io;
-  Node node(io, exercise, NodeOptions{});
+  NodeOptions options;
+  options.log_dir = log_dir;
+  Node node(io, exercise, options);
   TransportSettings sender_settings;
-  sender_settings.group = "239.77.2.2";
-  sender_settings.port = 23211;
+  sender_settings.group = group;
+  sender_settings.port = port;
   sender_settings.receive_buffer_bytes = 1;
   Transport sender(sender_settings);
 
@@ -159,8 +169,36 @@ void BM_Frame(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.counters["pdus_sent_per_frame"] = benchmark::Counter(
       static_cast<double>(node.counters().pdus_sent), benchmark::Counter::kAvgIterations);
+  if (log_dir) {
+    node.finish(unix_s);
+    std::ifstream in(*log_dir / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    const nlohmann::json& files = summary["log"]["files"];
+    double written = 0, dropped = 0;
+    for (const auto& [name, f] : files.items()) {
+      written += f["rows_written"].get<double>();
+      dropped += f["rows_dropped_queue_full"].get<double>() + f["rows_dropped_limit"].get<double>();
+    }
+    state.counters["log_rows_written"] = written;
+    state.counters["log_rows_dropped"] = dropped;
+  }
+}
+
+void BM_Frame(benchmark::State& state) {
+  run_frames(state, "239.77.2.2", 23211, std::nullopt);
 }
 BENCHMARK(BM_Frame)->Args({1000, 10000})->Unit(benchmark::kMillisecond);
+
+// BM_Frame with --log: the rows of 1,000 local and 10,000 remote aircraft each frame go to
+// local.csv, remote.csv and events.csv in a temporary folder (about 1.5 MB a frame; at the
+// benchmark's pace the writer cannot keep up, and the frames it drops are counted, as in a run)
+void BM_FrameWithLogs(benchmark::State& state) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("disnode_bench_logs_" + std::to_string(getpid()));
+  run_frames(state, "239.77.2.3", 23212, dir);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_FrameWithLogs)->Args({1000, 10000})->Unit(benchmark::kMillisecond)->Iterations(300);
 
 }  // namespace
 }  // namespace disnode::node
