@@ -12,15 +12,20 @@ endif()
 # every executable (disnode, tests, benchmarks) lands in build/bin
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-option(DISNODE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(DISNODE_TESTS "Build the tests and benchmarks" ON)
+# OFF; ON (or address): AddressSanitizer and UndefinedBehaviorSanitizer; thread: ThreadSanitizer
+set(DISNODE_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON (address and undefined), thread")
+option(DISNODE_TESTS "Build the tests" ON)
+option(DISNODE_BENCHMARKS "Build the benchmarks (with the tests)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # g++ 12 reports -Wrestrict false positives inside libstdc++'s std::string at -O3 (GCC bug 105329)
   add_compile_options(-Wno-restrict)
 endif()
-if(DISNODE_SANITIZE)
+if(DISNODE_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(DISNODE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -28,7 +28,9 @@ endfunction()
 
 foreach(lib pdu dynamics config render node)
   disnode_test(${lib})
-  disnode_bench(${lib})
+  if(DISNODE_BENCHMARKS)
+    disnode_bench(${lib})
+  endif()
 endforeach()
 
 # the scripts a person runs: scripts/setup on a machine without its packages (stand-ins for

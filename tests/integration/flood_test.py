@@ -179,10 +179,12 @@ def body(checks):
 
     # the main node: frame rate, accounting, limit, memory
     s = main.summary()
-    checks.check(cpu_s <= MAX_CPU_FRACTION * cpu_wall_s,
-                 f"main: the flood takes under {MAX_CPU_FRACTION:.0%} of a core",
-                 f"{cpu_s:.2f} s of CPU in {cpu_wall_s:.2f} s, "
-                 f"{cpu_s / N_TOTAL * 1e6:.1f} us a datagram")
+    cpu = f"{cpu_s:.2f} s of CPU in {cpu_wall_s:.2f} s, {cpu_s / N_TOTAL * 1e6:.1f} us a datagram"
+    if harness.SANITIZED:
+        print(f"note main: CPU not judged under a sanitizer: {cpu}", flush=True)
+    else:
+        checks.check(cpu_s <= MAX_CPU_FRACTION * cpu_wall_s,
+                     f"main: the flood takes under {MAX_CPU_FRACTION:.0%} of a core", cpu)
     i = idle.summary()
     late = f"{s['late_frames']} of {s['frames']} frames late, the idle node {i['late_frames']}"
     if i["late_frames"] > BUSY_FRACTION * i["frames"]:
@@ -193,9 +195,13 @@ def body(checks):
                      late)
     check_accounting(checks, "main", s, sent, ENTITY_LIMIT)
     peak_kib = max(r for r in rss if r is not None)
-    checks.check(peak_kib - baseline_kib <= MAX_RSS_GROWTH_KIB,
-                 "main: VmRSS during and after the flood within 50 MiB of its baseline",
-                 f"baseline {baseline_kib / 1024:.1f} MiB, peak {peak_kib / 1024:.1f} MiB")
+    memory = f"baseline {baseline_kib / 1024:.1f} MiB, peak {peak_kib / 1024:.1f} MiB"
+    if harness.SANITIZED:
+        print(f"note main: memory not judged under a sanitizer: {memory}", flush=True)
+    else:
+        checks.check(peak_kib - baseline_kib <= MAX_RSS_GROWTH_KIB,
+                     "main: VmRSS during and after the flood within 50 MiB of its baseline",
+                     memory)
     events = main.events()
     logged = {k: sum(1 for r in events if r["kind"] == k) for k in ("received", "malformed",
                                                                     "refused", "joined")}

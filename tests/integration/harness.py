@@ -45,6 +45,8 @@ PORTS = {
 }
 
 FRAME_S = 1.0 / 60  # disnode run's default frame period
+# set by scripts/sanitize: the binary runs under ASan/UBSan, so CPU and memory figures are not its
+SANITIZED = bool(os.environ.get("DISNODE_SANITIZED"))
 HEARTBEAT_S = 5.0  # [network] heartbeat_s default
 TIMEOUT_S = 2.4 * HEARTBEAT_S  # a silent entity is dropped after this
 
