@@ -17,3 +17,10 @@ set_source_files_properties(model_lanes.cpp trim.cpp fleet.cpp scripted_flight.c
 # measured slower (110 against 93 ns a step); advance_frame's vectors are written out, not found
 set_source_files_properties(model.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-tree-slp-vectorize")
+# ThreadSanitizer instruments the target_clones resolvers of model.cpp and model_lanes.cpp, which
+# the loader runs before TSan is set up (a crash at start); the model has no threads of its own,
+# so those two files are built without it
+if(DISNODE_SANITIZE STREQUAL "thread")
+  set_property(SOURCE model.cpp model_lanes.cpp APPEND PROPERTY COMPILE_OPTIONS
+               -fno-sanitize=thread)
+endif()

@@ -147,8 +147,8 @@ std::chrono::system_clock::time_point to_time_point(const timespec& time) {
 // Where the datagrams of one transport go, and what it binds and joins.
 struct Transport::Addresses {
   LocalInterface interface;
-  address_v4 bind_address;  // the group (or broadcast) address keeps other traffic out
-  address_v4 group;         // multicast only
+  address_v4 bind_address{};  // the group (or broadcast) address keeps other traffic out
+  address_v4 group{};         // multicast only
 };
 
 Transport::Transport(asio::io_context& io, const TransportSettings& settings) : socket_(io) {
