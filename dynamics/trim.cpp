@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 namespace disnode::dyn {
@@ -14,18 +15,26 @@ constexpr double kMaxAlphaStepRad = 0.1;    // Newton steps are shortened to thi
 // unknowns: alpha (rad), elevator deflection (rad), throttle (0..1, not clamped while solving)
 using Unknowns = Eigen::Vector3d;
 
-// the state and inputs of level flight with these unknowns
+// the flight to trim for
+struct Target {
+  double airspeed_mps;
+  Eigen::Vector3d position_ned_m;
+  double heading_rad, flight_path_rad;
+};
+
+// the state and inputs of that flight with these unknowns
 struct Condition {
   State state;
   FrameInputs inputs;
 };
-Condition condition(const Airframe& af, const FrameInputs& air, double airspeed_mps,
-                    const Eigen::Vector3d& position_ned_m, double heading_rad, const Unknowns& x) {
+Condition condition(const Airframe& af, const FrameInputs& air, const Target& target,
+                    const Unknowns& x) {
   Condition c;
-  c.state.velocity_body_mps = {airspeed_mps * std::cos(x[0]), 0, airspeed_mps * std::sin(x[0])};
-  c.state.euler = {heading_rad, x[0], 0};
+  const double v = target.airspeed_mps;
+  c.state.velocity_body_mps = {v * std::cos(x[0]), 0, v * std::sin(x[0])};
+  c.state.euler = {target.heading_rad, x[0] + target.flight_path_rad, 0};
   c.state.attitude = quaternion_from_euler(c.state.euler);
-  c.state.position_ned_m = position_ned_m;
+  c.state.position_ned_m = target.position_ned_m;
   c.state.rpm = x[2] * af.max_rpm;
   c.inputs = air;
   set_deflections(af, x[1], 0, 0, c.inputs);
@@ -44,20 +53,27 @@ Eigen::Vector3d residual(const Airframe& af, const Condition& c) {
 
 Trim trim_level_flight(const Airframe& af, double airspeed_mps,
                        const Eigen::Vector3d& position_ned_m, double heading_rad,
-                       const std::string& description) {
+                       const std::string& description, double flight_path_rad) {
   const double altitude_m = -position_ned_m[2];
   auto fail = [&](const std::string& what) {
     std::ostringstream out;
-    out << description << ": cannot trim for level flight at " << airspeed_mps << " m/s, "
-        << altitude_m << " m: " << what;
+    out << description << ": cannot trim for ";
+    if (flight_path_rad == 0) {
+      out << "level flight";
+    } else {
+      out << "a flight path of " << flight_path_rad * 180 / std::numbers::pi << " deg";
+    }
+    out << " at " << airspeed_mps << " m/s, " << altitude_m << " m: " << what;
     return TrimError(out.str());
   };
   if (!(airspeed_mps > 0) || !std::isfinite(airspeed_mps)) throw fail("the airspeed must be > 0");
+  if (!(std::abs(flight_path_rad) < std::numbers::pi / 2)) {
+    throw fail("the flight path angle must lie within +-90 deg");
+  }
 
   const FrameInputs air = frame_inputs(af, Controls{}, altitude_m);
-  auto residual_at = [&](const Unknowns& x) {
-    return residual(af, condition(af, air, airspeed_mps, position_ned_m, heading_rad, x));
-  };
+  const Target target{airspeed_mps, position_ned_m, heading_rad, flight_path_rad};
+  auto residual_at = [&](const Unknowns& x) { return residual(af, condition(af, air, target, x)); };
 
   // Newton iteration with a central-difference Jacobian
   Unknowns x{0.05, 0.0, 0.5};
@@ -91,15 +107,19 @@ Trim trim_level_flight(const Airframe& af, double airspeed_mps,
           << kTrimAlphaLimitRad << " rad (below the model's stall speed?)";
   } else if (std::abs(x[1]) > af.elevator_limit_rad) {
     range << "elevator " << x[1] << " rad is beyond its limit " << af.elevator_limit_rad << " rad";
-  } else if (x[2] < 0 || x[2] > 1) {
-    range << "throttle " << x[2] << " is outside 0..1";
+  } else if (x[2] > 1) {
+    range << "throttle " << x[2] << " is above 1: it needs more than the maximum thrust (too "
+          << "fast, or too steep a climb)";
+  } else if (x[2] < 0) {
+    range << "throttle " << x[2] << " is below 0: it needs negative thrust (too steep a descent)";
   }
   if (!range.str().empty()) throw fail(range.str());
 
-  const Condition c = condition(af, air, airspeed_mps, position_ned_m, heading_rad, x);
+  const Condition c = condition(af, air, target, x);
   Trim t;
   t.state = c.state;
   t.alpha_rad = x[0];
+  t.pitch_rad = x[0] + flight_path_rad;
   t.elevator_rad = x[1];
   t.controls.elevator = af.elevator_limit_rad > 0 ? x[1] / af.elevator_limit_rad : 0;
   t.controls.throttle = x[2];

@@ -1,6 +1,7 @@
 #pragma once
-// Trim of a piloted aircraft for steady, straight, level flight: wings level, no sideslip,
-// no rates, pitch = alpha (flight path angle 0), at a given airspeed, altitude and heading.
+// Trim of a piloted aircraft for steady, straight flight: wings level, no sideslip, no rates,
+// pitch = alpha + gamma at a flight path angle gamma (0: level; > 0 climbing), at a given
+// airspeed, altitude and heading.
 // Newton's method on the three longitudinal equations U-dot = W-dot = Q-dot = 0 (3.18),
 // (3.20), (3.27) in the unknowns alpha, elevator deflection and throttle, with a
 // central-difference Jacobian and Eigen's LU solve; the engine runs at the rpm the throttle
@@ -25,18 +26,21 @@ class TrimError : public std::runtime_error {
 
 // The trimmed flight condition.
 struct Trim {
-  State state;               // velocity (V cos alpha, 0, V sin alpha), attitude (psi, alpha, 0)
-  Controls controls;         // stick positions and throttle that hold it
-  double alpha_rad = 0;      // = pitch
-  double elevator_rad = 0;   // deflection
+  State state;              // velocity (V cos alpha, 0, V sin alpha), attitude (psi, theta, 0)
+  Controls controls;        // stick positions and throttle that hold it
+  double alpha_rad = 0;     // angle of attack
+  double pitch_rad = 0;     // theta = alpha + flight path angle
+  double elevator_rad = 0;  // deflection
   int iterations = 0;        // Newton iterations taken
   double residual_mps2 = 0;  // max(|U-dot|, |W-dot|, |Q-dot| * chord) at the solution
 };
 
 // Trims an airframe for level flight at airspeed_mps, at position_ned_m (altitude -z) and
-// heading_rad; the description (e.g. "aircraft 3 (type 4)") leads any TrimError message.
+// heading_rad, or, with flight_path_rad, for a straight climb (> 0) or descent (< 0) at that
+// angle; the description (e.g. "aircraft 3 (type 4)") leads any TrimError message, which says
+// which limit stops the trim.
 Trim trim_level_flight(const Airframe& airframe, double airspeed_mps,
                        const Eigen::Vector3d& position_ned_m, double heading_rad,
-                       const std::string& description);
+                       const std::string& description, double flight_path_rad = 0);
 
 }  // namespace disnode::dyn
