@@ -35,6 +35,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(pdu)
 add_subdirectory(dynamics)

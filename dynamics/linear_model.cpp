@@ -41,12 +41,12 @@ double eigenvalue_change(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
 Eigen::VectorXcd split_eigenvalues(const StateMatrix& a) {
   constexpr int lon = kLongitudinalStates, lat = kLinearStates - kLongitudinalStates;
   Eigen::VectorXcd all(kLinearStates);
-  all.head<lon>() = Eigen::EigenSolver<Eigen::Matrix<double, lon, lon>>(
-                        a.topLeftCorner<lon, lon>(), false)
-                        .eigenvalues();
-  all.tail<lat>() = Eigen::EigenSolver<Eigen::Matrix<double, lat, lat>>(
-                        a.bottomRightCorner<lat, lat>(), false)
-                        .eigenvalues();
+  all.head<lon>() =
+      Eigen::EigenSolver<Eigen::Matrix<double, lon, lon>>(a.topLeftCorner<lon, lon>(), false)
+          .eigenvalues();
+  all.tail<lat>() =
+      Eigen::EigenSolver<Eigen::Matrix<double, lat, lat>>(a.bottomRightCorner<lat, lat>(), false)
+          .eigenvalues();
   return all;
 }
 
@@ -105,8 +105,8 @@ StateVector deviation_rates(const Airframe& af, const Trim& trim, const StateVec
   const State r = evaluate(af, in, OrientationMethod::euler, s).rate;
   StateVector rate;
   rate << r.velocity_body_mps[0], r.velocity_body_mps[2], r.body_rates_rps[1], r.euler.theta_rad,
-      -r.position_ned_m[2], r.rpm, r.velocity_body_mps[1], r.body_rates_rps[0],
-      r.body_rates_rps[2], r.euler.phi_rad, r.euler.psi_rad;
+      -r.position_ned_m[2], r.rpm, r.velocity_body_mps[1], r.body_rates_rps[0], r.body_rates_rps[2],
+      r.euler.phi_rad, r.euler.psi_rad;
   return rate;
 }
 
@@ -144,8 +144,8 @@ ModeAnalysis analyse_modes(const Airframe& af, const Trim& trim) {
 
   // convergence in the step and the size of the coupling, on the eigenvalues
   const StateMatrix half_step = linearise(af, trim, kLinearStep / 2).a;
-  out.step_change = eigenvalue_change(
-      lambda, Eigen::EigenSolver<StateMatrix>(half_step, false).eigenvalues());
+  out.step_change =
+      eigenvalue_change(lambda, Eigen::EigenSolver<StateMatrix>(half_step, false).eigenvalues());
   out.coupling = eigenvalue_change(lambda, split_eigenvalues(out.model.a));
 
   // one mode per real eigenvalue and per pair, named from its eigenvector
@@ -153,7 +153,8 @@ ModeAnalysis analyse_modes(const Airframe& af, const Trim& trim) {
   for (int i = 0; i < kLinearStates; ++i) {
     if (lambda[i].imag() < -kNeutralRps) continue;
     Mode m;
-    m.eigenvalue = {lambda[i].real(), std::abs(lambda[i].imag()) > kNeutralRps ? lambda[i].imag() : 0};
+    m.eigenvalue = {lambda[i].real(),
+                    std::abs(lambda[i].imag()) > kNeutralRps ? lambda[i].imag() : 0};
     m.eigenvector = angle_scaled(eigen.eigenvectors().col(i), lambda[i], airspeed_mps, af.max_rpm);
     m.longitudinal = m.eigenvector.head<kLongitudinalStates>().squaredNorm() > 0.5;
     m.name = name_of(m.eigenvector, m.eigenvalue, m.longitudinal);

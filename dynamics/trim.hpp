@@ -26,11 +26,11 @@ class TrimError : public std::runtime_error {
 
 // The trimmed flight condition.
 struct Trim {
-  State state;              // velocity (V cos alpha, 0, V sin alpha), attitude (psi, theta, 0)
-  Controls controls;        // stick positions and throttle that hold it
-  double alpha_rad = 0;     // angle of attack
-  double pitch_rad = 0;     // theta = alpha + flight path angle
-  double elevator_rad = 0;  // deflection
+  State state;               // velocity (V cos alpha, 0, V sin alpha), attitude (psi, theta, 0)
+  Controls controls;         // stick positions and throttle that hold it
+  double alpha_rad = 0;      // angle of attack
+  double pitch_rad = 0;      // theta = alpha + flight path angle
+  double elevator_rad = 0;   // deflection
   int iterations = 0;        // Newton iterations taken
   double residual_mps2 = 0;  // max(|U-dot|, |W-dot|, |Q-dot| * chord) at the solution
 };

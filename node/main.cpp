@@ -22,6 +22,7 @@
 #include "node/snapshot.hpp"
 #include "node/transport.hpp"
 #include "node/usage_error.hpp"
+#include "node/workbench.hpp"
 #include "render/error.hpp"
 
 namespace {
@@ -250,6 +251,53 @@ void add_replay(CLI::App& app, ReplayOptions& o) {
       ->check(CLI::Range(1e-3, 1e3));
 }
 
+// --type, --airspeed and --altitude of trim and modes
+void add_condition_options(CLI::App* command, ConditionOptions& c) {
+  command->add_option("--type", c.type,
+                      "The specification of this type (a data file holding several), or only "
+                      "the aircraft of this type (an exercise)");
+  command
+      ->add_option("--airspeed", c.airspeed_mps,
+                   "Airspeed, m/s (default: an exercise aircraft's, else 150)")
+      ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--altitude", c.altitude_m,
+                   "Altitude, m (default: an exercise aircraft's, else 1000)")
+      ->check(CLI::Range(-500.0, 20000.0));
+}
+
+void add_trim(CLI::App& app, TrimOptions& o) {
+  CLI::App* trim = app.add_subcommand(
+      "trim",
+      "Trim each piloted aircraft of an exercise, or a data file's specification, for steady "
+      "straight flight, level or at a flight path angle: alpha, pitch, elevator, throttle, "
+      "thrust, rpm and the margin to each limit. Exit 2, naming the limit, where none exists.");
+  trim->add_option("input", o.input, "Exercise file (.toml) or aircraft data file (.dat)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  add_condition_options(trim, o.condition);
+  trim->add_option("--flight-path-deg", o.condition.flight_path_deg,
+                   "Flight path angle, deg (> 0 climbing)")
+      ->capture_default_str()
+      ->check(CLI::Range(-30.0, 30.0));
+  trim->add_flag("--json", o.json, "Print one JSON object");
+}
+
+void add_modes(CLI::App& app, ModesOptions& o) {
+  CLI::App* modes = app.add_subcommand(
+      "modes",
+      "Linearise the full model about each aircraft's trim (central differences) and name its "
+      "modes from their eigenvectors: short period, phugoid, altitude, engine, dutch roll, roll, "
+      "spiral, heading; eigenvalue, omega_n, zeta, period, time constant, time to half or "
+      "double. Several files: side by side.");
+  modes->add_option("inputs", o.inputs, "Exercise files (.toml) and aircraft data files (.dat)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  add_condition_options(modes, o.condition);
+  modes->add_flag("--json", o.json, "Print one JSON object");
+  modes->add_flag("--matrices", o.matrices, "Also print A and B");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -271,6 +319,10 @@ int main(int argc, char** argv) {
   add_record(app, record_options);
   ReplayOptions replay_options;
   add_replay(app, replay_options);
+  TrimOptions trim_options;
+  add_trim(app, trim_options);
+  ModesOptions modes_options;
+  add_modes(app, modes_options);
 
   // a word that names no command gets said so, with the list
   if (argc > 1 && argv[1][0] != '-') {
@@ -295,6 +347,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("inspect")) return inspect(inspect_options);
     if (app.got_subcommand("record")) return record(record_options);
     if (app.got_subcommand("replay")) return replay(replay_options);
+    if (app.got_subcommand("trim")) return trim(trim_options);
+    if (app.got_subcommand("modes")) return modes(modes_options);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -152,9 +152,9 @@ std::complex<double> eigenvalue_from(const std::vector<Extremum>& e, std::size_t
 // flies the A-4 from trim with heun_step (quaternion method) for t_s seconds, the input
 // surface deflected by amplitude_rad from start_s for width_s, then the other way for width_s
 // when doublet; records the signal
-std::vector<double> fly_response(const A4& a4, LinearInput surface, double amplitude_rad,
-                                 bool doublet, double t_s, double dt_s,
-                                 const std::function<double(const State&, const Evaluation&)>& signal) {
+std::vector<double> fly_response(
+    const A4& a4, LinearInput surface, double amplitude_rad, bool doublet, double t_s, double dt_s,
+    const std::function<double(const State&, const Evaluation&)>& signal) {
   constexpr double kStartS = 0.5, kWidthS = 0.3;
   State s = a4.trim.state;
   std::vector<double> out;
@@ -174,7 +174,8 @@ std::vector<double> fly_response(const A4& a4, LinearInput surface, double ampli
 // omega_n and zeta of an eigenvalue agree with those of the mode named within 3 %
 void expect_agrees(const std::vector<Mode>& modes, const std::string& name,
                    std::complex<double> flown) {
-  const auto m = std::find_if(modes.begin(), modes.end(), [&](const Mode& x) { return x.name == name; });
+  const auto m =
+      std::find_if(modes.begin(), modes.end(), [&](const Mode& x) { return x.name == name; });
   ASSERT_NE(m, modes.end()) << name;
   const ModeFigures f = mode_figures(flown);
   constexpr double kAgreement = 0.03;
@@ -210,9 +211,9 @@ TEST(LinearModel, DutchRollOfAFlownRudderPulseMatchesTheEigenvalue) {
     beta_rate[i] = (beta[i + 1] - beta[i - 1]) / (2 * kDtS);
   }
   const std::vector<Extremum> e = extrema(beta_rate, kDtS, 3);
-  ASSERT_GE(e.size(), 4u);
-  expect_agrees(modes, "dutch roll", eigenvalue_from(e, 0));
-  expect_agrees(modes, "dutch roll", eigenvalue_from(e, 2));
+  ASSERT_GE(e.size(), 5u);
+  expect_agrees(modes, "dutch roll", eigenvalue_from(e, 1));
+  expect_agrees(modes, "dutch roll", eigenvalue_from(e, 3));
 }
 
 TEST(LinearModel, ModeFiguresOfKnownEigenvalues) {

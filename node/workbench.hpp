@@ -1,0 +1,62 @@
+#pragma once
+// The aerodynamics workbench: `disnode trim` (the steady flight condition and its margins) and
+// `disnode modes` (the linear model about it and its named modes), as text or JSON.
+//
+// Given an exercise, each piloted aircraft at its initial airspeed, altitude and heading; given
+// an aircraft data file, its specification (--type where it holds several) at 150 m/s and
+// 1000 m, heading 0; the options replace either.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dynamics/linear_model.hpp"
+#include "dynamics/model.hpp"
+#include "dynamics/trim.hpp"
+
+namespace disnode::node {
+
+// What the command line says of the flight condition; unset means the file's or the default.
+struct ConditionOptions {
+  std::optional<int> type;  // the specification (or, in an exercise, the aircraft) of this type
+  std::optional<double> airspeed_mps, altitude_m;
+  double flight_path_deg = 0;  // trim only
+};
+
+// One aircraft trimmed at its flight condition.
+struct TrimmedAircraft {
+  std::filesystem::path file;  // the file the specification came from
+  std::string name;            // the specification's ("A4")
+  int type = 0;
+  std::optional<int> id;  // the exercise's aircraft id; none for a bare data file
+  dyn::Airframe airframe;
+  double airspeed_mps = 0, altitude_m = 0, heading_rad = 0, flight_path_rad = 0;
+  dyn::Trim trim;
+};
+
+// The aircraft a file names at the options' condition, trimmed. Throws config::ParseError,
+// UsageError (no such type, no piloted aircraft) or dyn::TrimError.
+std::vector<TrimmedAircraft> trimmed_aircraft(const std::filesystem::path& input,
+                                              const ConditionOptions& condition);
+
+struct TrimOptions {
+  std::filesystem::path input;  // exercise (.toml) or aircraft data file (.dat)
+  ConditionOptions condition;
+  bool json = false;
+};
+
+// Prints the trim of each aircraft; returns the exit status. Throws on bad input (main.cpp).
+int trim(const TrimOptions& options);
+
+struct ModesOptions {
+  std::vector<std::filesystem::path> inputs;  // exercises and aircraft data files
+  ConditionOptions condition;
+  bool json = false;
+  bool matrices = false;  // also print A and B
+};
+
+// Prints the modes of each aircraft side by side; returns the exit status. Throws on bad input.
+int modes(const ModesOptions& options);
+
+}  // namespace disnode::node
