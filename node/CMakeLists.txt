@@ -8,5 +8,12 @@ target_link_libraries(disnode_node PUBLIC disnode::pdu disnode::dynamics disnode
                       disnode::render Boost::system spdlog::spdlog PkgConfig::PCAP CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 
+# scripts/plot_run.py goes into the program as text, so that `disnode plot` runs from anywhere
+set(plot_script ${PROJECT_SOURCE_DIR}/scripts/plot_run.py)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${plot_script})
+file(READ ${plot_script} DISNODE_PLOT_SCRIPT)
+configure_file(plot_script.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/node/plot_script.hpp @ONLY)
+target_include_directories(disnode_node PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
 add_executable(disnode main.cpp)
 target_link_libraries(disnode PRIVATE disnode::node)

@@ -12,6 +12,7 @@
 #include "node/dis_mapping.hpp"
 #include "node/local_flight.hpp"
 #include "node/pcap.hpp"
+#include "node/plot.hpp"
 
 namespace disnode::node {
 
@@ -87,9 +88,14 @@ int fly(const FlyOptions& options) {
   }
   LocalFlight flight(exercise, options.orientation, options.controls,
                      {.renormalise_quaternion = options.renormalise});
+  flight.set_test_inputs(options.test_inputs);
   dyn::Fleet& fleet = flight.fleet();
 
-  CsvWriter csv(options.out, kStateCsvHeader);
+  // with --plot and no --out file, the CSV goes beside the plots
+  const std::filesystem::path out =
+      options.plot && options.out == "-" ? *options.plot / "run.csv" : options.out;
+  if (options.plot) std::filesystem::create_directories(*options.plot);
+  CsvWriter csv(out, kStateCsvHeader);
   const double dt_s = 1.0 / options.rate_hz;
   const long frames = std::lround(options.duration_s * options.rate_hz);
   Progress progress(options.duration_s);
@@ -121,6 +127,14 @@ int fly(const FlyOptions& options) {
       std::fprintf(stderr, "aircraft %d frozen: %s\n", flight.setup(i).initial.id, reason);
       status = 1;
     }
+  }
+  if (options.plot) {
+    PlotOptions p;
+    p.run = out;
+    p.out = *options.plot;
+    p.linear = options.plot_linear;
+    p.exercise = options.input;
+    plot(p);
   }
   return status;
 }

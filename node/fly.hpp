@@ -4,7 +4,10 @@
 #include <filesystem>
 #include <optional>
 
+#include <vector>
+
 #include "dynamics/model.hpp"
+#include "node/test_input.hpp"
 
 namespace disnode::node {
 
@@ -18,6 +21,9 @@ struct FlyOptions {
   std::filesystem::path out = "-";            // CSV; "-" is standard output
   std::optional<std::filesystem::path> pdus;  // pcap of the ESPDUs the send policy emits
   int dis_version = 7;
+  std::vector<TestInput> test_inputs;         // added to every piloted aircraft's controls
+  std::optional<std::filesystem::path> plot;  // PNG time histories into this directory
+  bool plot_linear = false;                   // with the linear model's response over them
 };
 
 // Runs the offline flight; returns the process exit status. Throws on bad input (see main.cpp).

@@ -10,6 +10,7 @@
 #include "config/controls.hpp"
 #include "config/exercise.hpp"
 #include "dynamics/fleet.hpp"
+#include "node/test_input.hpp"
 
 namespace disnode::node {
 
@@ -32,7 +33,11 @@ class LocalFlight {
               const std::optional<std::filesystem::path>& controls_override = std::nullopt,
               dyn::FleetOptions fleet_options = {});
 
-  // Sets each piloted aircraft's controls to its schedule's at time t_s (from the start).
+  // Adds these test inputs to every piloted aircraft's controls from now on.
+  void set_test_inputs(std::vector<TestInput> inputs) { test_inputs_ = std::move(inputs); }
+
+  // Sets each piloted aircraft's controls to its schedule's at time t_s (from the start), plus
+  // the test inputs.
   void apply_controls(double t_s);
 
   dyn::Fleet& fleet() { return fleet_; }
@@ -47,6 +52,7 @@ class LocalFlight {
   std::vector<const config::Specification*> specs_;  // into the exercise, which outlives this
   std::vector<std::optional<config::ControlSchedule>> schedules_;
   std::vector<dyn::Controls> trim_controls_;
+  std::vector<TestInput> test_inputs_;
 };
 
 }  // namespace disnode::node

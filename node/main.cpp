@@ -16,6 +16,7 @@
 #include "node/fly.hpp"
 #include "node/inspect.hpp"
 #include "node/pcap.hpp"
+#include "node/plot.hpp"
 #include "node/record.hpp"
 #include "node/replay.hpp"
 #include "node/run.hpp"
@@ -91,6 +92,22 @@ void add_fly(CLI::App& app, FlyOptions& o) {
   fly->add_option("--dis-version", o.dis_version,
                   "DIS protocol version of those PDUs, 6 or 7 (default: the exercise's, 7)")
       ->check(CLI::IsMember({6, 7}));
+  fly->add_option_function<std::vector<std::string>>(
+         "--input",
+         [&o](const std::vector<std::string>& specs) {
+           for (const std::string& spec : specs) o.test_inputs.push_back(parse_test_input(spec));
+         },
+         "Test input on top of every piloted aircraft's controls, repeatable: "
+         "doublet:SURFACE:AMPLITUDE:START_S:WIDTH_S, pulse:SURFACE:AMPLITUDE:START_S:WIDTH_S or "
+         "step:SURFACE:AMPLITUDE:START_S; SURFACE elevator, aileron, rudder or throttle, "
+         "AMPLITUDE stick -1..1")
+      ->take_all();
+  add_path_option(fly, "--plot", o.plot,
+                  "Also plot each aircraft's time history into DIR/aircraft_<id>.png (the CSV "
+                  "goes to DIR/run.csv unless --out names a file)");
+  fly->add_flag("--linear", o.plot_linear,
+                "With --plot, draw the linear model's response to the same controls over it")
+      ->needs("--plot");
 }
 
 // --view cockpit|chase|tower|map
@@ -251,6 +268,22 @@ void add_replay(CLI::App& app, ReplayOptions& o) {
       ->check(CLI::Range(1e-3, 1e3));
 }
 
+void add_plot(CLI::App& app, PlotOptions& o) {
+  CLI::App* plot = app.add_subcommand(
+      "plot",
+      "Plot a run of disnode fly: one PNG per aircraft (alpha and beta; p, q, r; psi, theta, "
+      "phi; altitude and airspeed; the controls), drawn by matplotlib through /usr/bin/python3.");
+  plot->add_option("run", o.run, "The CSV of disnode fly")->required()->check(CLI::ExistingFile);
+  plot->add_option("--id", o.id, "Only this aircraft");
+  plot->add_option("--out", o.out, "Directory of the PNGs")->capture_default_str();
+  plot->add_flag("--linear", o.linear,
+                 "Draw the linear model's response to the same controls over the run (dashed)");
+  add_path_option(plot, "--exercise", o.exercise,
+                  "The exercise or aircraft file the run was flown from (for --linear)")
+      ->check(CLI::ExistingFile);
+  add_size_option(plot, o.width, o.height)->default_str("1000x1400");
+}
+
 // --type, --airspeed and --altitude of trim and modes
 void add_condition_options(CLI::App* command, ConditionOptions& c) {
   command->add_option("--type", c.type,
@@ -323,6 +356,8 @@ int main(int argc, char** argv) {
   add_trim(app, trim_options);
   ModesOptions modes_options;
   add_modes(app, modes_options);
+  PlotOptions plot_options;
+  add_plot(app, plot_options);
 
   // a word that names no command gets said so, with the list
   if (argc > 1 && argv[1][0] != '-') {
@@ -349,6 +384,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("replay")) return replay(replay_options);
     if (app.got_subcommand("trim")) return trim(trim_options);
     if (app.got_subcommand("modes")) return modes(modes_options);
+    if (app.got_subcommand("plot")) return plot(plot_options);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -254,9 +254,6 @@ void print_matrices(const TrimmedAircraft& a, const dyn::LinearModel& m) {
 
 std::vector<TrimmedAircraft> trimmed_aircraft(const fs::path& input,
                                               const ConditionOptions& condition) {
-  const double flight_path_rad = condition.flight_path_deg / kDegPerRad;
-  std::vector<TrimmedAircraft> out;
-
   // a data file: its specification at the options' condition
   if (is_data_file(input)) {
     const config::AircraftFile file = config::load_aircraft_file(input);
@@ -277,25 +274,31 @@ std::vector<TrimmedAircraft> trimmed_aircraft(const fs::path& input,
                             : "specifications of types " + types_of(file.specifications) +
                                   ": choose one with --type"));
     }
-    out.push_back(trimmed(input, *spec, std::nullopt,
-                          condition.airspeed_mps.value_or(kDefaultAirspeedMps),
-                          condition.altitude_m.value_or(kDefaultAltitudeM), 0, flight_path_rad));
-    return out;
+    return {trimmed(input, *spec, std::nullopt,
+                    condition.airspeed_mps.value_or(kDefaultAirspeedMps),
+                    condition.altitude_m.value_or(kDefaultAltitudeM), 0,
+                    condition.flight_path_deg / kDegPerRad)};
   }
 
   // an exercise: each piloted aircraft (of the type asked for) where it starts
-  const config::Exercise exercise = config::load_exercise(input);
+  return piloted_aircraft(config::load_exercise(input), condition);
+}
+
+std::vector<TrimmedAircraft> piloted_aircraft(const config::Exercise& exercise,
+                                              const ConditionOptions& condition) {
+  const double flight_path_rad = condition.flight_path_deg / kDegPerRad;
+  std::vector<TrimmedAircraft> out;
   for (const config::AircraftSetup& setup : exercise.aircraft) {
     const dyn::InitialState& s = setup.initial;
     if (s.status != dyn::FlightStatus::piloted) continue;
     if (condition.type && s.type != *condition.type) continue;
-    out.push_back(trimmed(input, *exercise.find_specification(s.type), s.id,
+    out.push_back(trimmed(exercise.path, *exercise.find_specification(s.type), s.id,
                           condition.airspeed_mps.value_or(s.velocity_body_mps.norm()),
                           condition.altitude_m.value_or(-s.position_ned_m[2]), s.heading_rad,
                           flight_path_rad));
   }
   if (out.empty()) {
-    throw UsageError(input.string() + ": no piloted aircraft" +
+    throw UsageError(exercise.path.string() + ": no piloted aircraft" +
                      (condition.type ? " of type " + std::to_string(*condition.type) : "") +
                      " to trim (status 0)");
   }

@@ -15,7 +15,12 @@
 #include "dynamics/model.hpp"
 #include "dynamics/trim.hpp"
 
-namespace disnode::node {
+namespace disnode {
+namespace config {
+struct Exercise;
+}
+
+namespace node {
 
 // What the command line says of the flight condition; unset means the file's or the default.
 struct ConditionOptions {
@@ -34,6 +39,11 @@ struct TrimmedAircraft {
   double airspeed_mps = 0, altitude_m = 0, heading_rad = 0, flight_path_rad = 0;
   dyn::Trim trim;
 };
+
+// Each piloted aircraft of an exercise (of condition.type, if set) trimmed where it starts, or
+// at the condition's airspeed and altitude: as the fleet trims it. Throws dyn::TrimError.
+std::vector<TrimmedAircraft> piloted_aircraft(const config::Exercise& exercise,
+                                              const ConditionOptions& condition);
 
 // The aircraft a file names at the options' condition, trimmed. Throws config::ParseError,
 // UsageError (no such type, no piloted aircraft) or dyn::TrimError.
@@ -59,4 +69,5 @@ struct ModesOptions {
 // Prints the modes of each aircraft side by side; returns the exit status. Throws on bad input.
 int modes(const ModesOptions& options);
 
-}  // namespace disnode::node
+}  // namespace node
+}  // namespace disnode

@@ -1,0 +1,223 @@
+#include "node/plot.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "config/exercise.hpp"
+#include "config/text.hpp"
+#include "dynamics/linear_model.hpp"
+#include "node/csv_writer.hpp"
+#include "node/plot_script.hpp"
+#include "node/usage_error.hpp"
+#include "node/workbench.hpp"
+
+extern char** environ;
+
+namespace disnode::node {
+namespace {
+
+namespace fs = std::filesystem;
+
+// the interpreter that runs the plotter; DISNODE_PYTHON replaces it
+constexpr const char* kPython = "/usr/bin/python3";
+// the plotter's exit status when matplotlib is missing
+constexpr int kNoMatplotlib = 3;
+
+// the columns of a run that the linear overlay reads, by aircraft id
+constexpr const char* kColumns[] = {"t",        "id",      "alpha",  "vt",
+                                    "elevator", "aileron", "rudder", "throttle"};
+struct Run {
+  std::map<int, std::vector<std::array<double, std::size(kColumns)>>> rows;
+};
+
+// reads a run's CSV: the header must hold kColumns; every cell a number
+Run read_run(const fs::path& path) {
+  const std::string text = config::read_text_file(path);
+  config::LineReader lines(text);
+  const std::optional<config::Line> header = lines.next();
+  if (!header) throw config::ParseError({path, 0}, "expected the CSV of disnode fly, got nothing");
+
+  // where each column is
+  std::vector<std::string> names;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = header->text.find(',', start);
+    names.emplace_back(header->text.substr(start, comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  std::array<std::size_t, std::size(kColumns)> index{};
+  for (std::size_t k = 0; k < std::size(kColumns); ++k) {
+    const auto at = std::find(names.begin(), names.end(), kColumns[k]);
+    if (at == names.end()) {
+      throw config::ParseError(
+          {path, header->number},
+          std::string("expected the header of disnode fly: no column '") + kColumns[k] + "'");
+    }
+    index[k] = static_cast<std::size_t>(at - names.begin());
+  }
+
+  // the rows
+  Run run;
+  while (const std::optional<config::Line> line = lines.next()) {
+    std::vector<std::string_view> cells;
+    for (std::size_t start = 0;;) {
+      const std::size_t comma = line->text.find(',', start);
+      cells.push_back(line->text.substr(start, comma - start));
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+    if (cells.size() != names.size()) {
+      throw config::ParseError({path, line->number}, "expected " + std::to_string(names.size()) +
+                                                         " cells, got " +
+                                                         std::to_string(cells.size()));
+    }
+    std::array<double, std::size(kColumns)> row{};
+    for (std::size_t k = 0; k < std::size(kColumns); ++k) {
+      row[k] = config::expect_number(cells[index[k]], {}, {path, line->number}, kColumns[k]);
+    }
+    run.rows[static_cast<int>(row[1])].push_back(row);
+  }
+  return run;
+}
+
+// the linear model's response to the controls of one aircraft's rows, as columns of the run
+void write_linear(const TrimmedAircraft& a,
+                  const std::vector<std::array<double, std::size(kColumns)>>& rows,
+                  const fs::path& run_path, const fs::path& out) {
+  // the run must start from this trim
+  const dyn::Trim& trim = a.trim;
+  const double alpha0 = rows[0][2], vt0 = rows[0][3];
+  if (std::abs(alpha0 - trim.alpha_rad) > 1e-6 || std::abs(vt0 - a.airspeed_mps) > 1e-6) {
+    throw UsageError(run_path.string() + ": aircraft " + std::to_string(*a.id) +
+                     " did not start from the trim of " + a.file.string() + " (alpha " +
+                     config::format_number(alpha0) + " rad, not " +
+                     config::format_number(trim.alpha_rad) + "): was the run flown from it?");
+  }
+  if (rows.size() < 2) return;
+
+  // the controls of each frame, held over it, as deviations from the trim
+  std::vector<dyn::InputVector> du;
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    const auto& r = rows[k];
+    du.push_back({r[4] - trim.elevator_rad, r[5], r[6], r[7] - trim.controls.throttle});
+  }
+  const double dt_s = rows[1][0] - rows[0][0];
+  const dyn::LinearModel model = dyn::linearise(a.airframe, trim);
+  const std::vector<dyn::StateVector> x = dyn::simulate(model, du, dt_s);
+
+  // the run's variables, to first order in the deviations
+  const double u0 = trim.state.velocity_body_mps[0], w0 = trim.state.velocity_body_mps[2];
+  CsvWriter csv(out, "t,alpha,beta,p,q,r,psi,theta,phi,altitude,vt");
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const dyn::StateVector& d = x[k];
+    csv.field(rows[k][0]);
+    csv.field(trim.alpha_rad + (u0 * d[dyn::kLw] - w0 * d[dyn::kLu]) / (u0 * u0 + w0 * w0));
+    csv.field(d[dyn::kLv] / u0);
+    csv.field(d[dyn::kLp]);
+    csv.field(d[dyn::kLq]);
+    csv.field(d[dyn::kLr]);
+    csv.field(trim.state.euler.psi_rad + d[dyn::kLpsi]);
+    csv.field(trim.pitch_rad + d[dyn::kLtheta]);
+    csv.field(d[dyn::kLphi]);
+    csv.field(a.altitude_m + d[dyn::kLaltitude]);
+    csv.field(a.airspeed_mps + (u0 * d[dyn::kLu] + w0 * d[dyn::kLw]) / a.airspeed_mps);
+    csv.end_row();
+  }
+  csv.flush();
+}
+
+// runs the plotter with these arguments, its script on standard input; returns its status
+int run_plotter(const std::vector<std::string>& args) {
+  const char* env = std::getenv("DISNODE_PYTHON");
+  const std::string python = env != nullptr && *env != '\0' ? env : kPython;
+  const std::string how = "apt-get install python3-matplotlib (scripts/setup installs it)";
+  std::vector<char*> argv{const_cast<char*>(python.c_str()), const_cast<char*>("-")};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+
+  // python3 - ARGS < script
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) throw std::runtime_error("cannot make a pipe for the plotter");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
+  posix_spawn_file_actions_addclose(&actions, pipe_fds[1]);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(pipe_fds[0]);
+  if (spawned != 0) {
+    close(pipe_fds[1]);
+    throw std::runtime_error("plotting needs " + python + " with matplotlib (" +
+                             std::strerror(spawned) + "): " + how);
+  }
+  const std::string_view script = kPlotScript;
+  for (std::size_t done = 0; done < script.size();) {
+    const ssize_t n = write(pipe_fds[1], script.data() + done, script.size() - done);
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  close(pipe_fds[1]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code == kNoMatplotlib) {
+    throw std::runtime_error("plotting needs matplotlib for " + python + ": " + how);
+  }
+  if (code != 0)
+    throw std::runtime_error("the plotter failed (" + python + ", status " + std::to_string(code) +
+                             ")");
+  return 0;
+}
+
+}  // namespace
+
+int plot(const PlotOptions& options) {
+  // the run, checked here so that bad input is named with its line
+  const Run run = read_run(options.run);
+  if (run.rows.empty()) throw UsageError(options.run.string() + ": the run has no rows");
+  if (options.id && run.rows.count(*options.id) == 0) {
+    throw UsageError("--id " + std::to_string(*options.id) + ": " + options.run.string() +
+                     " has no rows of that aircraft");
+  }
+  if (options.linear && !options.exercise) {
+    throw UsageError("--linear needs --exercise FILE, the exercise or aircraft file that " +
+                     options.run.string() + " was flown from");
+  }
+  std::error_code error;
+  fs::create_directories(options.out, error);
+  if (error || !fs::is_directory(options.out)) {
+    throw UsageError("--out " + options.out.string() + ": cannot make the directory");
+  }
+
+  std::vector<std::string> args{
+      options.run.string(), "--out", options.out.string(), "--size",
+      std::to_string(options.width) + "x" + std::to_string(options.height)};
+  if (options.id) args.insert(args.end(), {"--id", std::to_string(*options.id)});
+
+  // the linear model of each piloted aircraft plotted, about the trim it was flown from
+  if (options.linear) {
+    const config::Exercise exercise = config::load_exercise(*options.exercise);
+    for (const TrimmedAircraft& a : piloted_aircraft(exercise, {})) {
+      const auto rows = run.rows.find(*a.id);
+      if (rows == run.rows.end() || (options.id && *a.id != *options.id)) continue;
+      const fs::path out = options.out / ("aircraft_" + std::to_string(*a.id) + "_linear.csv");
+      write_linear(a, rows->second, options.run, out);
+      args.insert(args.end(), {"--linear", std::to_string(*a.id) + "=" + out.string()});
+    }
+  }
+  return run_plotter(args);
+}
+
+}  // namespace disnode::node

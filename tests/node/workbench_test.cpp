@@ -1,0 +1,267 @@
+// The aerodynamics workbench: modes of the shipped aircraft named from their eigenvectors and
+// against the Lanchester phugoid, `disnode trim` and `modes` as a user runs them (JSON, nulls,
+// bad input), `fly --input`, and `disnode plot` writing PNGs of the size asked with curves in
+// them, or saying how to install matplotlib.
+
+#include "node/workbench.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "command.hpp"
+#include "node/test_input.hpp"
+#include "render/image.hpp"
+
+namespace disnode::node {
+namespace {
+
+namespace fs = std::filesystem;
+using disnode::testing::run_disnode;
+
+const std::string kConfig = DISNODE_SOURCE_DIR "/config";
+
+// each shipped aircraft at a condition it trims at: its data file's reference flight
+struct Shipped {
+  const char* file;
+  double airspeed_mps, altitude_m;
+};
+constexpr Shipped kShipped[] = {
+    {"a4.dat", 150, 1000}, {"navion.dat", 53.6, 457}, {"b747.dat", 205, 6096}};
+
+const dyn::Mode& mode_named(const std::vector<dyn::Mode>& modes, const std::string& name) {
+  for (const dyn::Mode& m : modes) {
+    if (m.name == name) return m;
+  }
+  throw std::runtime_error("no mode " + name);
+}
+
+TEST(Workbench, EachModeOfEachShippedAircraftIsNamedOnceWhereItsEigenvectorShowsIt) {
+  for (const Shipped& s : kShipped) {
+    SCOPED_TRACE(s.file);
+    const std::vector<TrimmedAircraft> aircraft = trimmed_aircraft(
+        kConfig + "/aircraft/" + s.file,
+        {.type = std::nullopt, .airspeed_mps = s.airspeed_mps, .altitude_m = s.altitude_m});
+    ASSERT_EQ(aircraft.size(), 1u);
+    const std::vector<dyn::Mode> modes =
+        dyn::analyse_modes(aircraft[0].airframe, aircraft[0].trim).modes;
+
+    // each name once
+    std::multiset<std::string> names;
+    for (const dyn::Mode& m : modes) names.insert(m.name);
+    for (const char* name : dyn::kModeNames) EXPECT_EQ(names.count(name), 1u) << name;
+    EXPECT_EQ(modes.size(), std::size(dyn::kModeNames));
+
+    // the eigenvectors (angle-scaled magnitudes) show what the names say
+    const auto mag = [&](const char* name, int k) {
+      return std::abs(mode_named(modes, name).eigenvector[k]);
+    };
+    using namespace dyn;
+    EXPECT_GT(mag("short period", kLw), 3 * mag("short period", kLu));  // alpha, not speed
+    EXPECT_GT(mag("short period", kLq), 3 * mag("short period", kLu));
+    EXPECT_GT(mag("phugoid", kLu), 3 * mag("phugoid", kLw));  // speed and pitch, not alpha
+    EXPECT_GT(mag("phugoid", kLtheta), 3 * mag("phugoid", kLw));
+    EXPECT_GT(mag("altitude", kLaltitude), 0.9);
+    EXPECT_GT(mag("engine", kLrpm), 0.9);
+    EXPECT_GT(mag("dutch roll", kLv), 0.1);  // sideslip and yaw rate
+    EXPECT_GT(mag("dutch roll", kLr), 0.1);
+    EXPECT_GT(mag("roll", kLphi), 5 * mag("roll", kLpsi));  // bank, hardly any heading
+    EXPECT_GT(mag("spiral", kLpsi), mag("spiral", kLphi));  // heading more than bank
+    EXPECT_GT(mag("heading", kLpsi), 0.999);
+    for (const char* name : {"short period", "phugoid", "altitude", "engine"}) {
+      EXPECT_TRUE(mode_named(modes, name).longitudinal) << name;
+    }
+    for (const char* name : {"dutch roll", "roll", "spiral", "heading"}) {
+      EXPECT_FALSE(mode_named(modes, name).longitudinal) << name;
+    }
+
+    // oscillatory modes oscillate; the short period is far faster than the phugoid, whose
+    // frequency is near Lanchester's sqrt(2) g / V (which neglects the change of drag and
+    // thrust with speed: Nelson's own Navion figure, 0.21 rad/s at 176 ft/s, is 0.81 of it)
+    EXPECT_GT(mode_named(modes, "short period").eigenvalue.imag(), 0);
+    EXPECT_GT(mode_named(modes, "dutch roll").eigenvalue.imag(), 0);
+    const double phugoid = *mode_named(modes, "phugoid").figures.omega_n_radps;
+    EXPECT_GT(*mode_named(modes, "short period").figures.omega_n_radps, 5 * phugoid);
+    EXPECT_NEAR(phugoid / (std::sqrt(2.0) * dyn::kGravityMps2 / s.airspeed_mps), 1, 0.2);
+    EXPECT_GT(std::abs(mode_named(modes, "roll").eigenvalue),
+              10 * std::abs(mode_named(modes, "spiral").eigenvalue));
+  }
+}
+
+TEST(Workbench, TestInputsAreTheirShapes) {
+  const TestInput doublet = parse_test_input("doublet:elevator:0.2:1:0.5");
+  const TestInput step = parse_test_input("step:throttle:-0.1:2");
+  const TestInput pulse = parse_test_input("pulse:rudder:0.3:1.5:1");
+  const std::vector<TestInput> all{doublet, step, pulse, parse_test_input("pulse:aileron:1:0:1")};
+  const auto at = [&](double t) { return test_input_offset(all, t); };
+  EXPECT_EQ(at(0.99).elevator, 0);
+  EXPECT_EQ(at(1.2).elevator, 0.2);
+  EXPECT_EQ(at(1.7).elevator, -0.2);
+  EXPECT_EQ(at(2.0).elevator, 0);
+  EXPECT_EQ(at(1.99).throttle, 0);
+  EXPECT_EQ(at(100).throttle, -0.1);
+  EXPECT_EQ(at(1.4).rudder, 0);
+  EXPECT_EQ(at(2.4).rudder, 0.3);
+  EXPECT_EQ(at(2.6).rudder, 0);
+  EXPECT_EQ(at(0.5).aileron, 1);
+  EXPECT_EQ(at(1.0).aileron, 0);
+}
+
+// the one line a command printed, its exit status 2, naming what
+void expect_bad_input(const std::string& args, const std::string& named) {
+  const testing::CommandResult r = run_disnode(args);
+  EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+  EXPECT_EQ(r.output.rfind("error: ", 0), 0u) << args << "\n" << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(named), std::string::npos) << args << "\n" << r.output;
+}
+
+TEST(Workbench, BadInputExitsTwoWithOneLineNamingIt) {
+  const std::string navion = kConfig + "/aircraft/navion.dat";
+  expect_bad_input("trim " + navion, "throttle");  // 150 m/s is too fast for a Navion
+  expect_bad_input("trim " + navion + " --airspeed 20", "angle of attack");  // too slow
+  expect_bad_input("trim " + navion + " --airspeed 50 --flight-path-deg 10", "climb");
+  expect_bad_input("modes " + navion + " --type 4", "--type 4");
+  expect_bad_input("trim " + kConfig + "/exercises/node_b.toml", "no piloted aircraft");
+  expect_bad_input("fly " + navion + " --input doublet:flap:0.1:1:1", "--input doublet:flap");
+  expect_bad_input("fly " + navion + " --input step:elevator:2:1", "AMPLITUDE");
+  expect_bad_input("fly " + navion + " --input pulse:elevator:0.1:1", "WIDTH_S");
+  expect_bad_input("plot " + navion, "navion.dat:");
+}
+
+nlohmann::json json_of(const std::string& args) {
+  const testing::CommandResult r = run_disnode(args);
+  EXPECT_EQ(r.status, 0) << r.output;
+  return nlohmann::json::parse(r.output);
+}
+
+TEST(Workbench, TrimJsonIsAnEquilibriumWithItsMargins) {
+  const nlohmann::json j = json_of("trim " + kConfig +
+                                   "/aircraft/navion.dat --airspeed 50 --altitude 500 "
+                                   "--flight-path-deg 3 --json");
+  const nlohmann::json& t = j["aircraft"][0]["trim"];
+  EXPECT_NEAR(t["pitch_deg"].get<double>() - t["alpha_deg"].get<double>(), 3, 1e-12);
+  EXPECT_LT(t["residual_mps2"].get<double>(), 1e-9);
+  EXPECT_NEAR(t["margins"]["throttle"].get<double>(), 1 - t["throttle"].get<double>(), 1e-12);
+  EXPECT_NEAR(t["margins"]["thrust_n"].get<double>(),
+              t["limits"]["thrust_n"].get<double>() - t["thrust_n"].get<double>(), 1e-9);
+  EXPECT_GT(t["margins"]["thrust_n"].get<double>(), 0);
+  EXPECT_EQ(j["aircraft"][0]["airspeed_mps"], 50.0);
+}
+
+TEST(Workbench, ModesJsonHasEveryModeWithNullsWhereAFigureDoesNotApply) {
+  const nlohmann::json j = json_of("modes " + kConfig + "/exercises/a4_solo.toml " + kConfig +
+                                   "/aircraft/b747.dat --airspeed 200 --json --matrices");
+  ASSERT_EQ(j["aircraft"].size(), 2u);
+  for (const nlohmann::json& a : j["aircraft"]) {
+    EXPECT_EQ(a["airspeed_mps"], 200.0);
+    EXPECT_EQ(a["modes"].size(), std::size(dyn::kModeNames));
+    EXPECT_EQ(a["a"].size(), 11u);
+    EXPECT_EQ(a["b"][0].size(), 4u);
+    EXPECT_LT(a["linearisation"]["step_change"].get<double>(), 1e-6);
+    for (const nlohmann::json& m : a["modes"]) {
+      const bool oscillatory = m["eigenvalue"][1].get<double>() != 0;
+      EXPECT_EQ(m["period_s"].is_null(), !oscillatory) << m;
+      EXPECT_EQ(m["zeta"].is_null(), !oscillatory) << m;
+      // heading is neutral: neither; every other mode halves or doubles
+      if (m["name"] == "heading") {
+        EXPECT_TRUE(m["time_to_half_s"].is_null() && m["time_to_double_s"].is_null()) << m;
+      } else {
+        EXPECT_NE(m["time_to_half_s"].is_null(), m["time_to_double_s"].is_null()) << m;
+      }
+    }
+  }
+  EXPECT_EQ(j["aircraft"][0]["id"], 1);
+  EXPECT_TRUE(j["aircraft"][1]["id"].is_null());
+}
+
+class PlotCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("disnode_plot_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+// distinct colours of an image, up to a limit
+std::size_t colours_in(const render::Image& image) {
+  std::set<std::uint32_t> seen;
+  for (std::size_t i = 0; i + 3 < image.rgba.size() && seen.size() < 1000; i += 4) {
+    seen.insert(static_cast<std::uint32_t>(image.rgba[i] << 16 | image.rgba[i + 1] << 8 |
+                                           image.rgba[i + 2]));
+  }
+  return seen.size();
+}
+
+TEST_F(PlotCommand, FlyPlotsAPngOfTheSizeAskedWithCurvesAndTheLinearOverlay) {
+  const fs::path run = dir_ / "a4.csv";
+  const std::string exercise = kConfig + "/exercises/a4_solo.toml";
+  const testing::CommandResult fly =
+      run_disnode("fly " + exercise + " --duration 6 --input doublet:elevator:0.05:1:0.5 --out " +
+                  run.string());
+  ASSERT_EQ(fly.status, 0) << fly.output;
+  const testing::CommandResult r =
+      run_disnode("plot " + run.string() + " --out " + (dir_ / "plots").string() +
+                  " --size 640x720 --linear --exercise " + exercise);
+  ASSERT_EQ(r.status, 0) << r.output;
+
+  const render::Image png = render::read_png(dir_ / "plots" / "aircraft_1.png");
+  EXPECT_EQ(png.width, 640);
+  EXPECT_EQ(png.height, 720);
+  EXPECT_GT(colours_in(png), 50u);  // curves in several colours, antialiased: not a blank page
+  // the middle of the top panel (alpha and beta) is not all background
+  std::size_t ink = 0;
+  for (int y = 40; y < 150; ++y) {
+    for (int x = 100; x < 600; ++x)
+      ink += png.at(x, y) == render::Rgba8{255, 255, 255, 255} ? 0 : 1;
+  }
+  EXPECT_GT(ink, 500u);
+
+  // the linear response starts at the trim and follows the doublet while it is small
+  std::ifstream linear(dir_ / "plots" / "aircraft_1_linear.csv");
+  std::string header;
+  std::getline(linear, header);
+  EXPECT_EQ(header, "t,alpha,beta,p,q,r,psi,theta,phi,altitude,vt");
+  std::size_t rows = 0;
+  for (std::string line; std::getline(linear, line);) ++rows;
+  EXPECT_EQ(rows, 6u * 60 + 1);
+}
+
+TEST_F(PlotCommand, WithoutMatplotlibItSaysHowToInstallIt) {
+  const fs::path run = dir_ / "a4.csv";
+  ASSERT_EQ(
+      run_disnode("fly " + kConfig + "/exercises/a4_solo.toml --duration 1 --out " + run.string())
+          .status,
+      0);
+  // python3 -S: without the site packages, where Debian puts matplotlib
+  const fs::path python = dir_ / "python_without_site";
+  std::ofstream(python) << "#!/bin/sh\nexec /usr/bin/python3 -S \"$@\"\n";
+  fs::permissions(python, fs::perms::owner_all);
+  ASSERT_EQ(run_disnode("plot " + run.string() + " --out " + dir_.string()).status, 0);
+  const std::string command = "DISNODE_PYTHON=" + python.string() +
+                              " " DISNODE_BIN_DIR "/disnode plot " + run.string() + " --out " +
+                              dir_.string() + " 2>&1";
+  std::FILE* p = popen(command.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string output;
+  char buffer[512];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, p)) > 0;) output.append(buffer, n);
+  const int status = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+  EXPECT_NE(output.find("apt-get install python3-matplotlib"), std::string::npos) << output;
+  EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), 1) << output;
+}
+
+}  // namespace
+}  // namespace disnode::node
