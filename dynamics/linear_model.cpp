@@ -13,6 +13,8 @@ using ComplexVector = Eigen::Matrix<std::complex<double>, kLinearStates, 1>;
 
 // an eigenvalue whose modulus is below this (1/s) is neutral: no time constant
 constexpr double kNeutralRps = 1e-9;
+// the largest other component of the heading mode's angle-scaled eigenvector
+constexpr double kPureHeading = 1e-8;
 // the floor of |lambda| (1/s) in the relative eigenvalue changes of ModeAnalysis
 constexpr double kEigenvalueFloorRps = 1e-3;
 
@@ -75,9 +77,12 @@ std::string name_of(const ComplexVector& v, std::complex<double> eigenvalue, boo
     return m[kLw] > m[kLu] ? "short period" : "phugoid";
   }
   // dutch roll oscillates; roll is more bank than heading, spiral more heading than bank, and
-  // heading is all heading
+  // heading is nothing but heading (nothing depends on psi: its column of A is 0), while a
+  // spiral's bank, however slow it is, is |lambda| V / g of its heading
   if (oscillatory) return "dutch roll";
-  if (m[kLpsi] > 1 - 1e-6) return "heading";
+  StateVector others = m;
+  others[kLpsi] = 0;
+  if (others.maxCoeff() < kPureHeading) return "heading";
   return m[kLphi] > m[kLpsi] ? "roll" : "spiral";
 }
 

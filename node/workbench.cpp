@@ -159,7 +159,7 @@ class Table {
  public:
   explicit Table(std::size_t columns) : columns_(columns) {}
   void row(const std::string& label, const std::vector<std::string>& cells) {
-    std::printf("%-26s", label.c_str());
+    std::printf("%-30s", label.c_str());
     for (std::size_t i = 0; i < columns_; ++i) {
       std::printf("  %-24s", i < cells.size() ? cells[i].c_str() : "");
     }

@@ -121,11 +121,16 @@ TEST(LinearModel, TheA4LinearisationHasConvergedAndIsUncoupled) {
   EXPECT_LT(analysis.coupling, 1e-9);
 }
 
-TEST(LinearModel, EveryA4ModeIsNamedOnceFromItsEigenvector) {
-  const A4 a4;
-  const std::vector<Mode> modes = analyse_modes(a4.af, a4.trim).modes;
-  ASSERT_EQ(modes.size(), std::size(kModeNames));
-  for (std::size_t i = 0; i < modes.size(); ++i) EXPECT_EQ(modes[i].name, kModeNames[i]);
+TEST(LinearModel, EveryA4ModeIsNamedOnceAtEverySpeed) {
+  // through the speed where the spiral turns stable (about 91 m/s near the ground), where its
+  // eigenvalue passes 0 beside the heading's
+  const Airframe af = make_airframe(test::a4_spec());
+  for (double v = 70; v <= 250; v += 0.5) {
+    const Trim trim = trim_level_flight(af, v, {0, 0, -91}, 0, "A-4");
+    const std::vector<Mode> modes = analyse_modes(af, trim).modes;
+    ASSERT_EQ(modes.size(), std::size(kModeNames)) << v;
+    for (std::size_t i = 0; i < modes.size(); ++i) EXPECT_EQ(modes[i].name, kModeNames[i]) << v;
+  }
 }
 
 // the extrema of a sampled signal after t0_s: times by parabolic interpolation, and values
