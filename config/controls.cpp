@@ -14,18 +14,6 @@ constexpr std::array<std::string_view, 5> kColumns = {"t", "elevator", "aileron"
 constexpr std::uint8_t kAllFromBefore = 0b1111;
 constexpr std::string_view kTrim = "trim";
 
-// the cells of a CSV line, each trimmed
-std::vector<std::string_view> split_cells(std::string_view text) {
-  std::vector<std::string_view> cells;
-  while (true) {
-    const auto comma = text.find(',');
-    cells.push_back(trim(text.substr(0, comma)));
-    if (comma == std::string_view::npos) break;
-    text.remove_prefix(comma + 1);
-  }
-  return cells;
-}
-
 // the control a column sets (Controls or const Controls)
 template <typename C>
 auto& control(C& controls, std::size_t column) {
@@ -50,7 +38,7 @@ ControlSchedule parse_controls(std::string_view text, const std::filesystem::pat
   const auto header = lines.next();
   const std::string expected_header = join({kColumns.begin(), kColumns.end()}, ",");
   if (!header) throw ParseError({path, 0}, "expected the header line " + expected_header);
-  const auto names = split_cells(header->text);
+  const auto names = split_at(header->text, ',');
   if (!std::equal(names.begin(), names.end(), kColumns.begin(), kColumns.end())) {
     fail_expected({path, header->number}, "header", expected_header, in_quotes(header->text));
   }
@@ -61,7 +49,7 @@ ControlSchedule parse_controls(std::string_view text, const std::filesystem::pat
   step.from_before = kAllFromBefore;
   while (const auto line = lines.next()) {
     const SourceLocation where{path, line->number};
-    const auto cells = split_cells(line->text);
+    const auto cells = split_at(line->text, ',');
     if (cells.size() != kColumns.size()) {
       fail_expected(where, "row", std::to_string(kColumns.size()) + " comma-separated cells",
                     std::to_string(cells.size()));

@@ -49,6 +49,9 @@ std::string_view trim(std::string_view text);
 // The text split at runs of spaces and tabs; no empty tokens.
 std::vector<std::string_view> split_whitespace(std::string_view text);
 
+// The text split at each separator, each piece trimmed: split_at("a, b,", ',') is {"a", "b", ""}.
+std::vector<std::string_view> split_at(std::string_view text, char separator);
+
 // Whether two texts are equal but for the case of ASCII letters.
 bool equals_ignoring_case(std::string_view a, std::string_view b);
 

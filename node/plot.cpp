@@ -48,13 +48,7 @@ Run read_run(const fs::path& path) {
   if (!header) throw config::ParseError({path, 0}, "expected the CSV of disnode fly, got nothing");
 
   // where each column is
-  std::vector<std::string> names;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = header->text.find(',', start);
-    names.emplace_back(header->text.substr(start, comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<std::string_view> names = config::split_at(header->text, ',');
   std::array<std::size_t, std::size(kColumns)> index{};
   for (std::size_t k = 0; k < std::size(kColumns); ++k) {
     const auto at = std::find(names.begin(), names.end(), kColumns[k]);
@@ -69,13 +63,7 @@ Run read_run(const fs::path& path) {
   // the rows
   Run run;
   while (const std::optional<config::Line> line = lines.next()) {
-    std::vector<std::string_view> cells;
-    for (std::size_t start = 0;;) {
-      const std::size_t comma = line->text.find(',', start);
-      cells.push_back(line->text.substr(start, comma - start));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
+    const std::vector<std::string_view> cells = config::split_at(line->text, ',');
     if (cells.size() != names.size()) {
       throw config::ParseError({path, line->number}, "expected " + std::to_string(names.size()) +
                                                          " cells, got " +

@@ -6,26 +6,11 @@
 #include "node/usage_error.hpp"
 
 namespace disnode::node {
-namespace {
-
-// the fields of a spec between its colons
-std::vector<std::string_view> fields_of(std::string_view spec) {
-  std::vector<std::string_view> out;
-  for (std::size_t start = 0;;) {
-    const std::size_t colon = spec.find(':', start);
-    out.push_back(spec.substr(start, colon - start));
-    if (colon == std::string_view::npos) return out;
-    start = colon + 1;
-  }
-}
-
-}  // namespace
-
 TestInput parse_test_input(std::string_view spec) {
   const auto fail = [&](const std::string& what) {
     return UsageError("--input " + std::string(spec) + ": " + what);
   };
-  const std::vector<std::string_view> f = fields_of(spec);
+  const std::vector<std::string_view> f = config::split_at(spec, ':');
   TestInput in;
 
   // shape and surface
