@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -197,6 +198,13 @@ int plot(const PlotOptions& options) {
   // the linear model of each piloted aircraft plotted, about the trim it was flown from
   if (options.linear) {
     const config::Exercise exercise = config::load_exercise(*options.exercise);
+    const bool any_piloted =
+        std::any_of(exercise.aircraft.begin(), exercise.aircraft.end(),
+                    [](const auto& a) { return a.initial.status == dyn::FlightStatus::piloted; });
+    if (!any_piloted) {
+      throw UsageError("--linear: " + options.exercise->string() +
+                       " flies no piloted aircraft, and only those have a linear model");
+    }
     for (const TrimmedAircraft& a : piloted_aircraft(exercise, {})) {
       const auto rows = run.rows.find(*a.id);
       if (rows == run.rows.end() || (options.id && *a.id != *options.id)) continue;
