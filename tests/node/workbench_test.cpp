@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -194,14 +195,18 @@ class PlotCommand : public ::testing::Test {
   fs::path dir_;
 };
 
-// distinct colours of an image, up to a limit
-std::size_t colours_in(const render::Image& image) {
-  std::set<std::uint32_t> seen;
-  for (std::size_t i = 0; i + 3 < image.rgba.size() && seen.size() < 1000; i += 4) {
-    seen.insert(static_cast<std::uint32_t>(image.rgba[i] << 16 | image.rgba[i + 1] << 8 |
-                                           image.rgba[i + 2]));
+// pixels of a colour, not grey: the curves (axes, ticks and text are black and grey) in rows
+// y0..y1 of an image
+std::size_t coloured_pixels(const render::Image& image, int y0, int y1) {
+  std::size_t count = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const render::Rgba8 c = image.at(x, y);
+      const int hi = std::max({c.r, c.g, c.b}), lo = std::min({c.r, c.g, c.b});
+      count += hi - lo > 80 ? 1 : 0;
+    }
   }
-  return seen.size();
+  return count;
 }
 
 TEST_F(PlotCommand, FlyPlotsAPngOfTheSizeAskedWithCurvesAndTheLinearOverlay) {
@@ -219,14 +224,10 @@ TEST_F(PlotCommand, FlyPlotsAPngOfTheSizeAskedWithCurvesAndTheLinearOverlay) {
   const render::Image png = render::read_png(dir_ / "plots" / "aircraft_1.png");
   EXPECT_EQ(png.width, 640);
   EXPECT_EQ(png.height, 720);
-  EXPECT_GT(colours_in(png), 50u);  // curves in several colours, antialiased: not a blank page
-  // the middle of the top panel (alpha and beta) is not all background
-  std::size_t ink = 0;
-  for (int y = 40; y < 150; ++y) {
-    for (int x = 100; x < 600; ++x)
-      ink += png.at(x, y) == render::Rgba8{255, 255, 255, 255} ? 0 : 1;
+  // curves in every one of the five panels, not a blank page nor empty axes
+  for (int panel = 0; panel < 5; ++panel) {
+    EXPECT_GT(coloured_pixels(png, panel * 720 / 5, (panel + 1) * 720 / 5), 300u) << panel;
   }
-  EXPECT_GT(ink, 500u);
 
   // the linear response starts at the trim and follows the doublet while it is small
   std::ifstream linear(dir_ / "plots" / "aircraft_1_linear.csv");
