@@ -52,17 +52,16 @@ LocalFlight::LocalFlight(const config::Exercise& exercise, dyn::OrientationMetho
 }
 
 void LocalFlight::apply_controls(double t_s) {
+  // piloted aircraft only: they alone have schedules and take test inputs
   const dyn::Controls offset = test_input_offset(test_inputs_, t_s);
   for (std::size_t i = 0; i < schedules_.size(); ++i) {
     const bool piloted = setups_[i].initial.status == dyn::FlightStatus::piloted;
-    if (!schedules_[i] && !(piloted && !test_inputs_.empty())) continue;
+    if (!piloted || (!schedules_[i] && test_inputs_.empty())) continue;
     dyn::Controls c = schedules_[i] ? schedules_[i]->at(t_s, trim_controls_[i]) : trim_controls_[i];
-    if (piloted) {
-      c.elevator += offset.elevator;
-      c.aileron += offset.aileron;
-      c.rudder += offset.rudder;
-      c.throttle += offset.throttle;
-    }
+    c.elevator += offset.elevator;
+    c.aileron += offset.aileron;
+    c.rudder += offset.rudder;
+    c.throttle += offset.throttle;
     fleet_.set_controls(i, c);
   }
 }

@@ -195,6 +195,42 @@ class PlotCommand : public ::testing::Test {
   fs::path dir_;
 };
 
+TEST_F(PlotCommand, FlyInputsMoveEveryPilotedAircraftsSurfacesOnTopOfTrim) {
+  // mixed.toml: aircraft 1 piloted (through maneuver.csv, which holds its trim until 5 s), the
+  // others scripted
+  const fs::path run = dir_ / "mixed.csv";
+  const testing::CommandResult r =
+      run_disnode("fly " + kConfig +
+                  "/exercises/mixed.toml --duration 3 --rate 10 --input "
+                  "doublet:elevator:0.1:1:0.5 --input step:rudder:-0.2:2 --out " +
+                  run.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(run);
+  std::string line;
+  std::getline(in, line);
+  const double elevator_limit = 0.5236, rudder_limit = 0.2618;  // a4.dat
+  double trim_elevator = 0;
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> x;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) x.push_back(std::stod(cell));
+    const double t = x[0], elevator = x[23], rudder = x[25];
+    if (x[1] != 1) {
+      EXPECT_EQ(elevator, 0) << line;  // scripted: no surfaces
+      continue;
+    }
+    ++rows;
+    if (t == 0) trim_elevator = elevator;
+    const double doublet = t >= 1 - 1e-9 && t < 1.5 - 1e-9   ? 0.1
+                           : t >= 1.5 - 1e-9 && t < 2 - 1e-9 ? -0.1
+                                                             : 0;
+    EXPECT_NEAR(elevator, trim_elevator + doublet * elevator_limit, 1e-9) << line;
+    EXPECT_NEAR(rudder, t >= 2 - 1e-9 ? -0.2 * rudder_limit : 0, 1e-9) << line;
+  }
+  EXPECT_EQ(rows, 31u);
+}
+
 // pixels of a colour, not grey: the curves (axes, ticks and text are black and grey) in rows
 // y0..y1 of an image
 std::size_t coloured_pixels(const render::Image& image, int y0, int y1) {
