@@ -58,10 +58,12 @@ void LocalFlight::apply_controls(double t_s) {
     const bool piloted = setups_[i].initial.status == dyn::FlightStatus::piloted;
     if (!piloted || (!schedules_[i] && test_inputs_.empty())) continue;
     dyn::Controls c = schedules_[i] ? schedules_[i]->at(t_s, trim_controls_[i]) : trim_controls_[i];
-    c.elevator += offset.elevator;
-    c.aileron += offset.aileron;
-    c.rudder += offset.rudder;
-    c.throttle += offset.throttle;
+    if (!test_inputs_.empty()) {  // (a schedule's -0 stays -0 without them)
+      c.elevator += offset.elevator;
+      c.aileron += offset.aileron;
+      c.rudder += offset.rudder;
+      c.throttle += offset.throttle;
+    }
     fleet_.set_controls(i, c);
   }
 }
