@@ -14,11 +14,13 @@
 #include "dynamics/error.hpp"
 #include "node/fly.hpp"
 #include "node/inspect.hpp"
+#include "node/plot.hpp"
 #include "node/record.hpp"
 #include "node/replay.hpp"
 #include "node/run.hpp"
 #include "node/snapshot.hpp"
 #include "node/transport.hpp"
+#include "node/workbench.hpp"
 
 namespace {
 
@@ -76,6 +78,22 @@ void add_fly(CLI::App& app, FlyOptions& o) {
   fly->add_option("--dis-version", o.dis_version,
                   "DIS protocol version of those PDUs, 6 or 7 (default: the exercise's, 7)")
       ->check(CLI::IsMember({6, 7}));
+  fly->add_option_function<std::vector<std::string>>(
+         "--input",
+         [&o](const std::vector<std::string>& specs) {
+           for (const std::string& spec : specs) o.test_inputs.push_back(parse_test_input(spec));
+         },
+         "Test input on top of every piloted aircraft's controls, repeatable: "
+         "doublet:SURFACE:AMPLITUDE:START_S:WIDTH_S, pulse:SURFACE:AMPLITUDE:START_S:WIDTH_S or "
+         "step:SURFACE:AMPLITUDE:START_S; SURFACE elevator, aileron, rudder or throttle, "
+         "AMPLITUDE stick -1..1")
+      ->take_all();
+  add_path_option(fly, "--plot", o.plot,
+                  "Also plot each aircraft's time history into DIR/aircraft_<id>.png (the CSV "
+                  "goes to DIR/run.csv unless --out names a file)");
+  fly->add_flag("--linear", o.plot_linear,
+                "With --plot, draw the linear model's response to the same controls over it")
+      ->needs("--plot");
 }
 
 // --view cockpit|chase|tower|map
@@ -243,6 +261,69 @@ void add_replay(CLI::App& app, ReplayOptions& o) {
       ->check(CLI::Range(1e-3, 1e3));
 }
 
+void add_plot(CLI::App& app, PlotOptions& o) {
+  CLI::App* plot = app.add_subcommand(
+      "plot",
+      "Plot a run of disnode fly: one PNG per aircraft (alpha and beta; p, q, r; psi, theta, "
+      "phi; altitude and airspeed; the controls), drawn by matplotlib through /usr/bin/python3.");
+  plot->add_option("run", o.run, "The CSV of disnode fly")->required()->check(CLI::ExistingFile);
+  plot->add_option("--id", o.id, "Only this aircraft");
+  plot->add_option("--out", o.out, "Directory of the PNGs")->capture_default_str();
+  plot->add_flag("--linear", o.linear,
+                 "Draw the linear model's response to the same controls over the run (dashed)");
+  add_path_option(plot, "--exercise", o.exercise,
+                  "The exercise or aircraft file the run was flown from (for --linear)")
+      ->check(CLI::ExistingFile);
+  add_size_option(plot, o.width, o.height)->default_str("1000x1400");
+}
+
+// --type, --airspeed and --altitude of trim and modes
+void add_condition_options(CLI::App* command, ConditionOptions& c) {
+  command->add_option("--type", c.type,
+                      "The specification of this type (a data file holding several), or only "
+                      "the aircraft of this type (an exercise)");
+  command
+      ->add_option("--airspeed", c.airspeed_mps,
+                   "Airspeed, m/s (default: an exercise aircraft's, else 150)")
+      ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--altitude", c.altitude_m,
+                   "Altitude, m (default: an exercise aircraft's, else 1000)")
+      ->check(CLI::Range(-500.0, 20000.0));
+}
+
+void add_trim(CLI::App& app, TrimOptions& o) {
+  CLI::App* trim = app.add_subcommand(
+      "trim",
+      "Trim each piloted aircraft of an exercise, or a data file's specification, for steady "
+      "straight flight, level or at a flight path angle: alpha, pitch, elevator, throttle, "
+      "thrust, rpm and the margin to each limit. Exit 2, naming the limit, where none exists.");
+  trim->add_option("input", o.input, "Exercise file (.toml) or aircraft data file (.dat)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  add_condition_options(trim, o.condition);
+  trim->add_option("--flight-path-deg", o.condition.flight_path_deg,
+                   "Flight path angle, deg (> 0 climbing)")
+      ->capture_default_str()
+      ->check(CLI::Range(-30.0, 30.0));
+  trim->add_flag("--json", o.json, "Print one JSON object");
+}
+
+void add_modes(CLI::App& app, ModesOptions& o) {
+  CLI::App* modes = app.add_subcommand(
+      "modes",
+      "Linearise the full model about each aircraft's trim (central differences) and name its "
+      "modes from their eigenvectors: short period, phugoid, altitude, engine, dutch roll, roll, "
+      "spiral, heading; eigenvalue, omega_n, zeta, period, time constant, time to half or "
+      "double. Several files: side by side.");
+  modes->add_option("inputs", o.inputs, "Exercise files (.toml) and aircraft data files (.dat)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  add_condition_options(modes, o.condition);
+  modes->add_flag("--json", o.json, "Print one JSON object");
+  modes->add_flag("--matrices", o.matrices, "Also print A and B");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -264,6 +345,12 @@ int main(int argc, char** argv) {
   add_record(app, record_options);
   ReplayOptions replay_options;
   add_replay(app, replay_options);
+  TrimOptions trim_options;
+  add_trim(app, trim_options);
+  ModesOptions modes_options;
+  add_modes(app, modes_options);
+  PlotOptions plot_options;
+  add_plot(app, plot_options);
 
   // a word that names no command gets said so, with the list
   if (argc > 1 && argv[1][0] != '-') {
@@ -288,6 +375,9 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("inspect")) return inspect(inspect_options);
     if (app.got_subcommand("record")) return record(record_options);
     if (app.got_subcommand("replay")) return replay(replay_options);
+    if (app.got_subcommand("trim")) return trim(trim_options);
+    if (app.got_subcommand("modes")) return modes(modes_options);
+    if (app.got_subcommand("plot")) return plot(plot_options);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
