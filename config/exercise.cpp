@@ -73,6 +73,8 @@ class TableReader {
   }
   std::optional<std::vector<Text>> strings(std::string_view key);
   std::optional<TableReader> table(std::string_view key);
+  // A number in range, or a non-empty list of them (an axis of a sweep).
+  std::optional<std::vector<double>> numbers(std::string_view key, const Range& range);
 
   // "PATH.KEY: expected WHAT, got GOT" at the key's line (the table's line if it is absent).
   [[noreturn]] void fail(std::string_view key, std::string_view what, std::string_view got) const;
@@ -205,6 +207,25 @@ std::optional<TableReader> TableReader::table(std::string_view key) {
   const auto* table = node->as_table();
   if (table == nullptr) fail_value(key, "a table");
   return TableReader(*table, path_of(key), file_);
+}
+
+std::optional<std::vector<double>> TableReader::numbers(std::string_view key, const Range& range) {
+  const toml::node* node = get(key);
+  if (node == nullptr) return std::nullopt;
+  const auto* array = node->as_array();
+  if (array == nullptr) return std::vector<double>{*number(key, range)};
+  const std::string wording = range.describe() + " or a non-empty list of them";
+  if (array->empty()) fail(key, wording, "an empty list");
+  std::vector<double> values;
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const toml::node& element = *array->get(i);
+    const auto value = number_of(element);
+    if (!value || !range.contains(*value)) {
+      fail_expected(location(element), element_path(key, i), range.describe(), describe(element));
+    }
+    values.push_back(*value);
+  }
+  return values;
 }
 
 void TableReader::finish() const {
@@ -473,6 +494,56 @@ void read_aircraft(TableReader& table, Context& context) {
   pending.dr_algorithm = read_dr_algorithm(table);
 }
 
+// [sweep]: the axes of a network-load experiment; thresholds default to [network]'s
+void read_sweep(TableReader& table, Context& context) {
+  SweepAxes s;
+  s.line = table.where("").line;
+  s.duration_s = table.number("duration_s", above(0)).value_or(s.duration_s);
+  s.rate_hz = table.number("rate_hz", within(1, 1000)).value_or(s.rate_hz);
+  s.seed = static_cast<std::uint64_t>(table.integer("seed", 0, kUnbounded).value_or(1));
+  if (s.duration_s * s.rate_hz < 1) {
+    table.fail("duration_s", "at least one frame (duration_s * rate_hz >= 1)",
+               format_number(s.duration_s) + " s at " + format_number(s.rate_hz) + " Hz");
+  }
+
+  // dr_algorithm: a name or a list of names
+  if (const toml::node* node = table.get("dr_algorithm")) {
+    const std::string names = "STATIC, FPW, RPW, RVW, FVW, FPB, RPB, RVB or FVB";
+    if (node->is_array()) {
+      const auto texts = *table.strings("dr_algorithm");
+      if (texts.empty()) table.fail("dr_algorithm", names + " or a list of them", "an empty list");
+      for (const Text& text : texts) {
+        const auto algorithm = parse_dr_algorithm(text.value);
+        if (!algorithm) fail_expected(text.where, text.path, names, in_quotes(text.value, '"'));
+        s.dr_algorithm.push_back(*algorithm);
+      }
+    } else {
+      s.dr_algorithm.push_back(*read_dr_algorithm(table));
+    }
+  }
+
+  // send rules (0 switches one off) and the simulated network
+  const dyn::SendPolicy& p = context.exercise.network.send_policy;
+  const Range off_or_positive = at_least(0);
+  const auto axis = [&](std::string_view key, const Range& range, std::vector<double>& target,
+                        double fallback) {
+    target = table.numbers(key, range).value_or(std::vector<double>{fallback});
+  };
+  axis("position_threshold_m", off_or_positive, s.position_threshold_m, p.position_threshold_m);
+  axis("orientation_threshold_deg", off_or_positive, s.orientation_threshold_deg,
+       p.orientation_threshold_deg);
+  axis("rate_change_threshold_dps", off_or_positive, s.rate_change_threshold_dps,
+       p.rate_change_threshold_dps);
+  axis("heartbeat_s", off_or_positive, s.heartbeat_s, p.heartbeat_s);
+  axis("fixed_rate_hz", within(0, 1000), s.fixed_rate_hz, p.fixed_rate_hz);
+  axis("loss", within(0, 1), s.loss, 0.0);
+  axis("latency_ms", within(0, 60000), s.latency_ms, 0.0);
+  axis("jitter_ms", within(0, 60000), s.jitter_ms, 0.0);
+  axis("duplicate", within(0, 1), s.duplicate, 0.0);
+  axis("reorder", within(0, 1), s.reorder, 0.0);
+  context.exercise.sweep = std::move(s);
+}
+
 // One top-level table and its reader, in reading order: [[aircraft]] needs the files of
 // [exercise]. A new table is one reader and one row here.
 struct TopLevelTable {
@@ -485,6 +556,7 @@ constexpr TopLevelTable kTables[] = {
     {"exercise", false, read_exercise},
     {"network", false, read_network},
     {"aircraft", true, read_aircraft},
+    {"sweep", false, read_sweep},
 };
 
 // what [[aircraft]] left to the end: entity types from the specification, DR from [network]

@@ -14,6 +14,7 @@
 
 #include "config/aircraft_file.hpp"
 #include "config/parse_error.hpp"
+#include "config/sweep.hpp"
 #include "dynamics/aircraft.hpp"
 #include "dynamics/send_policy.hpp"
 #include "pdu/entity_type.hpp"
@@ -64,6 +65,7 @@ struct Exercise {
   std::vector<Specification> specifications;
   std::vector<AircraftSetup> aircraft;  // the files' flight records in order, then added ones
   NetworkSettings network;
+  std::optional<SweepAxes> sweep;     // a scenario file's [sweep] table (`disnode sweep`)
   std::vector<std::string> warnings;  // "FILE:LINE: ..." from the aircraft data files
 
   // The specification of this type, or nullptr.

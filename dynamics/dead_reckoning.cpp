@@ -149,6 +149,30 @@ Eigen::Vector3d reported_acceleration(const DrKinematics& sent) {
 
 }  // namespace
 
+const char* to_string(DrAlgorithm algorithm) {
+  switch (algorithm) {
+    case DrAlgorithm::static_:
+      return "STATIC";
+    case DrAlgorithm::fpw:
+      return "FPW";
+    case DrAlgorithm::rpw:
+      return "RPW";
+    case DrAlgorithm::rvw:
+      return "RVW";
+    case DrAlgorithm::fvw:
+      return "FVW";
+    case DrAlgorithm::fpb:
+      return "FPB";
+    case DrAlgorithm::rpb:
+      return "RPB";
+    case DrAlgorithm::rvb:
+      return "RVB";
+    case DrAlgorithm::fvb:
+      return "FVB";
+  }
+  return "unknown";
+}
+
 bool rotates(DrAlgorithm algorithm) {
   switch (algorithm) {
     case DrAlgorithm::rpw:

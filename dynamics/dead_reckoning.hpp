@@ -37,6 +37,9 @@ enum class DrAlgorithm : std::uint8_t {
 // Below this beta = |omega| dt (rad) the DR coefficients come from their Taylor series.
 inline constexpr double kDrSeriesSwitch = 0.5;
 
+// The algorithm's name as the standard writes it: "STATIC", "FPW", ... "FVB".
+const char* to_string(DrAlgorithm algorithm);
+
 // True for the algorithms whose orientation rotates (RPW, RVW, RPB, RVB).
 bool rotates(DrAlgorithm algorithm);
 // True for the algorithms that take velocity and acceleration in body axes (FPB..FVB).

@@ -8,7 +8,7 @@
 namespace disnode::node {
 
 Announcer::Announcer(const LocalFlight& flight, const config::NetworkSettings& network,
-                     pdu::TimeReference time_reference)
+                     pdu::TimeReference time_reference, std::optional<dyn::DrAlgorithm> algorithm)
     : time_reference_(time_reference) {
   for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
     const config::AircraftSetup& setup = flight.setup(i);
@@ -17,7 +17,7 @@ Announcer::Announcer(const LocalFlight& flight, const config::NetworkSettings& n
                        ": a DIS entity number must be 1..65533");
     }
     dyn::SendPolicy policy = network.send_policy;
-    policy.algorithm = setup.dr_algorithm;
+    policy.algorithm = algorithm.value_or(setup.dr_algorithm);
     schedulers_.emplace_back(policy);
 
     pdu::EntityState& pdu = outgoing_.emplace_back();

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -19,11 +20,12 @@ namespace disnode::node {
 class Announcer {
  public:
   // One scheduler and PDU per aircraft of the flight, with the [network] table's identity,
-  // version and send policy (each aircraft's own DR algorithm). Timestamps are absolute (UNIX
-  // time, a common clock) or relative (simulation time). Throws UsageError for an aircraft id
-  // that is no DIS entity number.
+  // version and send policy (each aircraft's own DR algorithm unless `algorithm` names one for
+  // all). Timestamps are absolute (UNIX time, a common clock) or relative (simulation time).
+  // Throws UsageError for an aircraft id that is no DIS entity number.
   Announcer(const LocalFlight& flight, const config::NetworkSettings& network,
-            pdu::TimeReference time_reference);
+            pdu::TimeReference time_reference,
+            std::optional<dyn::DrAlgorithm> algorithm = std::nullopt);
 
   // The encoded PDU to send for aircraft i at this truth, or empty when no rule fires;
   // `reason` says which did. The bytes stay valid until the next call.

@@ -62,6 +62,17 @@ void CsvWriter::field(std::string_view text) {
   buffer_.append(text);
 }
 
+void CsvWriter::field_text(std::string_view text) {
+  if (text.find_first_of(",\"\n") == std::string_view::npos) return field(text);
+  separator();
+  buffer_ += '"';
+  for (char c : text) {
+    buffer_ += c;
+    if (c == '"') buffer_ += '"';
+  }
+  buffer_ += '"';
+}
+
 void CsvWriter::field_fixed6(double value) {
   separator();
   char text[40];

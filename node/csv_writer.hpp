@@ -24,6 +24,8 @@ class CsvWriter {
   void field(int value) { field(static_cast<long long>(value)); }
   void field(unsigned value) { field(static_cast<long long>(value)); }
   void field(std::string_view text);
+  // Appends free text, in double quotes (doubled inside) when it holds a comma, quote or newline.
+  void field_text(std::string_view text);
   // Appends a time with exactly six decimals (UNIX time to the microsecond).
   void field_fixed6(double value);
   // Ends the row.

@@ -20,6 +20,7 @@
 #include "node/replay.hpp"
 #include "node/run.hpp"
 #include "node/snapshot.hpp"
+#include "node/sweep.hpp"
 #include "node/transport.hpp"
 #include "node/usage_error.hpp"
 #include "render/error.hpp"
@@ -250,6 +251,36 @@ void add_replay(CLI::App& app, ReplayOptions& o) {
       ->check(CLI::Range(1e-3, 1e3));
 }
 
+void add_sweep(CLI::App& app, SweepOptions& o) {
+  CLI::App* sweep = app.add_subcommand(
+      "sweep",
+      "Network-load experiment: fly a scenario's aircraft (an exercise file with a [sweep] "
+      "table) under every configuration of the [sweep] grid in simulated time, through the "
+      "node's send policy, encoder, a simulated network (loss, latency, jitter, duplication, "
+      "reordering), the decoder and the receiver's dead reckoning. Writes results.csv, "
+      "timeline.csv, sweep.json and report.md with PNG plots in plots/ (docs/network-load.md). "
+      "With --merge, joins the directories of --shard runs into one.");
+  sweep->add_option("scenario", o.scenario, "Scenario file (.toml) with a [sweep] table")
+      ->check(CLI::ExistingFile);
+  add_path_option(sweep, "--out", o.out, "Output directory (default out/sweep/<scenario name>/)");
+  sweep->add_option("--jobs", o.jobs, "Threads (default: the number of cores)")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_option_function<std::string>(
+      "--shard", [&o](const std::string& text) { o.shard = parse_shard(text); },
+      "Run only part K of N equal parts of the grid, K/N (join the parts with --merge)");
+  sweep->add_option_function<std::vector<std::string>>(
+      "--merge",
+      [&o](const std::vector<std::string>& dirs) { o.merge.assign(dirs.begin(), dirs.end()); },
+      "Join these directories of --shard runs into --out, as one run would have written it");
+  sweep
+      ->add_option("--live", o.live_s,
+                   "Also run each configuration this many seconds live: `disnode run` on "
+                   "loopback multicast (127.0.0.1, TTL 0), PDU rates beside the simulated ones")
+      ->check(CLI::Range(1.0, 3600.0));
+  sweep->add_flag("--quiet", o.quiet, "No progress bar or closing line on stderr");
+  sweep->add_flag("--force", o.force, "Run a grid of more than 100,000 configurations");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -271,6 +302,8 @@ int main(int argc, char** argv) {
   add_record(app, record_options);
   ReplayOptions replay_options;
   add_replay(app, replay_options);
+  SweepOptions sweep_options;
+  add_sweep(app, sweep_options);
 
   // a word that names no command gets said so, with the list
   if (argc > 1 && argv[1][0] != '-') {
@@ -295,6 +328,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("inspect")) return inspect(inspect_options);
     if (app.got_subcommand("record")) return record(record_options);
     if (app.got_subcommand("replay")) return replay(replay_options);
+    if (app.got_subcommand("sweep")) return sweep(sweep_options);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

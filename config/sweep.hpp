@@ -1,0 +1,33 @@
+#pragma once
+// The [sweep] table of a scenario file (an exercise file plus this table): the settings of a
+// network-load experiment. Each axis holds one value or a list; the grid of configurations is
+// the product of the lists. docs/network-load.md lists every key.
+
+#include <cstdint>
+#include <vector>
+
+#include "dynamics/dead_reckoning.hpp"
+
+namespace disnode::config {
+
+// Every key of [sweep]. Absent thresholds take the [network] table's value; a 0 switches the
+// rule off, as in [network].
+struct SweepAxes {
+  int line = 0;                                // where the [sweep] table starts, for messages
+  double duration_s = 600;                     // simulated time of each configuration
+  double rate_hz = 60;                         // frame rate of the owners and of the receiver
+  std::uint64_t seed = 1;                      // of the simulated network
+  std::vector<dyn::DrAlgorithm> dr_algorithm;  // empty: each aircraft's own
+  std::vector<double> position_threshold_m;
+  std::vector<double> orientation_threshold_deg;
+  std::vector<double> rate_change_threshold_dps;
+  std::vector<double> heartbeat_s;
+  std::vector<double> fixed_rate_hz;
+  std::vector<double> loss{0.0};        // fraction of PDUs lost, 0..1
+  std::vector<double> latency_ms{0.0};  // fixed delay
+  std::vector<double> jitter_ms{0.0};   // extra delay, uniform in [0, jitter)
+  std::vector<double> duplicate{0.0};   // fraction delivered twice, 0..1
+  std::vector<double> reorder{0.0};     // fraction delivered behind the next PDU, 0..1
+};
+
+}  // namespace disnode::config

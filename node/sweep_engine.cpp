@@ -1,0 +1,105 @@
+#include "node/sweep_engine.hpp"
+
+#include <cmath>
+
+#include "node/dis_mapping.hpp"
+
+namespace disnode::node {
+
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+config::NetworkSettings with_policy(config::NetworkSettings network, const dyn::SendPolicy& p) {
+  const dyn::DrAlgorithm default_algorithm = network.send_policy.algorithm;
+  network.send_policy = p;
+  network.send_policy.algorithm = default_algorithm;
+  return network;
+}
+
+}  // namespace
+
+TruthFlight::TruthFlight(const config::Exercise& exercise, double rate_hz)
+    : flight_(exercise, dyn::OrientationMethod::quaternion),
+      plane_(dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kDegToRad,
+                           .longitude_rad = exercise.origin.longitude_deg * kDegToRad,
+                           .altitude_m = exercise.origin.altitude_m}),
+      frame_step_s_(1.0 / rate_hz) {}
+
+void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
+  dyn::Fleet& fleet = flight_.fleet();
+  block.first_frame = next_frame_;
+  block.frames = frames;
+  block.aircraft = fleet.size();
+  block.truth.resize(frames * fleet.size());
+  for (std::size_t k = 0; k < frames; ++k, ++next_frame_) {
+    // as `disnode fly`: frame 0 is the initial state; controls, then the state, then a step
+    const double t_s = static_cast<double>(next_frame_) * frame_step_s_;
+    if (next_frame_ > 0) fleet.advance(frame_step_s_);
+    flight_.apply_controls(t_s);
+    for (std::size_t i = 0; i < fleet.size(); ++i) {
+      block.truth[k * fleet.size() + i] = ecef_truth(fleet.snapshot(i), plane_, t_s);
+    }
+  }
+}
+
+ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::NetworkSettings& network,
+                                   const Configuration& configuration, std::uint64_t seed)
+    : configuration_(configuration),
+      frame_step_s_(truth.frame_step_s()),
+      announcer_(truth.flight(), with_policy(network, configuration.policy),
+                 pdu::TimeReference::absolute, configuration.algorithm),
+      receiver_(EntityTableSettings{.entity_limit = truth.flight().fleet().size(),
+                                    .frame_step_s = truth.frame_step_s()}) {
+  const LocalFlight& flight = truth.flight();
+  for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
+    const auto entity = static_cast<std::uint32_t>(flight.setup(i).initial.id);
+    links_.emplace_back(configuration.network, link_seed(seed, configuration.index, entity));
+    if (aircraft_of_entity_.size() <= entity) aircraft_of_entity_.resize(entity + 1);
+    aircraft_of_entity_[entity] = static_cast<std::uint32_t>(i);
+    AircraftLoad& load = loads_.emplace_back();
+    load.algorithm = configuration.algorithm.value_or(flight.setup(i).dr_algorithm);
+  }
+}
+
+void ConfigurationRun::run(const TruthBlock& block) {
+  for (std::size_t k = 0; k < block.frames; ++k) frame(block, k);
+}
+
+void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
+  const long frame_index = block.first_frame + static_cast<long>(k);
+  const double t_s = static_cast<double>(frame_index) * frame_step_s_;
+
+  // the receiver's picture moves on to this frame (the clock is simulated time)
+  if (frame_index > 0) receiver_.advance(t_s, [](const RemoteEntity&) {});
+
+  // the owners send as the node's send policy says
+  for (std::size_t i = 0; i < block.aircraft; ++i) {
+    dyn::SendReason reason{};
+    const std::span<const std::byte> pdu = announcer_.update(i, block.at(k, i), reason);
+    if (pdu.empty()) continue;
+    AircraftLoad& load = loads_[i];
+    ++load.pdus;
+    load.frame_bytes += pdu.size() + kFrameOverheadBytes;
+    timeline_.push_back({t_s, static_cast<std::uint32_t>(i), reason});
+    links_[i].send(pdu, t_s);
+  }
+
+  // what has arrived is decoded and taken, as the node takes it
+  for (SimulatedLink& link : links_) {
+    link.deliver_until(t_s, [&](std::span<const std::byte> datagram) {
+      if (pdu::decode_entity_state(datagram, incoming_).status != pdu::DecodeStatus::ok) return;
+      receiver_.apply(incoming_, t_s, [](const RemoteEntity&) {});
+    });
+  }
+
+  // the error of everything the receiver draws, against the truth of this frame
+  for (const RemoteEntity& e : receiver_.entities()) {
+    const std::size_t i = aircraft_of_entity_[e.id.entity];
+    const dyn::EntityTruth& truth = block.at(k, i);
+    loads_[i].error.add(dyn::position_error_m(e.track.location_world_m(), truth.location_world_m),
+                        dyn::orientation_error_rad(e.track.orientation(), truth.orientation));
+  }
+}
+
+}  // namespace disnode::node

@@ -1,0 +1,104 @@
+#pragma once
+// The simulation of `disnode sweep`, in simulated time. The owners' truth does not depend on the
+// send policy, so it is flown once (TruthFlight) into blocks of frames that every configuration
+// then reads (ConfigurationRun): the node's send policy and encoder (Announcer), a simulated
+// network per aircraft (SimulatedLink), the decoder and the receiver's dead reckoning
+// (EntityTable), with the error measured every frame against the truth.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "config/exercise.hpp"
+#include "dynamics/send_policy.hpp"
+#include "node/announcer.hpp"
+#include "node/entity_table.hpp"
+#include "node/local_flight.hpp"
+#include "node/simulated_network.hpp"
+#include "node/sweep_grid.hpp"
+#include "pdu/entity_state.hpp"
+
+namespace disnode::node {
+
+// Bytes a frame carries besides the PDU: UDP 8, IPv4 20, Ethernet II header 14.
+inline constexpr std::size_t kFrameOverheadBytes = 8 + 20 + 14;
+
+// The truth of every aircraft over consecutive frames, in the DIS world frame (ECEF).
+struct TruthBlock {
+  long first_frame = 0;
+  std::size_t frames = 0;
+  std::size_t aircraft = 0;
+  std::vector<dyn::EntityTruth> truth;  // [frame * aircraft + i]
+
+  const dyn::EntityTruth& at(std::size_t frame, std::size_t i) const {
+    return truth[frame * aircraft + i];
+  }
+};
+
+// The exercise's aircraft flown frame by frame, as `disnode fly` flies them.
+class TruthFlight {
+ public:
+  // Throws config::ParseError, dyn::TrimError or dyn::ScriptError.
+  TruthFlight(const config::Exercise& exercise, double rate_hz);
+
+  // Fills `block` with the next `frames` frames (the first call starts at frame 0, the
+  // initial state).
+  void fly(std::size_t frames, TruthBlock& block);
+
+  const LocalFlight& flight() const { return flight_; }
+  double frame_step_s() const { return frame_step_s_; }
+
+ private:
+  LocalFlight flight_;
+  dyn::TangentPlane plane_;
+  double frame_step_s_;
+  long next_frame_ = 0;
+};
+
+// What a configuration measured for one aircraft.
+struct AircraftLoad {
+  std::uint64_t pdus = 0;         // every PDU the owner sent, the first included
+  std::uint64_t frame_bytes = 0;  // their frames on the wire (kFrameOverheadBytes each more)
+  DrErrorStats error;             // the receiver against the truth, every frame it drew it
+  dyn::DrAlgorithm algorithm = dyn::DrAlgorithm::rvb;
+};
+
+// One send: when, whose, why.
+struct SendEvent {
+  double t_s = 0;
+  std::uint32_t aircraft = 0;  // index in the flight
+  dyn::SendReason reason = dyn::SendReason::none;
+};
+
+// One configuration over the whole run, fed block by block.
+class ConfigurationRun {
+ public:
+  // The flight's aircraft under this configuration (the exercise's [network] identity and DIS
+  // version); the link of each aircraft is seeded from (seed, configuration, entity).
+  ConfigurationRun(const TruthFlight& truth, const config::NetworkSettings& network,
+                   const Configuration& configuration, std::uint64_t seed);
+
+  // Every frame of the block, in order.
+  void run(const TruthBlock& block);
+
+  std::span<const AircraftLoad> loads() const { return loads_; }
+  const std::vector<SendEvent>& timeline() const { return timeline_; }
+  const SimulatedLink& link(std::size_t i) const { return links_[i]; }
+  const Configuration& configuration() const { return configuration_; }
+
+ private:
+  void frame(const TruthBlock& block, std::size_t k);
+
+  Configuration configuration_;
+  double frame_step_s_;
+  Announcer announcer_;
+  std::vector<SimulatedLink> links_;
+  EntityTable receiver_;
+  std::vector<std::uint32_t> aircraft_of_entity_;  // DIS entity number -> aircraft index
+  std::vector<AircraftLoad> loads_;
+  std::vector<SendEvent> timeline_;
+  pdu::EntityState incoming_;
+};
+
+}  // namespace disnode::node
