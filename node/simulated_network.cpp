@@ -43,26 +43,25 @@ void SimulatedLink::send(std::span<const std::byte> datagram, double t_s) {
     return;
   }
   const double arrival_s = t_s + conditions_.latency_s + u_jitter * conditions_.jitter_s;
+  const int copies = u_duplicate < conditions_.duplicate ? 2 : 1;
+  if (copies == 2) ++counters_.duplicated;
+
+  // a reordered datagram waits for the next one that is not
+  if (u_reorder < conditions_.reorder) {
+    ++counters_.reordered;
+    for (int c = 0; c < copies; ++c)
+      held_.push_back({arrival_s, 0, {datagram.begin(), datagram.end()}});
+    return;
+  }
+  for (int c = 0; c < copies; ++c) enqueue(datagram, arrival_s);
 
   // the datagrams held back go right behind this one
   for (InFlight& held : held_) {
     held.arrival_s = std::max(held.arrival_s, arrival_s);
     held.order = next_order_++;
-    in_flight_.push_back(held);
+    in_flight_.push_back(std::move(held));
   }
   held_.clear();
-
-  // this one, and its copy
-  const int copies = u_duplicate < conditions_.duplicate ? 2 : 1;
-  if (copies == 2) ++counters_.duplicated;
-  for (int c = 0; c < copies; ++c) {
-    if (u_reorder < conditions_.reorder) {
-      held_.push_back({arrival_s, 0, {datagram.begin(), datagram.end()}});
-    } else {
-      enqueue(datagram, arrival_s);
-    }
-  }
-  if (u_reorder < conditions_.reorder) ++counters_.reordered;
 }
 
 }  // namespace disnode::node

@@ -17,7 +17,7 @@ struct NetworkConditions {
   double latency_s = 0;  // delay of every datagram
   double jitter_s = 0;   // extra delay, uniform in [0, jitter_s)
   double duplicate = 0;  // delivered twice
-  double reorder = 0;    // delivered behind the next datagram that is not lost
+  double reorder = 0;    // held back until the next datagram that is neither lost nor held
 };
 
 // The seed of the link of one entity in one configuration: a hash of the three, so a
