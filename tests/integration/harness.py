@@ -39,6 +39,7 @@ PORTS = {
     "flood": ("239.78.4.1", 23440),
     "bad_config": ("239.78.5.1", 23450),
     "restart": ("239.78.6.1", 23460),
+    "sweep_live": ("239.78.12.1", 23520),
 }
 
 FRAME_S = 1.0 / 60  # disnode run's default frame period
