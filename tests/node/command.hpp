@@ -1,9 +1,15 @@
 #pragma once
-// Runs build/bin/disnode as a user would, for the tests of its commands.
+// Runs build/bin/disnode as a user would, for the tests of its commands, and the scratch
+// directory each such test writes its inputs and outputs in.
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace disnode::testing {
@@ -25,5 +31,35 @@ inline CommandResult run_disnode(const std::string& args) {
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
 }
+
+// The whole content of a file ("" if it cannot be read).
+inline std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A test with its own empty directory, removed afterwards: disnode_<prefix>_<pid>_<test name>.
+class ScratchDirectoryTest : public ::testing::Test {
+ protected:
+  explicit ScratchDirectoryTest(const std::string& prefix) : prefix_(prefix) {}
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("disnode_" + prefix_ + "_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  // Writes a file into the directory and returns its path.
+  std::filesystem::path file(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  std::filesystem::path dir_;
+
+ private:
+  std::string prefix_;
+};
 
 }  // namespace disnode::testing

@@ -30,27 +30,11 @@ Result run(const std::string& args) {
   return disnode::testing::run_disnode(args);
 }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using disnode::testing::read_file;
 
-class FlyCommand : public testing::Test {
+class FlyCommand : public disnode::testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ =
-        fs::temp_directory_path() / ("disnode_fly_test_" + std::to_string(::getpid()) + "_" +
-                                     testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path file(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  fs::path dir_;
+  FlyCommand() : ScratchDirectoryTest("fly_test") {}
 };
 
 TEST_F(FlyCommand, WritesOneRowPerAircraftPerFrameWithTheContractHeader) {
@@ -58,7 +42,7 @@ TEST_F(FlyCommand, WritesOneRowPerAircraftPerFrameWithTheContractHeader) {
   const Result r =
       run("fly " + kConfig + "/exercises/mixed.toml --duration 2 --rate 50 --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  std::istringstream csv(read(out));
+  std::istringstream csv(read_file(out));
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line, kHeader);
@@ -75,16 +59,16 @@ TEST_F(FlyCommand, SameRunTwiceGivesByteIdenticalCsv) {
   const std::string args = "fly " + kConfig + "/exercises/a4_solo.toml --duration 20 --out ";
   ASSERT_EQ(run(args + (dir_ / "a.csv").string()).status, 0);
   ASSERT_EQ(run(args + (dir_ / "b.csv").string()).status, 0);
-  const std::string a = read(dir_ / "a.csv");
+  const std::string a = read_file(dir_ / "a.csv");
   EXPECT_GT(a.size(), 100000u);
-  EXPECT_EQ(a, read(dir_ / "b.csv"));
+  EXPECT_EQ(a, read_file(dir_ / "b.csv"));
 }
 
 TEST_F(FlyCommand, EulerAndQuaternionMethodsAgreeInLevelFlight) {
   const std::string args = "fly " + kConfig + "/exercises/a4_solo.toml --duration 4 --out ";
   ASSERT_EQ(run(args + (dir_ / "q.csv").string()).status, 0);
   ASSERT_EQ(run(args + (dir_ / "e.csv").string() + " --orientation euler").status, 0);
-  std::istringstream q(read(dir_ / "q.csv")), e(read(dir_ / "e.csv"));
+  std::istringstream q(read_file(dir_ / "q.csv")), e(read_file(dir_ / "e.csv"));
   std::string lq, le;
   std::getline(q, lq);
   std::getline(e, le);

@@ -34,27 +34,11 @@ constexpr double kRateHz = 60.0;
 constexpr double kFrameS = 1.0 / kRateHz;
 constexpr double kPi = 3.14159265358979323846;
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using disnode::testing::read_file;
 
-class Sweep : public testing::Test {
+class Sweep : public disnode::testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ =
-        fs::temp_directory_path() / ("disnode_sweep_test_" + std::to_string(::getpid()) + "_" +
-                                     testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path file(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
+  Sweep() : ScratchDirectoryTest("sweep_test") {}
 
   // A scenario of one scripted A-4 at 200 m/s and 3000 m banked `bank_deg` (0: straight),
   // and the given [sweep] lines.
@@ -68,8 +52,6 @@ class Sweep : public testing::Test {
       << sweep;
     return file(name, s.str());
   }
-
-  fs::path dir_;
 };
 
 // The bank of a level turn of radius r at 200 m/s: tan(phi) = V^2 / (g r).
@@ -226,7 +208,7 @@ const std::string kGrid =
     "loss = [0.0, 0.3]\nlatency_ms = 50\njitter_ms = 30\nduplicate = 0.1\nreorder = 0.1\n";
 
 fs::path with_second_aircraft(const fs::path& path) {
-  std::string text = read(path);
+  std::string text = read_file(path);
   text.insert(text.find("[sweep]"),
               "[[aircraft]]\nid = 2\ntype = 4\nstatus = 2\nposition_ned_m = [0.0, 3000.0, "
               "-2000.0]\nairspeed_mps = 180.0\nbank_deg = 50.0\nload_factor = 1.3\n");
@@ -241,9 +223,9 @@ TEST_F(Sweep, ResultsFollowTheContractAndDoNotDependOnJobs) {
                                                  " --out " + (dir_ / jobs).string());
     ASSERT_EQ(r.status, 0) << r.output;
   }
-  const std::string results = read(dir_ / "1" / "results.csv");
-  EXPECT_EQ(results, read(dir_ / "2" / "results.csv"));
-  EXPECT_EQ(read(dir_ / "1" / "timeline.csv"), read(dir_ / "2" / "timeline.csv"));
+  const std::string results = read_file(dir_ / "1" / "results.csv");
+  EXPECT_EQ(results, read_file(dir_ / "2" / "results.csv"));
+  EXPECT_EQ(read_file(dir_ / "1" / "timeline.csv"), read_file(dir_ / "2" / "timeline.csv"));
   EXPECT_EQ(results.substr(0, results.find('\n')),
             "config,dr_algorithm,position_threshold_m,orientation_threshold_deg,"
             "rate_change_threshold_dps,heartbeat_s,fixed_rate_hz,loss,latency_ms,entity,marking,"
@@ -275,7 +257,7 @@ TEST_F(Sweep, ShardsMergedEqualTheWholeRun) {
                                     (dir_ / "merged").string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* name : {"results.csv", "timeline.csv", "sweep.json", "report.md"}) {
-    EXPECT_EQ(read(dir_ / "whole" / name), read(dir_ / "merged" / name)) << name;
+    EXPECT_EQ(read_file(dir_ / "whole" / name), read_file(dir_ / "merged" / name)) << name;
   }
 
   // a part missing is refused
