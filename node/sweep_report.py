@@ -89,6 +89,8 @@ def main():
     manifest = json.loads((out / "sweep.json").read_text())
     plots = out / "plots"
     plots.mkdir(exist_ok=True)
+    for old in plots.glob("*.png"):  # a previous run's, perhaps of another grid
+        old.unlink()
     duration = manifest["duration_s"]
     aircraft = manifest["aircraft"]
 
