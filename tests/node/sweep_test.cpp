@@ -235,6 +235,39 @@ TEST_F(Sweep, ResultsFollowTheContractAndDoNotDependOnJobs) {
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 1 + 8 * 3);
   EXPECT_NE(results.find("\"A, 1\""), std::string::npos);
   EXPECT_NE(results.find("7,RVB,2,3,1,5,0,0.3,50,all,,"), std::string::npos) << results;
+  // each `all` row sums its aircraft's PDUs; bytes are 186 a PDU (144 + UDP, IPv4, Ethernet)
+  std::istringstream lines(results);
+  std::string line;
+  std::getline(lines, line);
+  long long aircraft_pdus = 0;
+  int all_rows = 0;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) {
+        cells.push_back(cell);
+        cell.clear();
+      } else {
+        cell += c;
+      }
+    }
+    cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 18u) << line;
+    const long long pdus = std::stoll(cells[11]);
+    EXPECT_DOUBLE_EQ(std::stod(cells[12]), static_cast<double>(pdus) / 20.0) << line;
+    EXPECT_DOUBLE_EQ(std::stod(cells[13]), static_cast<double>(pdus) * 186.0 / 20.0) << line;
+    if (cells[9] != "all") {
+      aircraft_pdus += pdus;
+      continue;
+    }
+    EXPECT_EQ(pdus, aircraft_pdus) << line;
+    aircraft_pdus = 0;
+    ++all_rows;
+  }
+  EXPECT_EQ(all_rows, 8);
   EXPECT_TRUE(fs::exists(dir_ / "1" / "report.md"));
   EXPECT_TRUE(fs::exists(dir_ / "1" / "plots" / "tradeoff.png"));
 }
