@@ -1,9 +1,5 @@
 #include "node/plot.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -16,21 +12,19 @@
 
 #include "config/exercise.hpp"
 #include "config/text.hpp"
+#include "dynamics/error.hpp"
 #include "dynamics/linear_model.hpp"
+#include "node/child_process.hpp"
 #include "node/csv_writer.hpp"
-#include "node/plot_script.hpp"
+#include "node/plot_run_script.hpp"  // generated from node/plot_run.py
 #include "node/usage_error.hpp"
 #include "node/workbench.hpp"
-
-extern char** environ;
 
 namespace disnode::node {
 namespace {
 
 namespace fs = std::filesystem;
 
-// the interpreter that runs the plotter; DISNODE_PYTHON replaces it
-constexpr const char* kPython = "/usr/bin/python3";
 // the plotter's exit status when matplotlib is missing
 constexpr int kNoMatplotlib = 3;
 
@@ -125,49 +119,17 @@ void write_linear(const TrimmedAircraft& a,
   csv.flush();
 }
 
-// runs the plotter with these arguments, its script on standard input; returns its status
-int run_plotter(const std::vector<std::string>& args) {
-  const char* env = std::getenv("DISNODE_PYTHON");
-  const std::string python = env != nullptr && *env != '\0' ? env : kPython;
+// runs the plotter with these arguments; throws RunError when it fails
+void run_plotter(const std::vector<std::string>& args) {
+  const int code = run_python(kPlotScript, args);
   const std::string how = "apt-get install python3-matplotlib (scripts/setup installs it)";
-  std::vector<char*> argv{const_cast<char*>(python.c_str()), const_cast<char*>("-")};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-
-  // python3 - ARGS < script
-  int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) throw std::runtime_error("cannot make a pipe for the plotter");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
-  posix_spawn_file_actions_addclose(&actions, pipe_fds[1]);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(pipe_fds[0]);
-  if (spawned != 0) {
-    close(pipe_fds[1]);
-    throw std::runtime_error("plotting needs " + python + " with matplotlib (" +
-                             std::strerror(spawned) + "): " + how);
-  }
-  const std::string_view script = kPlotScript;
-  for (std::size_t done = 0; done < script.size();) {
-    const ssize_t n = write(pipe_fds[1], script.data() + done, script.size() - done);
-    if (n <= 0) break;
-    done += static_cast<std::size_t>(n);
-  }
-  close(pipe_fds[1]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (code == kNoMatplotlib) {
-    throw std::runtime_error("plotting needs matplotlib for " + python + ": " + how);
+    throw RunError("plotting needs matplotlib for " + python().string() + ": " + how);
   }
-  if (code != 0)
-    throw std::runtime_error("the plotter failed (" + python + ", status " + std::to_string(code) +
-                             ")");
-  return 0;
+  if (code != 0) {
+    throw RunError("the plotter failed (" + python().string() + ", status " + std::to_string(code) +
+                   "): " + how);
+  }
 }
 
 }  // namespace
@@ -213,7 +175,8 @@ int plot(const PlotOptions& options) {
       args.insert(args.end(), {"--linear", std::to_string(*a.id) + "=" + out.string()});
     }
   }
-  return run_plotter(args);
+  run_plotter(args);
+  return 0;
 }
 
 }  // namespace disnode::node

@@ -1,6 +1,6 @@
 #pragma once
 // `disnode plot` (and `disnode fly --plot`): PNG time histories of a run's CSV, one per aircraft,
-// drawn by matplotlib through /usr/bin/python3 (scripts/plot_run.py, built into the program);
+// drawn by matplotlib through /usr/bin/python3 (node/plot_run.py, built into the program);
 // with --linear, the linear model's response to the same controls over them (dashed).
 
 #include <filesystem>

@@ -42,6 +42,7 @@ PORTS = {
     "lan": ("239.78.7.1", 23470),  # inside network namespaces of the test's own (netns.py)
     "stall": ("239.78.8.1", 23480),
     "log_failure": ("239.78.9.1", 23490),
+    "sweep_live": ("239.78.12.1", 23520),
 }
 
 FRAME_S = 1.0 / 60  # disnode run's default frame period

@@ -3,7 +3,7 @@
 theta, phi; altitude and airspeed; the controls. `disnode plot` and `disnode fly --plot` run this
 script (built into the program); it also runs by itself:
 
-    scripts/plot_run.py RUN.csv --out DIR [--id N]... [--size WxH] [--linear N=LINEAR.csv]...
+    python3 node/plot_run.py RUN.csv --out DIR [--id N]... [--size WxH] [--linear N=LINEAR.csv]...
 
 A linear CSV (t,alpha,beta,p,q,r,psi,theta,phi,altitude,vt; written by disnode) is drawn dashed
 over the aircraft's curves. Exit status: 0; 2 bad input; 3 matplotlib is missing.
