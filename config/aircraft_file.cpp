@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "config/text.hpp"
+#include "pdu/entity_state.hpp"
 
 namespace disnode::config {
 namespace {
@@ -20,7 +21,6 @@ constexpr double kWattsPerHorsepower = 550.0 * kNewtonsPerPound * kMetresPerFoot
 constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 
 constexpr int kMaxType = std::numeric_limits<int>::max();
-constexpr long long kMaxEntityId = 65534;     // DIS: 0 is no entity, 65535 all entities
 constexpr double kMaxDeflectionRad = 1.5708;  // about pi/2: a larger limit is a unit mistake
 
 constexpr std::string_view kFlightHeader = "flight record";
@@ -53,6 +53,15 @@ struct FieldLine {
 
   double number(std::size_t i, const Range& range = {}) const {
     return expect_number(tokens[i], range, where, names[i]);
+  }
+  // number i in `range`, times a unit's factor to SI, which must stay finite
+  double converted(std::size_t i, const Range& range, double factor) const {
+    const double value = number(i, range) * factor;
+    if (!std::isfinite(value)) {
+      fail_expected(where, names[i], range.describe() + " that stays finite in SI units",
+                    in_quotes(tokens[i]));
+    }
+    return value;
   }
   long long integer(std::size_t i, long long low, long long high) const {
     return expect_integer(tokens[i], low, high, where, names[i]);
@@ -123,6 +132,11 @@ FieldLine Parser::field(std::string_view record, int header_line, std::string_vi
                   std::to_string(n) + (n == 1 ? " number" : " numbers") + " before the /label/",
                   std::to_string(fields.tokens.size()));
   }
+  // the format labels every line (Fig. 14); a line without one is cut short or not this format
+  if (trim(fields.label).empty()) {
+    fail_expected(fields.where, names, "a /label/ after the numbers",
+                  in_quotes(line->text) + " (no label)");
+  }
   return fields;
 }
 
@@ -156,22 +170,22 @@ void Parser::parse_flight(int header_line) {
 
   // identity
   const FieldLine id = next("id");
-  s.id = static_cast<int>(id.integer(0, 1, kMaxEntityId));
+  s.id = static_cast<int>(id.integer(0, pdu::kMinIdNumber, pdu::kMaxIdNumber));
   record.id_location = id.where;
   const FieldLine type = next("type");
   s.type = static_cast<int>(type.integer(0, 0, kMaxType));
   record.type_location = type.where;
 
   // speed and SGI position: x east, y up, z south (0 - x: no negative zero for a 0 field)
-  const double airspeed_fps = next("airspeed").number(0, at_least(0));
-  const double posx_ft = next("posx").number(0);
-  const double altitude_ft = next("altitude").number(0);
-  const double posz_ft = next("posz").number(0);
-  s.velocity_body_mps = {airspeed_fps * kMetresPerFoot, 0, 0};
-  s.position_ned_m = Eigen::Vector3d(0.0 - posz_ft, posx_ft, 0.0 - altitude_ft) * kMetresPerFoot;
+  const double airspeed_mps = next("airspeed").converted(0, at_least(0), kMetresPerFoot);
+  const double posx_m = next("posx").converted(0, {}, kMetresPerFoot);
+  const double altitude_m = next("altitude").converted(0, {}, kMetresPerFoot);
+  const double posz_m = next("posz").converted(0, {}, kMetresPerFoot);
+  s.velocity_body_mps = {airspeed_mps, 0, 0};
+  s.position_ned_m = {0.0 - posz_m, posx_m, 0.0 - altitude_m};
 
   // attitude and turn, angles in degrees
-  s.heading_rad = next("heading").number(0) * kRadiansPerDegree;
+  s.heading_rad = next("heading").converted(0, {}, kRadiansPerDegree);
   s.bank_rad = next("bank").number(0, strictly_within(-90, 90)) * kRadiansPerDegree;
   s.roll_rad = s.bank_rad;
   s.load_factor = next("gforce").number(0, at_least(1));
@@ -210,36 +224,34 @@ void Parser::parse_specification(int header_line) {
   a.propulsion = jet ? dyn::Propulsion::jet : dyn::Propulsion::propeller;
 
   // geometry and mass
-  a.span_m = next("b").number(0, above(0)) * kMetresPerFoot;
-  a.area_m2 = next("S").number(0, above(0)) * kMetresPerFoot * kMetresPerFoot;
-  a.chord_m = next("c").number(0, above(0)) * kMetresPerFoot;
-  a.mass_kg = next("m").number(0, above(0)) * kKilogramsPerSlug;
+  a.span_m = next("b").converted(0, above(0), kMetresPerFoot);
+  a.area_m2 = next("S").converted(0, above(0), kMetresPerFoot * kMetresPerFoot);
+  a.chord_m = next("c").converted(0, above(0), kMetresPerFoot);
+  a.mass_kg = next("m").converted(0, above(0), kKilogramsPerSlug);
   constexpr double kInertia = kKilogramsPerSlug * kMetresPerFoot * kMetresPerFoot;
-  const double ixx = next("Ix").number(0, above(0));
-  const double iyy = next("Iy").number(0, above(0));
-  const double izz = next("Iz").number(0, above(0));
+  a.ixx_kgm2 = next("Ix").converted(0, above(0), kInertia);
+  a.iyy_kgm2 = next("Iy").converted(0, above(0), kInertia);
+  a.izz_kgm2 = next("Iz").converted(0, above(0), kInertia);
   const FieldLine ixz_line = next("Ixz");
-  const double ixz = ixz_line.number(0);
+  a.ixz_kgm2 = ixz_line.converted(0, {}, kInertia);
 
   // the inertia matrix [Ix 0 -Ixz; 0 Iy 0; -Ixz 0 Iz] is positive definite iff Ix Iz > Ixz^2,
-  // the determinant D of (3.25)
-  if (ixx * izz - ixz * ixz <= 0) {
-    throw ParseError(ixz_line.where, "Ixz: inertia matrix not positive definite: Ix*Iz - Ixz^2 = " +
-                                         format_number(ixx * izz - ixz * ixz) +
-                                         " slug^2 ft^4, expected > 0");
+  // the determinant D of (3.25), which must also be finite for the model to divide by it
+  const double determinant = a.ixx_kgm2 * a.izz_kgm2 - a.ixz_kgm2 * a.ixz_kgm2;
+  if (!std::isfinite(determinant) || determinant <= 0) {
+    throw ParseError(ixz_line.where,
+                     "Ixz: inertia matrix not positive definite: Ix*Iz - Ixz^2 = " +
+                         format_number(determinant / (kInertia * kInertia)) +
+                         " slug^2 ft^4, expected a finite number > 0");
   }
-  a.ixx_kgm2 = ixx * kInertia;
-  a.iyy_kgm2 = iyy * kInertia;
-  a.izz_kgm2 = izz * kInertia;
-  a.ixz_kgm2 = ixz * kInertia;
 
   // engine: thrust in lbf; the second figure is shaft horsepower for a propeller
-  a.max_thrust_n = next("max_thrust").number(0, at_least(0)) * kNewtonsPerPound;
-  const double mil = next("mil_thrust_or_horsepower").number(0, at_least(0));
+  a.max_thrust_n = next("max_thrust").converted(0, at_least(0), kNewtonsPerPound);
+  const FieldLine mil = next("mil_thrust_or_horsepower");
   if (jet) {
-    a.mil_thrust_n = mil * kNewtonsPerPound;
+    a.mil_thrust_n = mil.converted(0, at_least(0), kNewtonsPerPound);
   } else {
-    a.power_w = mil * kWattsPerHorsepower;
+    a.power_w = mil.converted(0, at_least(0), kWattsPerHorsepower);
   }
 
   // stability derivatives, per radian, in the paper's order (3.3)-(3.11)
@@ -318,12 +330,12 @@ constexpr Extension kExtensions[] = {
      }},
     {"propeller diameter",
      [](const FieldLine& line, Specification& s) {
-       s.spec.propeller_diameter_m = line.number(0, at_least(0)) * kMetresPerFoot;
+       s.spec.propeller_diameter_m = line.converted(0, at_least(0), kMetresPerFoot);
      }},
     {"timestep factor",
      [](const FieldLine& line, Specification& s) {
        // sub-steps per ft/s of airspeed in the file, per m/s inside: n = factor * Vt
-       s.spec.timestep_factor = line.number(0, above(0)) / kMetresPerFoot;
+       s.spec.timestep_factor = line.converted(0, above(0), 1 / kMetresPerFoot);
      }},
     {"CDde",
      [](const FieldLine& line, Specification& s) { s.spec.aero.cd_elevator = line.number(0); }},
@@ -342,7 +354,7 @@ void Parser::parse_extension(const FieldLine& line, Specification& specification
     for (const Extension& candidate : kExtensions) known.push_back(in_quotes(candidate.label, '/'));
     fail_expected(line.where, "specification extension", "a line labelled " + join(known, ", "),
                   line.label.empty() ? std::string("a line without a /label/")
-                                     : "'/" + std::string(label) + "/'");
+                                     : "'/" + printable(label) + "/'");
   }
 
   // each kind once per record, one value per line
@@ -428,8 +440,8 @@ AircraftCatalog resolve_types(std::vector<AircraftFile> files) {
         flight.initial.type = only.spec.type;
         catalog.warnings.push_back(to_string(flight.type_location) + ": " + missing +
                                    "; the flight record flies its file's only specification, " +
-                                   "type " + std::to_string(only.spec.type) + " (" + only.name +
-                                   ")");
+                                   "type " + std::to_string(only.spec.type) + " (" +
+                                   printable(only.name) + ")");
         continue;
       }
       std::vector<std::string> known;

@@ -10,13 +10,14 @@
 #include <toml++/toml.h>
 
 #include "config/text.hpp"
+#include "pdu/entity_state.hpp"
 
 namespace disnode::config {
 namespace {
 
 constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
-constexpr long long kMaxEntityId = 65534;
-constexpr long long kMaxSiteOrApplication = 65534;
+constexpr long long kMinId = pdu::kMinIdNumber;
+constexpr long long kMaxId = pdu::kMaxIdNumber;
 constexpr std::size_t kMaxMarkingChars = 11;
 constexpr long long kUnbounded = std::numeric_limits<long long>::max();
 
@@ -210,8 +211,8 @@ std::optional<TableReader> TableReader::table(std::string_view key) {
 void TableReader::finish() const {
   for (const auto& [key, node] : table_) {
     if (std::find(asked_.begin(), asked_.end(), key.str()) != asked_.end()) continue;
-    throw ParseError(location(node),
-                     path_of(key.str()) + ": unknown key; expected one of " + join(asked_, ", "));
+    throw ParseError(location(node), printable(path_of(key.str())) +
+                                         ": unknown key; expected one of " + join(asked_, ", "));
   }
 }
 
@@ -347,9 +348,9 @@ void read_network(TableReader& table, Context& context) {
   n.exercise_id =
       static_cast<std::uint8_t>(table.integer("exercise_id", 1, 255).value_or(n.exercise_id));
   n.site =
-      static_cast<std::uint16_t>(table.integer("site", 1, kMaxSiteOrApplication).value_or(n.site));
+      static_cast<std::uint16_t>(table.integer("site", kMinId, kMaxId).value_or(n.site));
   n.application = static_cast<std::uint16_t>(
-      table.integer("application", 1, kMaxSiteOrApplication).value_or(n.application));
+      table.integer("application", kMinId, kMaxId).value_or(n.application));
   if (const auto version = table.integer("dis_version", 6, 7)) {
     n.dis_version = static_cast<std::uint8_t>(*version);
   }
@@ -378,8 +379,8 @@ void read_aircraft(TableReader& table, Context& context) {
   Exercise& e = context.exercise;
 
   // the aircraft this table is about
-  const auto id = table.integer("id", 1, kMaxEntityId);
-  if (!id) table.fail_value("id", describe_integer(1, kMaxEntityId));
+  const auto id = table.integer("id", kMinId, kMaxId);
+  if (!id) table.fail_value("id", describe_integer(kMinId, kMaxId));
   auto setup = std::find_if(e.aircraft.begin(), e.aircraft.end(),
                             [&](const AircraftSetup& a) { return a.initial.id == *id; });
   const bool added = setup == e.aircraft.end();
@@ -508,7 +509,7 @@ Exercise read_toml(const std::filesystem::path& path) {
     root = toml::parse(text, path.string());
   } catch (const toml::parse_error& error) {
     throw ParseError({path, static_cast<int>(error.source().begin.line)},
-                     "invalid TOML: " + std::string(error.description()));
+                     "invalid TOML: " + printable(error.description(), 4 * kMaxShownChars));
   }
   Context context{path, Exercise{}, {}};
   context.exercise.path = path;

@@ -6,21 +6,71 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <system_error>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace disnode::config {
 
-std::string read_text_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+namespace {
+
+// what a file that is not a regular file is, for messages
+std::string_view kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+}  // namespace
+
+InputFile open_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO with no writer returns at once instead of waiting for one
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
     throw ParseError({path, 0}, std::string("cannot open the file: ") + std::strerror(errno));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ParseError({path, 0}, "cannot read the file");
-  return std::move(text).str();
+  struct stat status {};
+  if (::fstat(fd, &status) != 0) {
+    const int error = errno;
+    ::close(fd);
+    throw ParseError({path, 0}, std::string("cannot examine the file: ") + std::strerror(error));
+  }
+  if (!S_ISREG(status.st_mode)) {
+    ::close(fd);
+    throw ParseError({path, 0}, "expected a regular file, got " + std::string(kind_of(status.st_mode)));
+  }
+  if (static_cast<std::uintmax_t>(status.st_size) > max_bytes) {
+    ::close(fd);
+    throw ParseError({path, 0}, "expected a file of at most " + std::to_string(max_bytes) +
+                                    " bytes, got " + std::to_string(status.st_size));
+  }
+  std::FILE* file = ::fdopen(fd, "rb");
+  if (file == nullptr) {
+    ::close(fd);
+    throw ParseError({path, 0}, std::string("cannot open the file: ") + std::strerror(errno));
+  }
+  return InputFile(file);
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  const InputFile file = open_input_file(path, kMaxTextFileBytes);
+  // read at most one byte past the limit, in case the file grew after it was examined
+  std::string text;
+  char buffer[1 << 16];
+  std::size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) {
+    text.append(buffer, got);
+    if (text.size() > kMaxTextFileBytes) {
+      throw ParseError({path, 0}, "expected a file of at most " +
+                                      std::to_string(kMaxTextFileBytes) + " bytes; it grew");
+    }
+  }
+  if (std::ferror(file.get()) != 0) throw ParseError({path, 0}, "cannot read the file");
+  return text;
 }
 
 std::string_view trim(std::string_view text) {
@@ -150,13 +200,26 @@ std::string describe_integer(long long low, long long high) {
   return "an integer in " + std::to_string(low) + ".." + std::to_string(high);
 }
 
-std::string in_quotes(std::string_view text, char mark) {
+std::string printable(std::string_view text, std::size_t max_chars) {
   std::string result;
-  result.reserve(text.size() + 2);
-  result += mark;
-  result += text;
-  result += mark;
+  for (std::size_t i = 0; i < text.size() && i < max_chars; ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte == '\\') {
+      result += "\\\\";
+    } else if (byte >= 0x20 && byte < 0x7F) {
+      result += static_cast<char>(byte);
+    } else {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
+      result += escaped;
+    }
+  }
+  if (text.size() > max_chars) result += "... (" + std::to_string(text.size()) + " bytes)";
   return result;
+}
+
+std::string in_quotes(std::string_view text, char mark) {
+  return mark + printable(text) + mark;
 }
 
 void fail_expected(const SourceLocation& where, std::string_view name, std::string_view what,

@@ -3,8 +3,11 @@
 // file, walking its meaningful lines, and turning tokens into checked numbers with one wording
 // for every "expected ..., got ..." message.
 
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,7 +21,21 @@ namespace disnode::config {
 inline constexpr std::string_view kEntityTypeForm =
     "kind.domain.country.category.subcategory.specific[.extra]";
 
-// Reads a whole file; a ParseError naming the file if it cannot be read.
+// The largest text file the parsers read (aircraft, exercise and controls files), bytes.
+inline constexpr std::uintmax_t kMaxTextFileBytes = 64u << 20;
+
+// A file opened for reading, closed when the pointer goes.
+struct FileCloser {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
+using InputFile = std::unique_ptr<std::FILE, FileCloser>;
+
+// Opens an input file that must be a regular file (symlinks followed) of at most max_bytes,
+// without blocking on a FIFO or a device; a ParseError naming the file and what it is otherwise.
+InputFile open_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes);
+
+// Reads a whole input file (open_input_file with kMaxTextFileBytes); a ParseError naming the
+// file if it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);
 
 // One line of input: its 1-based number and its text without surrounding whitespace.
@@ -90,7 +107,16 @@ std::optional<long long> parse_integer(std::string_view token);
 // "an integer in 1..65534", "an integer >= 0".
 std::string describe_integer(long long low, long long high);
 
-// The text between two marks: in_quotes("x") is 'x', in_quotes("x", '"') is "x".
+// The most characters of outside text (a token of a file, a DIS marking) a message shows.
+inline constexpr std::size_t kMaxShownChars = 60;
+
+// Outside text made safe for a message or a log line: printable ASCII as it is, a backslash as
+// \\, every other byte (control characters, escape sequences, non-ASCII) as \xHH, and cut
+// after max_chars characters of the original with "... (N bytes)" saying how long it was.
+std::string printable(std::string_view text, std::size_t max_chars = kMaxShownChars);
+
+// The text, made printable(), between two marks: in_quotes("x") is 'x', in_quotes("x", '"') is
+// "x".
 std::string in_quotes(std::string_view text, char mark = '\'');
 
 // Throws the ParseError every parser uses for a bad value: "NAME: expected WHAT, got GOT".

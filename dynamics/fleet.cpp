@@ -86,6 +86,29 @@ void Fleet::freeze(Aircraft& a) {
   a.freeze_reason = "a step would have made the state non-finite; frozen at the last finite state";
 }
 
+void Fleet::touch_down(Aircraft& a) const {
+  GroundContact& g = a.ground;
+  g.time_s = time_s_;
+  g.attitude = a.method == OrientationMethod::quaternion
+                   ? euler_from_dcm(dcm_from_quaternion(a.state.attitude.normalized()))
+                   : canonical(a.state.euler);
+  const Eigen::Matrix3d c = a.method == OrientationMethod::quaternion
+                                ? dcm_from_quaternion(a.state.attitude.normalized())
+                                : dcm_from_euler(a.state.euler);
+  g.descent_rate_mps = (c * a.state.velocity_body_mps).z();
+  const bool gentle = g.descent_rate_mps <= kMaxLandingDescentMps &&
+                      g.attitude.theta_rad >= kLandingPitchRad[0] &&
+                      g.attitude.theta_rad <= kLandingPitchRad[1] &&
+                      std::abs(g.attitude.phi_rad) <= kMaxLandingBankRad;
+  g.touchdown = gentle ? Touchdown::landed : Touchdown::crashed;
+
+  // at rest on the ground, where it reached it
+  a.state.position_ned_m.z() = options_.ground_down_m;
+  g.position_ned_m = a.state.position_ned_m;
+  a.state.velocity_body_mps.setZero();
+  a.state.body_rates_rps.setZero();
+}
+
 void Fleet::advance(double frame_dt_s) {
   const bool renormalise = options_.renormalise_quaternion;
 
@@ -119,7 +142,7 @@ void Fleet::advance(double frame_dt_s) {
 
   for (const std::size_t i : order_) {
     Aircraft& a = aircraft_[i];
-    if (a.freeze_reason != nullptr) continue;
+    if (a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
     const int n = prepare_frame(a);
     if (a.method == OrientationMethod::euler) {
       fly_alone(a, n);
@@ -135,6 +158,14 @@ void Fleet::advance(double frame_dt_s) {
   }
   fly_batch();
   time_s_ += frame_dt_s;
+
+  // the ground, once a frame: who reached it stops there
+  for (Aircraft& a : aircraft_) {
+    if (a.state.position_ned_m.z() >= options_.ground_down_m &&
+        a.ground.touchdown == Touchdown::none && a.freeze_reason == nullptr) {
+      touch_down(a);
+    }
+  }
 }
 
 Snapshot Fleet::snapshot(std::size_t i) const {
@@ -178,6 +209,8 @@ Snapshot Fleet::snapshot(std::size_t i) const {
   s.acceleration_ned_mps2 =
       c * (ev.rate.velocity_body_mps + a.state.body_rates_rps.cross(a.state.velocity_body_mps));
   s.frozen = a.freeze_reason != nullptr;
+  s.touchdown = a.ground.touchdown;
+  if (s.touchdown != Touchdown::none) s.acceleration_ned_mps2.setZero();  // held by the ground
   return s;
 }
 

@@ -11,7 +11,9 @@
 // Piloted aircraft (status 0) fly the aerodynamic model; autonomous ones (status 1, 2) their
 // script (dynamics/scripted_flight.hpp). advance() allocates nothing. An aircraft whose next
 // step would make its state non-finite is frozen at its last finite state and never advanced
-// again.
+// again. The ground is flat: an aircraft that reaches it at the end of a frame stops there,
+// landed if it came down gently enough (kMaxLandingDescentMps, kLandingPitchRad, kMaxLandingBankRad)
+// and crashed otherwise, and is never advanced again either.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -28,6 +30,31 @@ namespace disnode::dyn {
 // Settings shared by every aircraft of a fleet.
 struct FleetOptions {
   bool renormalise_quaternion = false;  // scale q to unit length after each step, besides (8.13)
+  // the flat ground's z (m, NED, down): the exercise's terrain at the origin's altitude
+  double ground_down_m = 0;
+};
+
+// What the ground did to an aircraft.
+enum class Touchdown {
+  none,     // it has not reached the ground
+  landed,   // it came down gently and stopped on the ground
+  crashed,  // it hit the ground too fast or at a wrong attitude: destroyed
+};
+
+// A touchdown is a landing when the descent rate is at most this (about 10 ft/s, the sink rate
+// landing gear is designed for), the pitch inside kLandingPitchRad and the bank at most
+// kMaxLandingBankRad; anything else is a crash.
+inline constexpr double kMaxLandingDescentMps = 3.0;
+inline constexpr double kLandingPitchRad[2] = {-0.0873, 0.3491};  // -5 deg .. 20 deg
+inline constexpr double kMaxLandingBankRad = 0.1745;               // 10 deg
+
+// Where and how an aircraft reached the ground.
+struct GroundContact {
+  Touchdown touchdown = Touchdown::none;
+  double time_s = 0;            // fleet time of the frame that reached it
+  double descent_rate_mps = 0;  // down speed then
+  EulerAngles attitude;         // attitude then
+  Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();  // where it stopped, on the ground
 };
 
 // What one aircraft is doing now; the columns of `disnode fly`'s CSV and more. SI, NED, radians.
@@ -45,6 +72,7 @@ struct Snapshot {
   Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();       // C (u, v, w)
   Eigen::Vector3d acceleration_ned_mps2 = Eigen::Vector3d::Zero();  // d/dt of velocity_ned_mps
   bool frozen = false;                                              // see Fleet::freeze_reason
+  Touchdown touchdown = Touchdown::none;  // on the ground: at rest there (velocities 0)
 };
 
 // The aircraft of one process and their shared clock.
@@ -87,6 +115,9 @@ class Fleet {
   // Why aircraft i was frozen, or nullptr while it flies.
   const char* freeze_reason(std::size_t i) const { return aircraft_[i].freeze_reason; }
 
+  // Whether and how aircraft i reached the ground.
+  const GroundContact& ground_contact(std::size_t i) const { return aircraft_[i].ground; }
+
  private:
   struct Aircraft {
     int id = 0;
@@ -96,11 +127,14 @@ class Fleet {
     FrameInputs inputs;  // the air, refreshed every kAirRefreshAltitudeM, and the controls
     State state;
     const char* freeze_reason = nullptr;
+    GroundContact ground;
   };
   // refreshes the air of a and returns its sub-steps for this frame
   int prepare_frame(Aircraft& a) const;
   // marks a frozen: its next step would have been non-finite
   static void freeze(Aircraft& a);
+  // stops a, which has reached the ground, on it: landed or crashed
+  void touch_down(Aircraft& a) const;
 
   FleetOptions options_;
   std::vector<Airframe> airframes_;  // each distinct airframe once

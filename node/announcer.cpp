@@ -1,9 +1,8 @@
 #include "node/announcer.hpp"
 
-#include <string>
+#include <cassert>
 
 #include "node/dis_mapping.hpp"
-#include "node/usage_error.hpp"
 
 namespace disnode::node {
 
@@ -12,10 +11,8 @@ Announcer::Announcer(const LocalFlight& flight, const config::NetworkSettings& n
     : time_reference_(time_reference) {
   for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
     const config::AircraftSetup& setup = flight.setup(i);
-    if (setup.initial.id < 1 || setup.initial.id > 0xFFFD) {
-      throw UsageError("aircraft " + std::to_string(setup.initial.id) +
-                       ": a DIS entity number must be 1..65533");
-    }
+    // the exercise parser keeps ids inside the entity numbers of DIS
+    assert(setup.initial.id >= pdu::kMinIdNumber && setup.initial.id <= pdu::kMaxIdNumber);
     dyn::SendPolicy policy = network.send_policy;
     policy.algorithm = setup.dr_algorithm;
     schedulers_.emplace_back(policy);
@@ -43,6 +40,12 @@ std::span<const std::byte> Announcer::update(std::size_t i, const dyn::EntityTru
 
 std::span<const std::byte> Announcer::deactivate(std::size_t i, const dyn::EntityTruth& truth) {
   outgoing_[i].appearance |= kAppearanceDeactivated;
+  return encode(i, dyn::kinematics_for_pdu(truth, schedulers_[i].policy().algorithm), truth.time_s);
+}
+
+std::span<const std::byte> Announcer::destroy(std::size_t i, const dyn::EntityTruth& truth) {
+  outgoing_[i].appearance =
+      (outgoing_[i].appearance & ~kAppearanceDamageMask) | kAppearanceDestroyed;
   return encode(i, dyn::kinematics_for_pdu(truth, schedulers_[i].policy().algorithm), truth.time_s);
 }
 

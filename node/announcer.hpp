@@ -20,8 +20,7 @@ class Announcer {
  public:
   // One scheduler and PDU per aircraft of the flight, with the [network] table's identity,
   // version and send policy (each aircraft's own DR algorithm). Timestamps are absolute (UNIX
-  // time, a common clock) or relative (simulation time). Throws UsageError for an aircraft id
-  // that is no DIS entity number.
+  // time, a common clock) or relative (simulation time).
   Announcer(const LocalFlight& flight, const config::NetworkSettings& network,
             pdu::TimeReference time_reference);
 
@@ -32,6 +31,10 @@ class Announcer {
 
   // The encoded last PDU of aircraft i, its appearance marked deactivated.
   std::span<const std::byte> deactivate(std::size_t i, const dyn::EntityTruth& truth);
+
+  // The encoded PDU of aircraft i at this truth with its appearance marked destroyed (damage
+  // bits 3-4 = 3), for right away: it crashed. Every later PDU of it stays marked.
+  std::span<const std::byte> destroy(std::size_t i, const dyn::EntityTruth& truth);
 
   // The PDU last encoded for aircraft i.
   const pdu::EntityState& pdu(std::size_t i) const { return outgoing_[i]; }

@@ -14,6 +14,9 @@ namespace disnode::node {
 
 // Appearance bit 23 (all platform kinds): 1 = deactivated, the entity has left the exercise.
 inline constexpr std::uint32_t kAppearanceDeactivated = std::uint32_t{1} << 23;
+// Appearance bits 3-4 (all platform kinds, SISO-REF-010): damage, 0 none .. 3 destroyed.
+inline constexpr std::uint32_t kAppearanceDamageMask = std::uint32_t{3} << 3;
+inline constexpr std::uint32_t kAppearanceDestroyed = std::uint32_t{3} << 3;
 
 // The truth of a local aircraft at time_s, in the DIS world frame (ECEF axes).
 dyn::EntityTruth ecef_truth(const dyn::Snapshot& aircraft, const dyn::TangentPlane& plane,

@@ -5,13 +5,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "config/exercise.hpp"
 #include "node/announcer.hpp"
 #include "node/csv_writer.hpp"
 #include "node/dis_mapping.hpp"
 #include "node/local_flight.hpp"
+#include "node/option_checks.hpp"
 #include "node/pcap.hpp"
+#include "node/usage_error.hpp"
 
 namespace disnode::node {
 
@@ -61,6 +64,11 @@ class PduRecorder {
     if (!pdu.empty()) writer_.write(t_s, kSource, kGroup, pdu);
   }
 
+  // the PDU that tells the others aircraft i crashed
+  void destroyed(std::size_t i, const dyn::Snapshot& aircraft, double t_s) {
+    writer_.write(t_s, kSource, kGroup, announcer_.destroy(i, ecef_truth(aircraft, plane_, t_s)));
+  }
+
   void flush() { writer_.flush(); }
 
  private:
@@ -78,12 +86,29 @@ class PduRecorder {
   PcapWriter writer_;
 };
 
+// One line on stderr for an aircraft that reached the ground.
+void report_ground_contact(int id, const dyn::GroundContact& g) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  const bool crashed = g.touchdown == dyn::Touchdown::crashed;
+  std::fprintf(stderr,
+               "aircraft %d %s at t = %.3f s, x_n %.1f m y_e %.1f m: descent %.2f m/s, pitch "
+               "%.1f deg, bank %.1f deg; %s\n",
+               id, crashed ? "crashed into the ground" : "landed", g.time_s, g.position_ned_m.x(),
+               g.position_ned_m.y(), g.descent_rate_mps, g.attitude.theta_rad * kDeg,
+               g.attitude.phi_rad * kDeg, crashed ? "frozen where it hit" : "stopped there");
+}
+
 }  // namespace
 
 int fly(const FlyOptions& options) {
   const config::Exercise exercise = config::load_exercise(options.input);
   for (const std::string& warning : exercise.warnings) {
     std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  }
+  if (options.duration_s * options.rate_hz > kMaxFlyFrames) {
+    throw UsageError("--duration " + config::format_number(options.duration_s) + " s at --rate " +
+                     config::format_number(options.rate_hz) + " Hz: expected at most " +
+                     config::format_number(kMaxFlyFrames) + " frames");
   }
   LocalFlight flight(exercise, options.orientation, options.controls,
                      {.renormalise_quaternion = options.renormalise});
@@ -100,12 +125,25 @@ int fly(const FlyOptions& options) {
   for (long frame = 0;; ++frame) {
     const double t_s = static_cast<double>(frame) * dt_s;
     flight.apply_controls(t_s);
+    for (const std::size_t i : flight.new_ground_contacts()) {
+      report_ground_contact(flight.setup(i).initial.id, fleet.ground_contact(i));
+      if (pdus && fleet.ground_contact(i).touchdown == dyn::Touchdown::crashed) {
+        pdus->destroyed(i, fleet.snapshot(i), t_s);
+      }
+    }
     for (std::size_t i = 0; i < fleet.size(); ++i) {
       const dyn::Snapshot s = fleet.snapshot(i);
       csv.field(t_s);
       write_state_fields(csv, s);
       csv.end_row();
       if (pdus) pdus->record(i, s, t_s);
+      const std::string outside = flight.check_envelope(i, s);
+      if (!outside.empty()) {
+        std::fprintf(stderr,
+                     "warning: aircraft %d at t = %.3f s left the model's envelope: %s (further "
+                     "results are extrapolated; docs/model.md)\n",
+                     s.id, t_s, outside.c_str());
+      }
     }
     progress.update(t_s);
     if (frame == frames) break;
@@ -114,7 +152,8 @@ int fly(const FlyOptions& options) {
   csv.flush();
   if (pdus) pdus->flush();
 
-  // frozen aircraft are reported, never propagated
+  // frozen aircraft are reported, never propagated (aircraft on the ground were reported when
+  // they reached it)
   int status = 0;
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     if (const char* reason = fleet.freeze_reason(i)) {

@@ -2,6 +2,7 @@
 
 #include <cassert>
 
+#include "dynamics/envelope.hpp"
 #include "node/csv_writer.hpp"
 
 namespace disnode::node {
@@ -35,7 +36,13 @@ LocalFlight::LocalFlight(const config::Exercise& exercise, dyn::OrientationMetho
     // load_exercise resolves every type, so a miss here is a bug, not bad input
     assert(spec != nullptr);
     specs_.push_back(spec);
-    const std::size_t i = fleet_.add(spec->spec, setup.initial, method);
+    std::size_t i = 0;
+    try {
+      i = fleet_.add(spec->spec, setup.initial, method);
+    } catch (const dyn::TrimError& error) {
+      // the specification cannot fly this flight: point at it
+      throw config::ParseError(spec->location, error.what());
+    }
     trim_controls_.push_back(fleet_.controls(i));
 
     // piloted aircraft fly their schedule; the command line's replaces the exercise's
@@ -49,6 +56,27 @@ LocalFlight::LocalFlight(const config::Exercise& exercise, dyn::OrientationMetho
     }
     schedules_.push_back(std::move(schedule));
   }
+  envelope_warned_.assign(setups_.size(), false);
+  contact_reported_.assign(setups_.size(), false);
+}
+
+std::string LocalFlight::check_envelope(std::size_t i, const dyn::Snapshot& s) {
+  if (envelope_warned_[i]) return {};
+  std::string outside = dyn::outside_envelope(s);
+  envelope_warned_[i] = !outside.empty();
+  return outside;
+}
+
+const std::vector<std::size_t>& LocalFlight::new_ground_contacts() {
+  new_contacts_.clear();
+  for (std::size_t i = 0; i < fleet_.size(); ++i) {
+    if (contact_reported_[i] || fleet_.ground_contact(i).touchdown == dyn::Touchdown::none) {
+      continue;
+    }
+    contact_reported_[i] = true;
+    new_contacts_.push_back(i);
+  }
+  return new_contacts_;
 }
 
 void LocalFlight::apply_controls(double t_s) {

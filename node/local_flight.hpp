@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -27,13 +28,24 @@ class LocalFlight {
  public:
   // Adds every aircraft of the exercise to a fleet (trimming piloted ones) and loads their
   // controls files; `controls_override`, when given, replaces the schedule of every piloted
-  // aircraft. Throws config::ParseError, dyn::TrimError or dyn::ScriptError.
+  // aircraft. Throws config::ParseError (a trim that fails is one, at the specification's type
+  // line) or dyn::ScriptError.
   LocalFlight(const config::Exercise& exercise, dyn::OrientationMethod method,
               const std::optional<std::filesystem::path>& controls_override = std::nullopt,
               dyn::FleetOptions fleet_options = {});
 
   // Sets each piloted aircraft's controls to its schedule's at time t_s (from the start).
   void apply_controls(double t_s);
+
+  // The first time aircraft i's snapshot leaves the model's envelope, what is outside it
+  // (dyn::outside_envelope); an empty text otherwise and at every later call: one warning per
+  // aircraft.
+  std::string check_envelope(std::size_t i, const dyn::Snapshot& s);
+
+  // The aircraft (fleet indices) that have reached the ground since the last call, each once:
+  // call after every fleet().advance(); fleet().ground_contact(i) says where, when and how
+  // (landed or crashed).
+  const std::vector<std::size_t>& new_ground_contacts();
 
   dyn::Fleet& fleet() { return fleet_; }
   const dyn::Fleet& fleet() const { return fleet_; }
@@ -47,6 +59,9 @@ class LocalFlight {
   std::vector<const config::Specification*> specs_;  // into the exercise, which outlives this
   std::vector<std::optional<config::ControlSchedule>> schedules_;
   std::vector<dyn::Controls> trim_controls_;
+  std::vector<bool> envelope_warned_;
+  std::vector<bool> contact_reported_;
+  std::vector<std::size_t> new_contacts_;
 };
 
 }  // namespace disnode::node

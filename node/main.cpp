@@ -13,19 +13,27 @@
 #include "dynamics/error.hpp"
 #include "node/fly.hpp"
 #include "node/inspect.hpp"
+#include "node/option_checks.hpp"
 #include "node/record.hpp"
 #include "node/replay.hpp"
 #include "node/run.hpp"
 #include "node/snapshot.hpp"
 #include "node/transport.hpp"
+#include "pdu/entity_state.hpp"
 
 namespace {
 
 using disnode::dyn::OrientationMethod;
 using namespace disnode::node;
+namespace config = disnode::config;
 
 constexpr int kBadInput = 2;
 constexpr int kFailure = 1;
+
+// --duration of the commands that run in real time: (0, kMaxDurationS] s
+CLI::Validator duration_check() {
+  return number_in(config::Range{.low = 0, .high = kMaxDurationS, .low_open = true}, "s");
+}
 
 // An optional path option (CLI11 2.1 takes a std::filesystem::path for a container).
 CLI::Option* add_path_option(CLI::App* app, const std::string& name,
@@ -48,10 +56,10 @@ void add_fly(CLI::App& app, FlyOptions& o) {
       ->check(CLI::ExistingFile);
   fly->add_option("--duration", o.duration_s, "Simulated time, s")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(duration_check());
   fly->add_option("--rate", o.rate_hz, "Frame rate, Hz")
       ->capture_default_str()
-      ->check(CLI::Range(1e-3, 1e5));
+      ->check(number_in(config::within(1e-3, 1e5), "Hz"));
   add_path_option(fly, "--controls", o.controls,
                   "Controls CSV (t,elevator,aileron,rudder,throttle; stick -1..1, throttle "
                   "0..1, each row held until the next) for every piloted aircraft")
@@ -107,13 +115,13 @@ void add_snapshot(CLI::App& app, SnapshotOptions& o) {
       ->check(CLI::ExistingFile);
   snapshot->add_option("--at", o.at_s, "Simulated time of the frame, s")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_in(config::within(0, kMaxDurationS), "s"));
   add_view_option(snapshot, o.view);
   add_size_option(snapshot, o.width, o.height);
   snapshot->add_option("--out", o.out, "PNG file to write")->required();
   snapshot->add_option("--trail", o.trail_s, "Trail behind each aircraft, s (0: none)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_in(config::within(0, kMaxTrailS), "s"));
 }
 
 void add_run(CLI::App& app, RunOptions& o) {
@@ -128,10 +136,10 @@ void add_run(CLI::App& app, RunOptions& o) {
   run->add_option("--duration", o.duration_s,
                   "Stop after this many seconds (default: run "
                   "until SIGINT or SIGTERM)")
-      ->check(CLI::PositiveNumber);
+      ->check(duration_check());
   run->add_option("--rate", o.node.rate_hz, "Frame rate, Hz")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 1000.0));
+      ->check(number_in(config::within(1, 1000), "Hz"));
   add_path_option(run, "--log", o.node.log_dir,
                   "Write local.csv, remote.csv, events.csv and summary.json into this directory");
   run->add_option_function<std::string>(
@@ -149,17 +157,17 @@ void add_run(CLI::App& app, RunOptions& o) {
   add_size_option(run, o.render_options.width, o.render_options.height)->needs("--render");
   run->add_option("--fps", o.render_options.fps, "Frames rendered per second of simulated time")
       ->capture_default_str()
-      ->check(CLI::Range(0.1, 120.0))
+      ->check(number_in(config::within(0.1, 120), "frames/s"))
       ->needs("--render");
   run->add_option("--trail", o.render_options.trail_s, "Trail behind each aircraft, s (0: none)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_in(config::within(0, kMaxTrailS), "s"))
       ->needs("--render");
   run->add_option("--site", o.node.site, "DIS site number, replaces [network] site")
-      ->check(CLI::Range(1, 65533));
+      ->check(CLI::Range(disnode::pdu::kMinIdNumber, disnode::pdu::kMaxIdNumber));
   run->add_option("--application", o.node.application,
                   "DIS application number, replaces [network] application")
-      ->check(CLI::Range(1, 65533));
+      ->check(CLI::Range(disnode::pdu::kMinIdNumber, disnode::pdu::kMaxIdNumber));
 }
 
 // --group, --port and --interface of the commands that listen to or send on an exercise's group.
@@ -192,7 +200,7 @@ void add_inspect(CLI::App& app, InspectOptions& o) {
   inspect
       ->add_option("--duration", o.duration_s,
                    "Stop after this many seconds (default: run until SIGINT or SIGTERM)")
-      ->check(CLI::PositiveNumber);
+      ->check(duration_check());
   inspect
       ->add_option("--exercise-id", o.exercise_id,
                    "Show only PDUs of this exercise, 0..255; the others are counted as "
@@ -211,7 +219,7 @@ void add_record(CLI::App& app, RecordOptions& o) {
   record
       ->add_option("--duration", o.duration_s,
                    "Stop after this many seconds (default: run until SIGINT or SIGTERM)")
-      ->check(CLI::PositiveNumber);
+      ->check(duration_check());
   add_group_options(record, o.network);
 }
 
@@ -232,7 +240,7 @@ void add_replay(CLI::App& app, ReplayOptions& o) {
       ->check(CLI::Range(0, 255));
   replay->add_option("--speed", o.speed, "Playback speed factor: 2 plays twice as fast")
       ->capture_default_str()
-      ->check(CLI::Range(1e-3, 1e3));
+      ->check(number_in(config::within(1e-3, 1e3), ""));
 }
 
 }  // namespace
@@ -287,7 +295,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // one line, like every other bad input
+    std::fprintf(stderr, "error: %s (see --help)\n", disnode::config::printable(e.what(), 400).c_str());
     return kBadInput;
   } catch (const disnode::InputError& e) {
     // every library's bad input (a file, an option's value refused while parsing, a setting)

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <optional>
+
+#include "config/text.hpp"
 
 namespace disnode::node {
 namespace {
@@ -200,10 +203,15 @@ void PcapWriter::flush() {
 }
 
 PcapReader::PcapReader(const std::filesystem::path& path) : path_(path) {
+  // a regular file only (a FIFO or a device would block or never end); read as it goes, so any
+  // size
+  config::InputFile file =
+      config::open_input_file(path_, std::numeric_limits<std::uintmax_t>::max());
   char error[PCAP_ERRBUF_SIZE] = {};
   handle_.reset(
-      pcap_open_offline_with_tstamp_precision(path_.c_str(), PCAP_TSTAMP_PRECISION_NANO, error));
+      pcap_fopen_offline_with_tstamp_precision(file.get(), PCAP_TSTAMP_PRECISION_NANO, error));
   if (!handle_) throw PcapError(path_, error);
+  file.release();  // pcap_close closes it
   link_type_ = pcap_datalink(handle_.get());
   if (!supported_link_type(link_type_)) {
     const char* name = pcap_datalink_val_to_name(link_type_);

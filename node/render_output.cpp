@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <system_error>
 
+#include "config/text.hpp"
 #include "node/usage_error.hpp"
 
 namespace disnode::node {
@@ -16,9 +17,12 @@ std::pair<int, int> parse_size(const std::string& text) {
   auto [x, ec1] = std::from_chars(text.data(), end, width);
   if (ec1 == std::errc{} && x != end && *x == 'x') {
     auto [last, ec2] = std::from_chars(x + 1, end, height);
-    if (ec2 == std::errc{} && last == end) return {width, height};
+    const auto fits = [](int pixels) { return pixels >= 1 && pixels <= kMaxFrameSidePixels; };
+    if (ec2 == std::errc{} && last == end && fits(width) && fits(height)) return {width, height};
   }
-  throw UsageError("--size " + text + ": expected WIDTHxHEIGHT in pixels, e.g. 640x480");
+  throw UsageError("--size: expected WIDTHxHEIGHT in pixels, each 1.." +
+                   std::to_string(kMaxFrameSidePixels) + ", e.g. 640x480, got " +
+                   config::in_quotes(text));
 }
 
 RenderWorker::RenderWorker(const RenderOptions& options) : options_(options) {

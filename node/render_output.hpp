@@ -27,7 +27,11 @@ struct RenderOptions {
   double trail_s = 0.0;  // trail length behind each aircraft, s; 0 = none
 };
 
-// "640x480" to a width and height; throws UsageError for anything else.
+// The widest and tallest frame --size takes, pixels.
+inline constexpr int kMaxFrameSidePixels = 8192;
+
+// "640x480" to a width and height, each 1..kMaxFrameSidePixels; throws UsageError for anything
+// else.
 std::pair<int, int> parse_size(const std::string& text);
 
 class RenderWorker {

@@ -53,6 +53,22 @@ struct EntityId {
   friend bool operator==(const EntityId&, const EntityId&) = default;
 };
 
+// Entity ID numbers with a meaning of their own: 0 "no site / application / entity", 0xFFFF
+// "all of them", 0xFFFE "request assignment".
+inline constexpr std::uint16_t kNoIdNumber = 0;
+inline constexpr std::uint16_t kAllIdNumbers = 0xFFFF;
+inline constexpr std::uint16_t kRequestAssignmentIdNumber = 0xFFFE;
+// The numbers a simulation gives itself (site, application) and its entities: 1..65533.
+inline constexpr std::uint16_t kMinIdNumber = 1;
+inline constexpr std::uint16_t kMaxIdNumber = 0xFFFD;
+
+// Whether a received ID names one entity: none of its numbers is 0 ("no ...") or 0xFFFF ("all
+// ..."). The node refuses (and counts) an Entity State PDU whose ID does not.
+constexpr bool is_single_entity(const EntityId& id) {
+  const auto single = [](std::uint16_t n) { return n != kNoIdNumber && n != kAllIdNumbers; };
+  return single(id.site) && single(id.application) && single(id.entity);
+}
+
 // The three numbers of an entity ID packed into one integer, for maps and sets.
 constexpr std::uint64_t entity_key(const EntityId& id) {
   return std::uint64_t{id.site} << 32 | std::uint64_t{id.application} << 16 | id.entity;

@@ -1,0 +1,16 @@
+#include "node/option_checks.hpp"
+
+namespace disnode::node {
+
+CLI::Validator number_in(const config::Range& range, const std::string& unit) {
+  const std::string what = range.describe() + (unit.empty() ? "" : " " + unit);
+  return CLI::Validator(
+      [range, what](std::string& text) -> std::string {
+        const auto value = config::parse_number(text);
+        if (value && range.contains(*value)) return {};
+        return "expected " + what + ", got " + config::in_quotes(text);
+      },
+      what);
+}
+
+}  // namespace disnode::node
