@@ -239,10 +239,9 @@ void Parser::parse_specification(int header_line) {
   // the determinant D of (3.25), which must also be finite for the model to divide by it
   const double determinant = a.ixx_kgm2 * a.izz_kgm2 - a.ixz_kgm2 * a.ixz_kgm2;
   if (!std::isfinite(determinant) || determinant <= 0) {
-    throw ParseError(ixz_line.where,
-                     "Ixz: inertia matrix not positive definite: Ix*Iz - Ixz^2 = " +
-                         format_number(determinant / (kInertia * kInertia)) +
-                         " slug^2 ft^4, expected a finite number > 0");
+    throw ParseError(ixz_line.where, "Ixz: inertia matrix not positive definite: Ix*Iz - Ixz^2 = " +
+                                         format_number(determinant / (kInertia * kInertia)) +
+                                         " slug^2 ft^4, expected a finite number > 0");
   }
 
   // engine: thrust in lbf; the second figure is shaft horsepower for a propeller

@@ -347,8 +347,7 @@ void read_network(TableReader& table, Context& context) {
   // DIS identity
   n.exercise_id =
       static_cast<std::uint8_t>(table.integer("exercise_id", 1, 255).value_or(n.exercise_id));
-  n.site =
-      static_cast<std::uint16_t>(table.integer("site", kMinId, kMaxId).value_or(n.site));
+  n.site = static_cast<std::uint16_t>(table.integer("site", kMinId, kMaxId).value_or(n.site));
   n.application = static_cast<std::uint16_t>(
       table.integer("application", kMinId, kMaxId).value_or(n.application));
   if (const auto version = table.integer("dis_version", 6, 7)) {

@@ -41,7 +41,8 @@ InputFile open_input_file(const std::filesystem::path& path, std::uintmax_t max_
   }
   if (!S_ISREG(status.st_mode)) {
     ::close(fd);
-    throw ParseError({path, 0}, "expected a regular file, got " + std::string(kind_of(status.st_mode)));
+    throw ParseError({path, 0},
+                     "expected a regular file, got " + std::string(kind_of(status.st_mode)));
   }
   if (static_cast<std::uintmax_t>(status.st_size) > max_bytes) {
     ::close(fd);

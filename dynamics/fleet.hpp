@@ -12,11 +12,12 @@
 // script (dynamics/scripted_flight.hpp). advance() allocates nothing. An aircraft whose next
 // step would make its state non-finite is frozen at its last finite state and never advanced
 // again. The ground is flat: an aircraft that reaches it at the end of a frame stops there,
-// landed if it came down gently enough (kMaxLandingDescentMps, kLandingPitchRad, kMaxLandingBankRad)
-// and crashed otherwise, and is never advanced again either.
+// landed if it came down gently enough (kMaxLandingDescentMps, kLandingPitchRad,
+// kMaxLandingBankRad) and crashed otherwise, and is never advanced again either.
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "dynamics/aircraft.hpp"
@@ -27,10 +28,14 @@
 
 namespace disnode::dyn {
 
+// A ground no aircraft reaches.
+inline constexpr double kNoGround = std::numeric_limits<double>::infinity();
+
 // Settings shared by every aircraft of a fleet.
 struct FleetOptions {
   bool renormalise_quaternion = false;  // scale q to unit length after each step, besides (8.13)
-  // the flat ground's z (m, NED, down): the exercise's terrain at the origin's altitude
+  // the flat ground's z (m, NED, down): the exercise's terrain at the origin's altitude;
+  // kNoGround for none
   double ground_down_m = 0;
 };
 
@@ -46,7 +51,7 @@ enum class Touchdown {
 // kMaxLandingBankRad; anything else is a crash.
 inline constexpr double kMaxLandingDescentMps = 3.0;
 inline constexpr double kLandingPitchRad[2] = {-0.0873, 0.3491};  // -5 deg .. 20 deg
-inline constexpr double kMaxLandingBankRad = 0.1745;               // 10 deg
+inline constexpr double kMaxLandingBankRad = 0.1745;              // 10 deg
 
 // Where and how an aircraft reached the ground.
 struct GroundContact {

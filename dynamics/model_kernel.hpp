@@ -244,9 +244,8 @@ template <OrientationMethod M, class T>
                         qs * k.cl_alpha * alpha;
   // (3.4), never negative: CDo + CDa alpha + CDde de is below 0 only far outside the data (an A-4
   // at alpha < -0.1 rad), where a linear fit would push the aircraft forward (a NaN stays NaN)
-  const T drag =
-      max_of((qs * k.cd0 + qs_tail * in.drag_elevator) + qs * k.cd_alpha * alpha, T{});
-  const T side = qs * (k.cy_beta * beta + in.side_rudder);                             // (3.5)
+  const T drag = max_of((qs * k.cd0 + qs_tail * in.drag_elevator) + qs * k.cd_alpha * alpha, T{});
+  const T side = qs * (k.cy_beta * beta + in.side_rudder);  // (3.5)
 
   // body forces (3.6)-(3.8) and totals (3.12)-(3.14) without the alpha-dot term
   const T fx_static =

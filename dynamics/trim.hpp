@@ -6,7 +6,6 @@
 // central-difference Jacobian and Eigen's LU solve; the engine runs at the rpm the throttle
 // demands (11.1), so rpm-dot = 0 too.
 
-
 #include "dynamics/aircraft.hpp"
 #include "dynamics/error.hpp"
 #include "dynamics/model.hpp"

@@ -296,7 +296,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // one line, like every other bad input
-    std::fprintf(stderr, "error: %s (see --help)\n", disnode::config::printable(e.what(), 400).c_str());
+    std::fprintf(stderr, "error: %s (see --help)\n",
+                 disnode::config::printable(e.what(), 400).c_str());
     return kBadInput;
   } catch (const disnode::InputError& e) {
     // every library's bad input (a file, an option's value refused while parsing, a setting)

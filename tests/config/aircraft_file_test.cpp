@@ -349,8 +349,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadEdit{"no number", kAirspeedLine, "/airspeed/", kAirspeedLine,
                 "airspeed: expected 1 number before the /label/, got 0"},
         BadEdit{"two numbers", kAirspeedLine, "200 10 /airspeed/", kAirspeedLine, "got 2"},
-        BadEdit{"id zero", 2, "0 /id/", 2, "id: expected an integer in 1..65534, got '0'"},
-        BadEdit{"id too big", 2, "65535 /id/", 2, "an integer in 1..65534"},
+        BadEdit{"id zero", 2, "0 /id/", 2, "id: expected an integer in 1..65533, got '0'"},
+        BadEdit{"id too big", 2, "65535 /id/", 2, "an integer in 1..65533"},
         BadEdit{"fractional id", 2, "1.5 /id/", 2, "got '1.5'"},
         BadEdit{"negative type", kTypeLine, "-4 /type/", kTypeLine,
                 "type: expected an integer in 0..2147483647"},
@@ -379,7 +379,58 @@ INSTANTIATE_TEST_SUITE_P(
         BadEdit{"word in lift line", kLiftLine, "0.28 3.45 x 0.72 0.36 /CL/", kLiftLine,
                 "CLq: expected a number, got 'x'"},
         BadEdit{"limit in degrees", kLimitsLine, "15 -30 30 /limits/", kLimitsLine,
-                "rudder_limit: expected a number in [-1.5708, 1.5708], got '15'"}));
+                "rudder_limit: expected a number in [-1.5708, 1.5708], got '15'"},
+        // values finite in the file but not in SI units
+        BadEdit{"mil thrust overflowing in newtons", 24, "1e308 /mil thrust or horsepower/", 24,
+                "mil_thrust_or_horsepower: expected a number >= 0 that stays finite in SI units, "
+                "got '1e308'"},
+        BadEdit{"mass overflowing in kilograms", kMassLine, "1e308 /m/", kMassLine,
+                "m: expected a number > 0 that stays finite in SI units, got '1e308'"},
+        BadEdit{"timestep factor overflowing per m/s", kLimitsLine,
+                "0.2618 -0.5236 0.5236 /limits/\n1e308 /timestep factor/", kLimitsLine + 1,
+                "timestep factor: expected a number > 0 that stays finite in SI units"},
+        BadEdit{"Ixz squared beyond a double", kIxzLine, "1e300 /Ixz/", kIxzLine,
+                "inertia matrix not positive definite: Ix*Iz - Ixz^2 = -inf slug^2 ft^4, "
+                "expected a finite number > 0"},
+        // the labels of the format are required
+        BadEdit{"no label", kMassLine, "546.0", kMassLine,
+                "m: expected a /label/ after the numbers, got '546.0' (no label)"},
+        BadEdit{"empty label", kLiftLine, "0.28 3.45 0.0 0.72 0.36 /", kLiftLine,
+                "expected a /label/ after the numbers"},
+        BadEdit{"last number cut", kLimitsLine, "0.2618 -0.5236 0.52", kLimitsLine,
+                "rudder_limit aileron_limit elevator_limit: expected a /label/"},
+        // outside text is escaped and cut
+        BadEdit{"escape sequence", kAirspeedLine, "\x1b[2J\x1b[31mX /airspeed/", kAirspeedLine,
+                "got '\\x1b[2J\\x1b[31mX'"}));
+
+TEST(AircraftFileErrorTest, InertiaSoLargeItsDeterminantIsNotFinite) {
+  // Ix Iz - Ixz^2 is inf - inf = NaN in slug ft^2 already; NaN <= 0 is false
+  std::string text = replace_line(kPaperFigure, 19, "1e200 /Ix/");
+  text = replace_line(text, 21, "1e200 /Iz/");
+  text = replace_line(text, kIxzLine, "1e200 /Ixz/");
+  const ParseError error = parse_error_of([&] { parse_aircraft_file(text, "big.dat"); });
+  expect_error(error, "big.dat", kIxzLine,
+               {"inertia matrix not positive definite", "expected a finite number > 0"});
+}
+
+TEST(AircraftFileErrorTest, EveryLabelRemovedIsAnErrorAtTheFirstLine) {
+  std::string text;
+  for (std::string_view rest = kPaperFigure; !rest.empty();) {
+    const std::string_view line = rest.substr(0, rest.find('\n'));
+    rest.remove_prefix(std::min(rest.size(), line.size() + 1));
+    text += std::string(line.substr(0, line.find('/'))) + "\n";
+  }
+  const ParseError error = parse_error_of([&] { parse_aircraft_file(text, "bare.dat"); });
+  expect_error(error, "bare.dat", 2, {"id: expected a /label/ after the numbers"});
+}
+
+TEST(AircraftFileErrorTest, AHugeTokenIsCutInTheMessage) {
+  const std::string token(10'000'000, '7');
+  const std::string text = replace_line(kPaperFigure, kAirspeedLine, token + "x /airspeed/");
+  const ParseError error = parse_error_of([&] { parse_aircraft_file(text, "huge.dat"); });
+  expect_error(error, "huge.dat", kAirspeedLine, {"... (10000001 bytes)"});
+  EXPECT_LT(error.message().size(), 200u);
+}
 
 // errors that need more than one replaced line
 class AircraftFileShapeTest : public testing::TempDirTest {};

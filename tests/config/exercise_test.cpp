@@ -166,7 +166,7 @@ ttl = 4
 loop = false
 peers = ["127.0.0.1:3001", "127.0.0.1:3002"]
 exercise_id = 9
-site = 65534
+site = 65533
 application = 2
 dis_version = 6
 entity_limit = 0
@@ -187,7 +187,7 @@ fixed_rate_hz = 30
   EXPECT_FALSE(n.loop);
   EXPECT_EQ(n.peers, (std::vector<std::string>{"127.0.0.1:3001", "127.0.0.1:3002"}));
   EXPECT_EQ(n.exercise_id, 9);
-  EXPECT_EQ(n.site, 65534);
+  EXPECT_EQ(n.site, 65533);
   EXPECT_EQ(n.application, 2);
   EXPECT_EQ(n.dis_version, 6);
   EXPECT_EQ(n.entity_limit, 0u);
@@ -337,9 +337,9 @@ INSTANTIATE_TEST_SUITE_P(
 
         // [[aircraft]] identity and type
         BadExercise{"[[aircraft]]\nstatus = 1\n", 3,
-                    "aircraft[0].id: expected an integer in 1..65534, got nothing"},
+                    "aircraft[0].id: expected an integer in 1..65533, got nothing"},
         BadExercise{"[[aircraft]]\nid = 1.0\n", 4,
-                    "aircraft[0].id: expected an integer in 1..65534, got 1.0"},
+                    "aircraft[0].id: expected an integer in 1..65533, got 1.0"},
         BadExercise{"[[aircraft]]\nid = 70000\n", 4, "got 70000"},
         BadExercise{"[[aircraft]]\nid = 9\n", 3,
                     "aircraft[0].type: expected the type of a loaded specification (4), since no "
@@ -417,9 +417,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadExercise{"[network]\nexercise_id = 0\n", 4,
                     "network.exercise_id: expected an integer in 1..255"},
         BadExercise{"[network]\nsite = 65535\n", 4,
-                    "network.site: expected an integer in 1..65534"},
+                    "network.site: expected an integer in 1..65533"},
+        // 65534 (0xFFFE) asks for an assigned number: no site of its own
+        BadExercise{"[network]\nsite = 65534\n", 4,
+                    "network.site: expected an integer in 1..65533, got 65534"},
+        BadExercise{"[network]\napplication = 65534\n", 4,
+                    "network.application: expected an integer in 1..65533, got 65534"},
+        BadExercise{"[[aircraft]]\nid = 65534\n", 4,
+                    "aircraft[0].id: expected an integer in 1..65533, got 65534"},
         BadExercise{"[network]\napplication = 0\n", 4,
-                    "network.application: expected an integer in 1..65534"},
+                    "network.application: expected an integer in 1..65533"},
         BadExercise{"[network]\ndis_version = 5\n", 4,
                     "network.dis_version: expected an integer in 6..7, got 5"},
         BadExercise{"[network]\nentity_limit = -1\n", 4,

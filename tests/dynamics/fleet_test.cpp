@@ -294,7 +294,7 @@ TEST(Fleet, NonFiniteStateFreezesTheAircraftAtItsLastFiniteState) {
   // one frame of an hour with one sub-step is far beyond the model's stability
   AircraftSpec spec = test::a4_spec();
   spec.timestep_factor = 0;
-  Fleet fleet;
+  Fleet fleet({.ground_down_m = kNoGround});  // it would reach the ground before
   fleet.add(spec, test::a4_cruise());
   Controls c = fleet.controls(0);
   c.elevator = -1;
