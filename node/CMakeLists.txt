@@ -5,7 +5,8 @@ add_library(disnode_node STATIC ${sources})
 add_library(disnode::node ALIAS disnode_node)
 target_include_directories(disnode_node PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(disnode_node PUBLIC disnode::pdu disnode::dynamics disnode::config
-                      disnode::render Boost::system spdlog::spdlog PkgConfig::PCAP CLI11::CLI11)
+                      disnode::render Boost::system spdlog::spdlog PkgConfig::PCAP CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 
 add_executable(disnode main.cpp)
 target_link_libraries(disnode PRIVATE disnode::node)

@@ -47,6 +47,12 @@ std::string source_of(const Datagram& datagram) {
       Ipv4Endpoint{{address[0], address[1], address[2], address[3]}, datagram.source.port()});
 }
 
+// One JSON line on standard output.
+void print_json(const Json& line) {
+  std::fputs(json_text(line).c_str(), stdout);
+  std::fputc('\n', stdout);
+}
+
 int version_of(const pdu::PduHeader& header) {
   return static_cast<int>(header.protocol_version);
 }
@@ -110,12 +116,15 @@ class Monitor {
     const double bytes_per_s = static_cast<double>(interval_.bytes) / interval_s;
     const double now_s = unix_s_of(std::chrono::system_clock::now());
     if (options_.json) {
-      std::printf(
-          "{\"kind\":\"summary\",\"t\":%.6f,\"interval_s\":%.3f,\"pdus_per_s\":%.1f,"
-          "\"bytes_per_s\":%.1f,\"entities\":%zu,\"malformed\":%" PRIu64 ",\"foreign\":%" PRIu64
-          ",\"dropped\":%" PRIu64 "}\n",
-          now_s, interval_s, pdus_per_s, bytes_per_s, interval_entities_.size(),
-          interval_.malformed, interval_.foreign, dropped - dropped_before_);
+      print_json({{"kind", "summary"},
+                  {"t", now_s},
+                  {"interval_s", interval_s},
+                  {"pdus_per_s", pdus_per_s},
+                  {"bytes_per_s", bytes_per_s},
+                  {"entities", interval_entities_.size()},
+                  {"malformed", interval_.malformed},
+                  {"foreign", interval_.foreign},
+                  {"dropped", dropped - dropped_before_}});
     } else {
       std::printf("-- %s %.2f s: %.0f PDUs/s, %.0f B/s, %zu entities, %" PRIu64
                   " malformed, %" PRIu64 " foreign, %" PRIu64 " dropped\n",
@@ -133,11 +142,14 @@ class Monitor {
   void on_end(double listened_s) {
     const std::uint64_t dropped = transport_.counters().datagrams_dropped;
     if (options_.json) {
-      std::printf("{\"kind\":\"total\",\"duration_s\":%.3f,\"pdus\":%" PRIu64 ",\"bytes\":%" PRIu64
-                  ",\"entities\":%zu,\"malformed\":%" PRIu64 ",\"foreign\":%" PRIu64
-                  ",\"dropped\":%" PRIu64 "}\n",
-                  listened_s, total_.pdus, total_.bytes, all_entities_.size(), total_.malformed,
-                  total_.foreign, dropped);
+      print_json({{"kind", "total"},
+                  {"duration_s", listened_s},
+                  {"pdus", total_.pdus},
+                  {"bytes", total_.bytes},
+                  {"entities", all_entities_.size()},
+                  {"malformed", total_.malformed},
+                  {"foreign", total_.foreign},
+                  {"dropped", dropped}});
     } else {
       std::printf("== %.2f s: %" PRIu64 " PDUs, %" PRIu64 " B, %zu entities, %" PRIu64
                   " malformed, %" PRIu64 " foreign, %" PRIu64 " dropped\n",
@@ -162,10 +174,12 @@ class Monitor {
     ++total_.malformed;
     const std::string reason_text(reason);
     if (options_.json) {
-      std::printf(
-          "{\"kind\":\"malformed\",\"t\":%.6f,\"source\":\"%s\",\"size\":%zu,"
-          "\"reason\":%s,\"offset\":%zu}\n",
-          t_s, source.c_str(), size, json_string(reason_text).c_str(), offset);
+      print_json({{"kind", "malformed"},
+                  {"t", t_s},
+                  {"source", source},
+                  {"size", size},
+                  {"reason", reason_text},
+                  {"offset", offset}});
     } else {
       std::printf("%s %s malformed: %s at byte %zu, %zu B\n", time_of_day(t_s).c_str(),
                   source.c_str(), reason_text.c_str(), offset, size);
@@ -176,10 +190,14 @@ class Monitor {
   void show_other_pdu(double t_s, const std::string& source, std::size_t size) {
     const pdu::PduHeader& h = pdu_.header;
     if (options_.json) {
-      std::printf(
-          "{\"kind\":\"other_pdu\",\"t\":%.6f,\"source\":\"%s\",\"size\":%zu,"
-          "\"version\":%d,\"exercise\":%d,\"pdu_type\":%d,\"protocol_family\":%d}\n",
-          t_s, source.c_str(), size, version_of(h), h.exercise_id, h.pdu_type, h.protocol_family);
+      print_json({{"kind", "other_pdu"},
+                  {"t", t_s},
+                  {"source", source},
+                  {"size", size},
+                  {"version", version_of(h)},
+                  {"exercise", h.exercise_id},
+                  {"pdu_type", h.pdu_type},
+                  {"protocol_family", h.protocol_family}});
     } else {
       std::printf("%s %s PDU type %d family %d v%d ex %d (not decoded), %zu B\n",
                   time_of_day(t_s).c_str(), source.c_str(), h.pdu_type, h.protocol_family,
@@ -202,20 +220,30 @@ class Monitor {
     const bool absolute =
         pdu::timestamp_reference(p.header.timestamp) == pdu::TimeReference::absolute;
     const bool deactivated = (p.appearance & kAppearanceDeactivated) != 0;
-    const std::string marking = json_string(p.marking.text());
     const std::string type = pdu::to_string(p.entity_type);
     if (options_.json) {
-      std::printf(
-          "{\"kind\":\"entity_state\",\"t\":%.6f,\"source\":\"%s\",\"size\":%zu,\"version\":%d,"
-          "\"exercise\":%d,\"site\":%d,\"application\":%d,\"entity\":%d,\"marking\":%s,"
-          "\"entity_type\":\"%s\",\"force\":%d,\"latitude_deg\":%.9f,\"longitude_deg\":%.9f,"
-          "\"altitude_m\":%.4f,\"speed_mps\":%.4f,\"dr_algorithm\":%d,\"timestamp_s\":%.6f,"
-          "\"timestamp_absolute\":%s,\"deactivated\":%s}\n",
-          t_s, source.c_str(), size, version_of(p.header), p.header.exercise_id, p.entity_id.site,
-          p.entity_id.application, p.entity_id.entity, marking.c_str(), type.c_str(), p.force_id,
-          latitude_deg, longitude_deg, where.altitude_m, speed_mps, p.dead_reckoning.algorithm,
-          stamp_s, absolute ? "true" : "false", deactivated ? "true" : "false");
+      print_json({{"kind", "entity_state"},
+                  {"t", t_s},
+                  {"source", source},
+                  {"size", size},
+                  {"version", version_of(p.header)},
+                  {"exercise", p.header.exercise_id},
+                  {"site", p.entity_id.site},
+                  {"application", p.entity_id.application},
+                  {"entity", p.entity_id.entity},
+                  {"marking", json_bytes(p.marking.text())},
+                  {"entity_type", type},
+                  {"force", p.force_id},
+                  {"latitude_deg", latitude_deg},
+                  {"longitude_deg", longitude_deg},
+                  {"altitude_m", where.altitude_m},
+                  {"speed_mps", speed_mps},
+                  {"dr_algorithm", p.dead_reckoning.algorithm},
+                  {"timestamp_s", stamp_s},
+                  {"timestamp_absolute", absolute},
+                  {"deactivated", deactivated}});
     } else {
+      const std::string marking = json_string(p.marking.text());
       std::printf(
           "%s %s %d:%d:%d %s %s v%d ex %d lat %.7f lon %.7f alt %.1f m speed %.1f m/s dr %d "
           "ts %.6f %s%s, %zu B\n",

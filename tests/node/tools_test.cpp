@@ -18,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -507,6 +508,52 @@ TEST(Inspect, JsonLinesReportEveryPdu) {
                          ".malformed, .foreign, .dropped] | map(tostring) | join(\" \")' " +
                          lines.string()),
             "6 " + std::to_string(144 + 160 + 176 + 144 + 5 + 144) + " 3 2 0 0\n");
+}
+
+TEST(Inspect, JsonLinesStayStrictJsonAtExtremes) {
+  const std::string group = "239.88.0.5";
+  const int port = 24106;
+  const ScratchDir dir;
+  Child inspect("inspect --json --duration 1" + group_args(group, port));
+  ASSERT_TRUE(inspect.wait_for("inspect: listening")) << inspect.text();
+
+  // locations at the ends of a double, velocities at the ends of a float, hostile markings
+  Transport sender(multicast(group, port));
+  for (const double x : {1e308, -1e308, std::numeric_limits<double>::max(),
+                         std::numeric_limits<double>::denorm_min()}) {
+    SentEntity e = entity(1, pdu::ProtocolVersion::v7, 0);
+    e.pdu.location_ecef_m = {x, -x, x};
+    const float big = std::numeric_limits<float>::max();
+    e.pdu.linear_velocity_ecef_mps = {big, big, -big};
+    e.pdu.marking.assign("\x1b[2J\x1b[31\x7f\xff\"");  // 11 bytes
+    ASSERT_FALSE(sender.send(encode(e.pdu)));
+  }
+  ASSERT_EQ(inspect.finish(), 0) << inspect.text();
+
+  // every line parses as strict JSON (Python's parser with NaN and Infinity refused), the four
+  // PDUs among them, their markings byte for byte
+  const std::filesystem::path lines = dir / "lines.json";
+  {
+    std::ofstream file(lines);
+    for (const std::string& line : inspect.lines()) {
+      if (!line.empty() && line.front() == '{') file << line << "\n";
+    }
+  }
+  const std::string strict =
+      "import json, sys\n"
+      "def refuse(name): sys.exit('not strict JSON: ' + name)\n"
+      "rows = [json.loads(l, parse_constant=refuse) for l in open(sys.argv[1])]\n"
+      "for r in rows:\n"
+      "    if r['kind'] == 'entity_state':\n"
+      "        print(r['marking'].encode('latin-1').hex(), r['altitude_m'] is None or "
+      "isinstance(r['altitude_m'], float))\n";
+  std::ofstream(dir / "strict.py") << strict;
+  const std::string out =
+      shell_output("python3 " + (dir / "strict.py").string() + " " + lines.string() + " 2>&1");
+  const std::string marking_hex = "1b5b324a1b5b33317fff22";
+  EXPECT_EQ(out, marking_hex + " True\n" + marking_hex + " True\n" + marking_hex + " True\n" +
+                     marking_hex + " True\n")
+      << inspect.text();
 }
 
 TEST(Inspect, TextLinesAndExerciseFilter) {
