@@ -401,3 +401,127 @@ TEST(Fleet, EachAircraftFliesAsIfAlone) {
 
 }  // namespace
 }  // namespace disnode::dyn
+
+namespace disnode::dyn {
+namespace {
+
+// a body at rest, wings level, `height_m` above the ground, to be dropped
+InitialState at_rest_above_ground(double height_m, double bank_rad = 0) {
+  InitialState init = test::a4_cruise();
+  init.velocity_body_mps = Eigen::Vector3d::Zero();
+  init.position_ned_m = {5, 7, -height_m};
+  init.heading_rad = 0;
+  init.roll_rad = bank_rad;
+  init.trim = false;
+  return init;
+}
+
+// the frame (1-based) at which a drop from rest from height_m first reaches the ground, and the
+// descent rate then: z = g t^2 / 2 (the aerodynamics of a few m/s are negligible)
+std::pair<int, double> free_fall_contact(double height_m) {
+  int frame = 1;
+  while (0.5 * kGravityMps2 * std::pow(frame * kFrameS, 2) < height_m) ++frame;
+  return {frame, kGravityMps2 * frame * kFrameS};
+}
+
+TEST(Ground, AGentleDropLandsAndStopsOnTheGround) {
+  Fleet fleet;
+  fleet.add(test::a4_spec(), at_rest_above_ground(0.3));
+  const auto [frame, descent_mps] = free_fall_contact(0.3);
+  ASSERT_LT(descent_mps, kMaxLandingDescentMps);
+  for (int k = 1; k < frame; ++k) fleet.advance(kFrameS);
+  EXPECT_EQ(fleet.ground_contact(0).touchdown, Touchdown::none);
+  fleet.advance(kFrameS);
+
+  const GroundContact& g = fleet.ground_contact(0);
+  EXPECT_EQ(g.touchdown, Touchdown::landed);
+  EXPECT_NEAR(g.time_s, frame * kFrameS, 1e-12);
+  EXPECT_NEAR(g.descent_rate_mps, descent_mps, 0.01 * descent_mps);
+  // where it was dropped (the aerodynamics of a few m/s move it by a fraction of a mm), on the
+  // ground
+  EXPECT_LT((g.position_ned_m.head<2>() - Eigen::Vector2d(5, 7)).norm(), 1e-3);
+  EXPECT_EQ(g.position_ned_m.z(), 0.0);
+  EXPECT_EQ(fleet.freeze_reason(0), nullptr);  // not frozen for a non-finite state
+
+  // at rest on the ground from then on
+  for (int k = 0; k < 60; ++k) fleet.advance(kFrameS);
+  const Snapshot s = fleet.snapshot(0);
+  EXPECT_EQ(s.touchdown, Touchdown::landed);
+  EXPECT_EQ(s.position_ned_m, g.position_ned_m);
+  EXPECT_EQ(s.velocity_ned_mps, Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.acceleration_ned_mps2, Eigen::Vector3d::Zero());
+}
+
+TEST(Ground, AHardDropOrABankedOneCrashes) {
+  // from 1 m the descent is 4.4 m/s, beyond a landing's
+  Fleet hard;
+  hard.add(test::a4_spec(), at_rest_above_ground(1.0));
+  const auto [frame, descent_mps] = free_fall_contact(1.0);
+  ASSERT_GT(descent_mps, kMaxLandingDescentMps);
+  for (int k = 0; k < frame; ++k) hard.advance(kFrameS);
+  EXPECT_EQ(hard.ground_contact(0).touchdown, Touchdown::crashed);
+  EXPECT_NEAR(hard.ground_contact(0).descent_rate_mps, descent_mps, 0.01 * descent_mps);
+
+  // gently, but banked 30 deg
+  Fleet banked;
+  banked.add(test::a4_spec(), at_rest_above_ground(0.3, kPi / 6));
+  for (int k = 0; k < free_fall_contact(0.3).first; ++k) banked.advance(kFrameS);
+  EXPECT_EQ(banked.ground_contact(0).touchdown, Touchdown::crashed);
+  EXPECT_NEAR(banked.ground_contact(0).attitude.phi_rad, kPi / 6, 1e-3);
+}
+
+TEST(Ground, ADiveCrashesWhereTheFlightWithoutGroundCrossesIt) {
+  // the hostile round's dive: stick at 0.15, throttle closed, from 1000 m
+  Fleet fleet, no_ground({.ground_down_m = kNoGround});
+  for (Fleet* f : {&fleet, &no_ground}) {
+    f->add(test::a4_spec(), test::a4_cruise());
+    Controls c = f->controls(0);
+    c.elevator = 0.15;
+    c.throttle = 0;
+    f->set_controls(0, c);
+  }
+  int frames = 0;
+  while (no_ground.snapshot(0).position_ned_m.z() < 0 && frames < 60 * 120) {
+    no_ground.advance(kFrameS);
+    fleet.advance(kFrameS);
+    ++frames;
+  }
+  ASSERT_LT(frames, 60 * 120) << "the dive never reached the ground";
+  const GroundContact& g = fleet.ground_contact(0);
+  ASSERT_EQ(g.touchdown, Touchdown::crashed);
+  EXPECT_NEAR(g.time_s, frames * kFrameS, 1e-9);  // the same frame
+  // where it hit: the flight without ground at that frame, on the ground
+  const Eigen::Vector3d crossed = no_ground.snapshot(0).position_ned_m;
+  EXPECT_EQ(g.position_ned_m.head<2>(), crossed.head<2>());
+  EXPECT_EQ(g.position_ned_m.z(), 0.0);
+  EXPECT_GT(g.descent_rate_mps, kMaxLandingDescentMps);
+
+  // frozen there: later frames change nothing
+  const std::vector<double> frozen = numbers_of(fleet.state(0));
+  for (int k = 0; k < 600; ++k) fleet.advance(kFrameS);
+  EXPECT_TRUE(bit_identical(numbers_of(fleet.state(0)), frozen));
+  EXPECT_EQ(fleet.snapshot(0).touchdown, Touchdown::crashed);
+}
+
+TEST(Ground, AFlightAboveTheGroundIsUntouchedByIt) {
+  Fleet fleet, no_ground({.ground_down_m = kNoGround});
+  for (Fleet* f : {&fleet, &no_ground}) f->add(test::a4_spec(), test::a4_cruise());
+  for (int k = 0; k < 600; ++k) {
+    fleet.advance(kFrameS);
+    no_ground.advance(kFrameS);
+  }
+  EXPECT_TRUE(bit_identical(numbers_of(fleet.state(0)), numbers_of(no_ground.state(0))));
+  EXPECT_EQ(fleet.ground_contact(0).touchdown, Touchdown::none);
+}
+
+TEST(Ground, TheGroundIsWhereTheOptionsSay) {
+  // ground 200 m below the origin, the body dropped from 0.1 m above it
+  Fleet fleet({.ground_down_m = 200});
+  fleet.add(test::a4_spec(), at_rest_above_ground(-199.9));  // 0.1 m above that ground
+  for (int k = 0; k < 60; ++k) fleet.advance(kFrameS);
+  EXPECT_EQ(fleet.ground_contact(0).touchdown, Touchdown::landed);
+  EXPECT_EQ(fleet.snapshot(0).position_ned_m.z(), 200.0);
+}
+
+}  // namespace
+}  // namespace disnode::dyn

@@ -489,3 +489,36 @@ TEST(Model, StickMapsToDeflectionWithinTheLimits) {
 
 }  // namespace
 }  // namespace disnode::dyn
+
+namespace disnode::dyn {
+namespace {
+
+// The drag of (3.4) with the A-4's derivatives but no lift, side force or thrust, at alpha: the
+// body force is then -drag (cos alpha, 0, sin alpha).
+double drag_at(double alpha_rad) {
+  AircraftSpec spec = test::a4_spec();
+  spec.aero.cl0 = spec.aero.cl_alpha = spec.aero.cl_alpha_dot = spec.aero.cl_elevator = 0;
+  spec.aero.cl_q = 0;
+  const Airframe airframe = make_airframe(spec);
+  const FrameInputs inputs = frame_inputs(airframe, {}, 1000);
+  State state;
+  state.velocity_body_mps = {150 * std::cos(alpha_rad), 0, 150 * std::sin(alpha_rad)};
+  const Evaluation ev = evaluate(airframe, inputs, OrientationMethod::quaternion, state);
+  const Eigen::Vector3d& f = ev.force_body_n;
+  EXPECT_NEAR(f.y(), 0, 1e-9);
+  return -(f.x() * std::cos(alpha_rad) + f.z() * std::sin(alpha_rad));
+}
+
+TEST(Envelope, DragIsNeverNegative) {
+  const Airframe a4 = make_airframe(test::a4_spec());
+  const double qbar_s = frame_inputs(a4, {}, 1000).half_rho_area * 150 * 150;
+  // inside the data: CDo + CDa alpha
+  EXPECT_NEAR(drag_at(0.2), qbar_s * (0.03 + 0.3 * 0.2), 1e-9 * qbar_s);
+  // below alpha = -0.1 the linear fit would push the aircraft forward: held at 0
+  EXPECT_EQ(drag_at(-0.3), 0.0);
+  EXPECT_EQ(drag_at(-0.1000001), 0.0);
+  EXPECT_GT(drag_at(-0.0999), 0.0);
+}
+
+}  // namespace
+}  // namespace disnode::dyn

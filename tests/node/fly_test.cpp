@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -156,6 +157,54 @@ TEST_F(FlyCommand, PdusAreTheSendPolicysInBothVersionsAndTsharkReadsThemCleanly)
     EXPECT_EQ(pclose(p), 0);
     EXPECT_EQ(complaints, "");
   }
+}
+
+TEST_F(FlyCommand, ADiveCrashesIntoTheGroundIsFrozenReportedAndAnnouncedDestroyed) {
+  // the hostile round's dive: it crossed the ground at 15.8 s and flew on 14 km underground
+  const fs::path controls = file("dive.csv", "t,elevator,aileron,rudder,throttle\n2,0.15,,,0\n");
+  const fs::path out = dir_ / "dive.csv.out", pcap = dir_ / "dive.pcap";
+  const Result r = run("fly " + kConfig + "/exercises/a4_solo.toml --duration 60 --controls " +
+                       controls.string() + " --out " + out.string() + " --pdus " + pcap.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("aircraft 1 crashed into the ground at t = 15."), std::string::npos)
+      << r.output;
+
+  // never below the ground; after the crash every row the same place, at rest
+  std::istringstream csv(read(out));
+  std::string line, last_row;
+  std::getline(csv, line);
+  double deepest_m = -1e9;
+  std::vector<std::string> resting;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
+    ASSERT_EQ(f.size(), 27u) << line;
+    deepest_m = std::max(deepest_m, std::stod(f[4]));
+    if (std::stod(f[0]) > 20) resting.push_back(line.substr(line.find(',')));  // without t
+  }
+  EXPECT_EQ(deepest_m, 0.0);
+  ASSERT_FALSE(resting.empty());
+  EXPECT_EQ(std::count(resting.begin(), resting.end(), resting.front()), resting.size());
+
+  // the PDUs: before the crash no damage, from it on "destroyed" (appearance bits 3-4 = 3)
+  disnode::node::PcapReader reader(pcap);
+  disnode::node::PcapRecord record;
+  bool destroyed = false;
+  double first_destroyed_s = -1;
+  while (reader.next(record)) {
+    disnode::pdu::EntityState pdu;
+    ASSERT_EQ(disnode::pdu::decode_entity_state(record.payload, pdu).status,
+              disnode::pdu::DecodeStatus::ok);
+    const std::uint32_t damage = pdu.appearance >> 3 & 3;
+    if (destroyed) EXPECT_EQ(damage, 3u) << "at " << record.time_s;
+    if (!destroyed && damage == 3) first_destroyed_s = record.time_s;
+    destroyed = destroyed || damage == 3;
+    if (!destroyed) EXPECT_EQ(damage, 0u) << "at " << record.time_s;
+  }
+  EXPECT_TRUE(destroyed);
+  EXPECT_GT(first_destroyed_s, 15.0);
+  EXPECT_LT(first_destroyed_s, 16.5);
 }
 
 TEST_F(FlyCommand, HelpDocumentsEveryOption) {
