@@ -236,9 +236,13 @@ struct Context {
     const std::filesystem::path path =
         (given.is_absolute() ? given : file.parent_path() / given).lexically_normal();
     std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error)) {
+    const auto status = std::filesystem::status(path, error);
+    if (!std::filesystem::is_regular_file(status)) {
+      const bool exists = std::filesystem::exists(status);
       fail_expected(where, key_path, what,
-                    in_quotes(text, '"') + " (no such file: " + path.string() + ")");
+                    in_quotes(text, '"') +
+                        (exists ? " (not a regular file: " : " (no such file: ") +
+                        printable(path.string(), 4 * kMaxShownChars) + ")");
     }
     return path;
   }

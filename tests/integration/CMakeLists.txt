@@ -4,7 +4,7 @@
 # them in parallel. Exit 77 (skipped): loopback multicast does not work on this host, or the
 # tshark capture is not run as root. Run one by hand with --keep to keep its logs:
 #   python3 tests/integration/loopback_test.py --disnode build/bin/disnode --keep
-set(integration_tests loopback tshark exercises flood bad_config restart)
+set(integration_tests loopback tshark exercises flood bad_config restart hostile_input)
 foreach(test IN LISTS integration_tests)
   add_test(NAME integration.${test}
     COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.py --disnode $<TARGET_FILE:disnode>)
