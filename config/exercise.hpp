@@ -39,8 +39,8 @@ struct NetworkSettings {
   bool loop = true;                                    // multicast loopback
   std::vector<std::string> peers;                      // "address:port" each, unicast only
   std::uint8_t exercise_id = 1;                        // 1..255
-  std::uint16_t site = 1;                              // 1..65534
-  std::uint16_t application = 1;                       // 1..65534
+  std::uint16_t site = 1;                              // 1..65533
+  std::uint16_t application = 1;                       // 1..65533
   std::uint8_t dis_version = 7;                        // 6 or 7
   std::size_t entity_limit = 10000;                    // remote entities held at most
   std::size_t receive_buffer_bytes = 4 * 1024 * 1024;  // SO_RCVBUF asked for
