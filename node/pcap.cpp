@@ -205,8 +205,12 @@ void PcapWriter::flush() {
 PcapReader::PcapReader(const std::filesystem::path& path) : path_(path) {
   // a regular file only (a FIFO or a device would block or never end); read as it goes, so any
   // size
-  config::InputFile file =
-      config::open_input_file(path_, std::numeric_limits<std::uintmax_t>::max());
+  config::InputFile file;
+  try {
+    file = config::open_input_file(path_, std::numeric_limits<std::uintmax_t>::max());
+  } catch (const config::ParseError& error) {
+    throw PcapError(path_, error.message());
+  }
   char error[PCAP_ERRBUF_SIZE] = {};
   handle_.reset(
       pcap_fopen_offline_with_tstamp_precision(file.get(), PCAP_TSTAMP_PRECISION_NANO, error));

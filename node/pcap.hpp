@@ -90,9 +90,9 @@ struct PcapRecord {
 // Reads the UDP/IPv4 datagrams of a pcap or pcapng file in order, skipping everything else.
 class PcapReader {
  public:
-  // Opens the file; throws config::ParseError if it is no regular file (a directory, a FIFO, a
-  // device), PcapError if it is not a capture or has a link type other than Ethernet, Linux
-  // SLL/SLL2 or raw IP.
+  // Opens the file; throws PcapError if it cannot be opened, is no regular file (a directory, a
+  // FIFO, a device), is not a capture or has a link type other than Ethernet, Linux SLL/SLL2 or
+  // raw IP.
   explicit PcapReader(const std::filesystem::path& path);
   ~PcapReader() = default;
   PcapReader(PcapReader&&) noexcept = default;

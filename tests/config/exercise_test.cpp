@@ -313,6 +313,11 @@ TEST_P(ExerciseErrorTest, NamesFileLineKeyAndExpectation) {
 INSTANTIATE_TEST_SUITE_P(
     Tables, ExerciseErrorTest,
     ::testing::Values(
+        // what exercise_fuzz found toml++ 3.3 asserting or reaching unreachable code on: errors
+        BadExercise{"[[\x00\x0e]]\n", 3, "invalid TOML: "},
+        BadExercise{"\xc5\x91 = 1\n", 3, "invalid TOML: "},
+        // control bytes and escape sequences in an unknown key come out escaped
+        BadExercise{"\"\\u001b[2J\" = 1\n", 3, "\\x1b[2J: unknown key"},
         // unknown tables and keys
         BadExercise{"[render]\nwidth = 640\n", 3,
                     "render: unknown key; expected one of exercise, network, aircraft"},

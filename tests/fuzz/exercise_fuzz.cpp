@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 // a folder with exercises/ (where each input goes) and aircraft/ (the shipped files)
 const fs::path& work_dir() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("disnode_exercise_fuzz_" + std::to_string(getpid()));
+    const fs::path d =
+        fs::temp_directory_path() / ("disnode_exercise_fuzz_" + std::to_string(getpid()));
     fs::create_directories(d / "exercises");
     fs::create_directories(d / "aircraft");
     for (const char* name : {"a4.dat", "navion.dat", "b747.dat"}) {
@@ -40,8 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace disnode;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const fs::path path = work_dir() / "exercises" / "fuzz.toml";
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(text.data(),
-                                                                 static_cast<long>(text.size()));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(text.data(), static_cast<long>(text.size()));
   try {
     const config::Exercise exercise = config::load_exercise(path);
     for (const config::Specification& s : exercise.specifications) fuzz::check_specification(s);

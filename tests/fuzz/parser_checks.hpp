@@ -31,8 +31,8 @@ inline bool finite(const Eigen::Vector3d& v) {
 // positive-definite inertia matrix with a finite determinant, limits within pi/2.
 inline void check_specification(const config::Specification& s) {
   const dyn::AircraftSpec& a = s.spec;
-  for (const double x : {a.span_m, a.area_m2, a.chord_m, a.mass_kg, a.ixx_kgm2, a.iyy_kgm2,
-                         a.izz_kgm2}) {
+  for (const double x :
+       {a.span_m, a.area_m2, a.chord_m, a.mass_kg, a.ixx_kgm2, a.iyy_kgm2, a.izz_kgm2}) {
     check(finite(x) && x > 0);
   }
   check(finite(a.ixz_kgm2));
@@ -50,10 +50,11 @@ inline void check_specification(const config::Specification& s) {
   }
   const dyn::AeroCoefficients& k = a.aero;
   for (const double x :
-       {k.cd0, k.cd_alpha, k.cd_elevator, k.cl0, k.cl_alpha, k.cl_q, k.cl_alpha_dot, k.cl_elevator,
-        k.cm0, k.cm_q, k.cm_alpha, k.cm_alpha_dot, k.cm_elevator, k.cy_beta, k.cy_rudder,
-        k.croll_beta, k.croll_p, k.croll_r, k.croll_aileron, k.croll_rudder, k.cn_beta, k.cn_p,
-        k.cn_r, k.cn_aileron, k.cn_rudder}) {
+       {k.cd0,        k.cd_alpha,     k.cd_elevator, k.cl0,           k.cl_alpha,
+        k.cl_q,       k.cl_alpha_dot, k.cl_elevator, k.cm0,           k.cm_q,
+        k.cm_alpha,   k.cm_alpha_dot, k.cm_elevator, k.cy_beta,       k.cy_rudder,
+        k.croll_beta, k.croll_p,      k.croll_r,     k.croll_aileron, k.croll_rudder,
+        k.cn_beta,    k.cn_p,         k.cn_r,        k.cn_aileron,    k.cn_rudder}) {
     check(finite(x));
   }
 }
