@@ -30,11 +30,6 @@ namespace config = disnode::config;
 constexpr int kBadInput = 2;
 constexpr int kFailure = 1;
 
-// --duration of the commands that run in real time: (0, kMaxDurationS] s
-CLI::Validator duration_check() {
-  return number_in(config::Range{.low = 0, .high = kMaxDurationS, .low_open = true}, "s");
-}
-
 // An optional path option (CLI11 2.1 takes a std::filesystem::path for a container).
 CLI::Option* add_path_option(CLI::App* app, const std::string& name,
                              std::optional<std::filesystem::path>& target,

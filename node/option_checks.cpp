@@ -13,4 +13,8 @@ CLI::Validator number_in(const config::Range& range, const std::string& unit) {
       what);
 }
 
+CLI::Validator duration_check() {
+  return number_in(config::Range{.low = 0, .high = kMaxDurationS, .low_open = true}, "s");
+}
+
 }  // namespace disnode::node

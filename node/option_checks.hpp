@@ -20,4 +20,7 @@ inline constexpr double kMaxFlyFrames = 1e9;
 // number in (0, 1e+07] s, got 'nan'".
 CLI::Validator number_in(const config::Range& range, const std::string& unit);
 
+// The check of every --duration: a number in (0, kMaxDurationS] s.
+CLI::Validator duration_check();
+
 }  // namespace disnode::node
