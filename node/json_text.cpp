@@ -1,26 +1,29 @@
 #include "node/json_text.hpp"
 
-#include <nlohmann/json.hpp>
-
 namespace disnode::node {
 
-std::string utf8_from_latin1(std::string_view bytes) {
-  std::string out;
-  out.reserve(bytes.size());
+Json json_bytes(std::string_view bytes) {
+  std::string utf8;
+  utf8.reserve(bytes.size() * 2);
   for (const char c : bytes) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x80) {
-      out += c;
+    const auto b = static_cast<unsigned char>(c);
+    if (b < 0x80) {
+      utf8 += c;
     } else {
-      out += static_cast<char>(0xC0 | (u >> 6));
-      out += static_cast<char>(0x80 | (u & 0x3F));
+      // U+0080..U+00FF in two bytes
+      utf8 += static_cast<char>(0xC0 | (b >> 6));
+      utf8 += static_cast<char>(0x80 | (b & 0x3F));
     }
   }
-  return out;
+  return utf8;
+}
+
+std::string json_text(const Json& value) {
+  return value.dump(-1, ' ', /*ensure_ascii=*/true);
 }
 
 std::string json_string(std::string_view text) {
-  return nlohmann::json(utf8_from_latin1(text)).dump(-1, ' ', true);
+  return json_text(json_bytes(text));
 }
 
 }  // namespace disnode::node

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "dynamics/error.hpp"
+#include "config/text.hpp"
 #include "node/dis_mapping.hpp"
 #include "node/json_text.hpp"
 #include "node/snapshot.hpp"
@@ -37,11 +38,9 @@ TransportSettings transport_settings(const config::NetworkSettings& n) {
 }
 
 config::NetworkSettings with_overrides(config::NetworkSettings n, const NodeOptions& o) {
+  // the parser and the command line check their ranges
   if (o.site) n.site = *o.site;
   if (o.application) n.application = *o.application;
-  if (n.site == 0 || n.site >= 0xFFFE || n.application == 0 || n.application >= 0xFFFE) {
-    throw UsageError("site and application must be 1..65533 (0, 65534 and 65535 are reserved)");
-  }
   return n;
 }
 
@@ -107,6 +106,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
     flight_.fleet().advance(frame_step_s_);
   }
   const double sim_t_s = flight_.fleet().time_s();
+  note_ground_contacts(unix_s);
 
   // remote entities: dead reckoning to this frame; the silent ones go
   for (std::uint64_t k = 0; k < frames; ++k) {
@@ -126,6 +126,10 @@ void Node::frame(double unix_s, std::uint64_t frames) {
     const std::span<const std::byte> pdu =
         announcer_.update(i, ecef_truth(s, plane_, unix_s), reason);
     if (!pdu.empty() && !send(i, pdu, unix_s)) announcer_.take_back(i);
+    if (const std::string outside = flight_.check_envelope(i, s); !outside.empty()) {
+      spdlog::warn("aircraft {} left the model's envelope: {} (further excursions not reported)",
+                   s.id, outside);
+    }
     if (logs_) logs_->local(unix_s, s);
   }
 
@@ -143,6 +147,23 @@ void Node::frame(double unix_s, std::uint64_t frames) {
     logs_->end_frame();
   }
   ++counters_.frames;
+}
+
+void Node::note_ground_contacts(double unix_s) {
+  const dyn::Fleet& fleet = flight_.fleet();
+  for (const std::size_t i : flight_.new_ground_contacts()) {
+    const dyn::GroundContact& g = fleet.ground_contact(i);
+    const bool crashed = g.touchdown == dyn::Touchdown::crashed;
+    const pdu::EntityId& id = announcer_.pdu(i).entity_id;
+    spdlog::warn("aircraft {} {} at x_n {:.1f} m, y_e {:.1f} m (descent {:.2f} m/s); {}",
+                 id.entity, crashed ? "crashed into the ground" : "landed", g.position_ned_m.x(),
+                 g.position_ned_m.y(), g.descent_rate_mps,
+                 crashed ? "frozen where it hit, announced destroyed" : "stopped there");
+    if (logs_) logs_->event(unix_s, crashed ? EventKind::crashed : EventKind::landed, id, 0);
+    if (crashed) {
+      send(i, announcer_.destroy(i, ecef_truth(fleet.snapshot(i), plane_, unix_s)), unix_s);
+    }
+  }
 }
 
 void Node::take_waiting() {
@@ -191,6 +212,11 @@ void Node::receive(const Datagram& datagram, double unix_s) {
     ++counters_.own;
     return;
   }
+  // DIS: 0 is "no entity" and 0xFFFF "all of them", in each of the three numbers
+  if (!pdu::is_single_entity(id)) {
+    ++counters_.bad_entity_ids;
+    return;
+  }
 
   ++counters_.pdus_received;
   counters_.bytes_received += datagram.bytes.size();
@@ -202,7 +228,7 @@ void Node::receive(const Datagram& datagram, double unix_s) {
       const RemoteEntity& e = table_.entities().back();
       record(e, unix_s);
       spdlog::info("joined: {}:{}:{} \"{}\" type {}", id.site, id.application, id.entity,
-                   e.marking.text(), pdu::to_string(e.entity_type));
+                   config::printable(e.marking.text()), pdu::to_string(e.entity_type));
       if (logs_) logs_->event(unix_s, EventKind::joined, id, datagram.bytes.size());
       break;
     }
@@ -277,7 +303,7 @@ void Node::note_left(const RemoteEntity& e, double unix_s, const char* state) {
   r.earlier_pdus = r.pdus;
   r.earlier_error = r.error;
   spdlog::info("left ({}): {}:{}:{} \"{}\"", state, e.id.site, e.id.application, e.id.entity,
-               e.marking.text());
+               config::printable(e.marking.text()));
   if (logs_) logs_->event(unix_s, EventKind::left, e.id, 0);
 }
 
@@ -304,7 +330,7 @@ void Node::finish(double unix_s) {
 }
 
 void Node::write_summary(const std::filesystem::path& path, double unix_s) const {
-  using nlohmann::json;
+  using json = Json;  // keys in the order written
   const NodeCounters& c = counters_;
   json summary = {
       {"site", network_.site},
@@ -329,6 +355,7 @@ void Node::write_summary(const std::filesystem::path& path, double unix_s) const
       {"own", c.own},
       {"duplicates", c.duplicates},
       {"stale", c.stale},
+      {"bad_entity_ids", c.bad_entity_ids},
       {"entities_seen", history_.size() + history_overflow_},
       {"entities_present", table_.size()},
   };
@@ -357,9 +384,19 @@ void Node::write_summary(const std::filesystem::path& path, double unix_s) const
   local = json::array();
   for (std::size_t i = 0; i < announcer_.size(); ++i) {
     const pdu::EntityState& pdu = announcer_.pdu(i);
+    const dyn::GroundContact& g = flight_.fleet().ground_contact(i);
+    json ground = nullptr;
+    if (g.touchdown != dyn::Touchdown::none) {
+      ground = {{"touchdown", g.touchdown == dyn::Touchdown::crashed ? "crashed" : "landed"},
+                {"fleet_time_s", g.time_s},
+                {"descent_rate_mps", g.descent_rate_mps},
+                {"position_ned_m", {g.position_ned_m.x(), g.position_ned_m.y(),
+                                    g.position_ned_m.z()}}};
+    }
     local.push_back({{"entity", pdu.entity_id.entity},
-                     {"marking", utf8_from_latin1(pdu.marking.text())},
-                     {"pdus_sent", announcer_.sent(i)}});
+                     {"marking", json_bytes(pdu.marking.text())},
+                     {"pdus_sent", announcer_.sent(i)},
+                     {"ground", ground}});
   }
   json& remote = summary["remote"];
   remote = json::array();
@@ -367,7 +404,7 @@ void Node::write_summary(const std::filesystem::path& path, double unix_s) const
     remote.push_back({{"site", r.id.site},
                       {"application", r.id.application},
                       {"entity", r.id.entity},
-                      {"marking", utf8_from_latin1(r.marking)},
+                      {"marking", json_bytes(r.marking)},
                       {"state", r.state},
                       {"pdus", r.pdus},
                       {"first_seen_unix_s", r.first_seen_unix_s},

@@ -55,6 +55,7 @@ struct NodeCounters {
   std::uint64_t other_pdu_types = 0;  // PDUs of this exercise that are not Entity State
   std::uint64_t own = 0;              // this node's own PDUs, heard back
   std::uint64_t duplicates = 0, stale = 0;
+  std::uint64_t bad_entity_ids = 0;  // a 0 or 0xFFFF in site, application or entity: refused
 };
 
 // What the node remembers of a remote entity for its summary, also after it left.
@@ -110,7 +111,8 @@ class Node {
 
  private:
   void receive(const Datagram& datagram, double unix_s);
-  void log_remote_entities(double unix_s);
+  // reports, logs and announces the aircraft that reached the ground since the last frame
+  void note_ground_contacts(double unix_s);
   // sends aircraft i's PDU; false (counted, logged) when the kernel refused it
   bool send(std::size_t i, std::span<const std::byte> pdu, double unix_s);
   void note_left(const RemoteEntity& e, double unix_s, const char* state);

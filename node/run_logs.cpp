@@ -151,6 +151,10 @@ std::string_view to_string(EventKind kind) {
       return "malformed";
     case EventKind::refused:
       return "refused";
+    case EventKind::crashed:
+      return "crashed";
+    case EventKind::landed:
+      return "landed";
   }
   return "unknown";
 }

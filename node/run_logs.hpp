@@ -34,7 +34,18 @@ namespace disnode::node {
 // Kinds of events.csv. `bytes` is the datagram's size; for `dropped` it is the number of
 // datagrams the kernel dropped since the last such event; for `send_error` the size of the PDU
 // the kernel refused.
-enum class EventKind { sent, send_error, received, joined, left, dropped, malformed, refused };
+enum class EventKind {
+  sent,
+  send_error,
+  received,
+  joined,
+  left,
+  dropped,
+  malformed,
+  refused,
+  crashed,  // a local aircraft hit the ground (frozen there, announced destroyed)
+  landed,   // a local aircraft came down gently and stopped
+};
 
 std::string_view to_string(EventKind kind);
 

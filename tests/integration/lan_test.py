@@ -37,6 +37,7 @@ TIMEOUT_S = harness.TIMEOUT_S
 EXERCISES = harness.EXERCISES
 DEMO = ["node_a", "node_b", "node_c"]  # the demo's exercises, host k flies DEMO[(k-1) % 3]
 FRAME_S = harness.FRAME_S
+BUSY_FRACTION = 0.01  # a light node late this often: the machine is too busy to judge frame rate
 
 
 def lan_exercise(checks, lan, k, source=None, aircraft=None, name=None):
@@ -243,10 +244,16 @@ def case_slow_link(checks, lan):
     status = harness.wait_all([flyer, watcher], timeout_s=duration_s + 25)
     no_errors(checks, [flyer, watcher], status)
 
-    s = flyer.summary()
-    late_fraction = s["late_frames"] / max(1, s["frames"])
-    checks.check(late_fraction < 0.02, "the capped host keeps 60 Hz (late frames under 2 %)",
-                 f"{s['late_frames']} late, {s['frames_skipped']} skipped of {s['frames']}")
+    # frame rate: judged only when the watcher, a light node, shows the machine could keep 60 Hz
+    # (as the flood test judges it)
+    s, w = flyer.summary(), watcher.summary()
+    late = f"{s['late_frames']} late, {s['frames_skipped']} skipped of {s['frames']}"
+    if w["late_frames"] > BUSY_FRACTION * w["frames"]:
+        print(f"note: frame rate not judged, the machine is busy (the watcher was late "
+              f"{w['late_frames']} times in {w['frames']} frames): {late}", flush=True)
+    else:
+        checks.check(s["late_frames"] < 0.02 * s["frames"],
+                     "the capped host keeps 60 Hz (late frames under 2 %)", late)
     refused = len(events_of(flyer, "send_error"))
     checks.check(refused == s["send_errors"],
                  "what the kernel refused is counted (send_error events = send_errors)",
