@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "dynamics/error.hpp"
 #include "config/text.hpp"
+#include "dynamics/error.hpp"
 #include "node/dis_mapping.hpp"
 #include "node/json_text.hpp"
 #include "node/snapshot.hpp"
@@ -155,8 +155,8 @@ void Node::note_ground_contacts(double unix_s) {
     const dyn::GroundContact& g = fleet.ground_contact(i);
     const bool crashed = g.touchdown == dyn::Touchdown::crashed;
     const pdu::EntityId& id = announcer_.pdu(i).entity_id;
-    spdlog::warn("aircraft {} {} at x_n {:.1f} m, y_e {:.1f} m (descent {:.2f} m/s); {}",
-                 id.entity, crashed ? "crashed into the ground" : "landed", g.position_ned_m.x(),
+    spdlog::warn("aircraft {} {} at x_n {:.1f} m, y_e {:.1f} m (descent {:.2f} m/s); {}", id.entity,
+                 crashed ? "crashed into the ground" : "landed", g.position_ned_m.x(),
                  g.position_ned_m.y(), g.descent_rate_mps,
                  crashed ? "frozen where it hit, announced destroyed" : "stopped there");
     if (logs_) logs_->event(unix_s, crashed ? EventKind::crashed : EventKind::landed, id, 0);
@@ -387,11 +387,11 @@ void Node::write_summary(const std::filesystem::path& path, double unix_s) const
     const dyn::GroundContact& g = flight_.fleet().ground_contact(i);
     json ground = nullptr;
     if (g.touchdown != dyn::Touchdown::none) {
-      ground = {{"touchdown", g.touchdown == dyn::Touchdown::crashed ? "crashed" : "landed"},
-                {"fleet_time_s", g.time_s},
-                {"descent_rate_mps", g.descent_rate_mps},
-                {"position_ned_m", {g.position_ned_m.x(), g.position_ned_m.y(),
-                                    g.position_ned_m.z()}}};
+      ground = {
+          {"touchdown", g.touchdown == dyn::Touchdown::crashed ? "crashed" : "landed"},
+          {"fleet_time_s", g.time_s},
+          {"descent_rate_mps", g.descent_rate_mps},
+          {"position_ned_m", {g.position_ned_m.x(), g.position_ned_m.y(), g.position_ned_m.z()}}};
     }
     local.push_back({{"entity", pdu.entity_id.entity},
                      {"marking", json_bytes(pdu.marking.text())},

@@ -5,11 +5,15 @@
 #include "node/node.hpp"
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -67,6 +71,54 @@ TEST(NodeSummary, IsStrictJsonWhenAPeerReportsAbsurdLocations) {
   EXPECT_TRUE(error["position_rms_m"].is_null()) << error.dump();
   EXPECT_TRUE(error["position_max_m"].is_null()) << error.dump();
   EXPECT_EQ(summary["remote"][0]["marking"], "\x1b[2JBAD");  // escaped in the file, as JSON
+}
+
+TEST(NodeReceive, RefusesAndCountsIdsThatAreNoSingleEntityAndEscapesMarkingsInItsLog) {
+  // DIS: 0 is "no entity", 0xFFFF "all"; such reports are counted, never joined
+  config::Exercise exercise;
+  exercise.network.group = "239.77.4.2";
+  exercise.network.port = 23231;
+  exercise.network.site = 1;
+  boost::asio::io_context io;
+  Node node(io, exercise, NodeOptions{});
+  TransportSettings settings;
+  settings.group = "239.77.4.2";
+  settings.port = 23231;
+  settings.receive_buffer_bytes = 1;
+  Transport sender(settings);
+
+  // the node's log lines, captured
+  std::ostringstream log;
+  const auto logger = std::make_shared<spdlog::logger>(
+      "capture", std::make_shared<spdlog::sinks::ostream_sink_mt>(log));
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(logger);
+
+  node.frame(kT0);
+  const std::vector<pdu::EntityId> ids = {
+      {0, 0, 0}, {65535, 65535, 65535}, {901, 1, 0}, {901, 1, 65535}, {901, 1, 7}};
+  for (const pdu::EntityId& id : ids) {
+    pdu::EntityState pdu;
+    pdu.entity_id = id;
+    pdu.marking.assign("\x1b[2J\x1b[31mX");
+    pdu.header.timestamp = pdu::encode_timestamp(kT0, pdu::TimeReference::absolute);
+    std::vector<std::byte> bytes(pdu::kEntityStateSize);
+    pdu::encode_entity_state(pdu, bytes);
+    ASSERT_FALSE(sender.send(bytes));
+  }
+  for (int k = 1; k <= 20 && node.entities().size() + node.counters().bad_entity_ids < 5; ++k) {
+    node.transport().wait_readable(kWait);
+    node.frame(kT0 + k / 60.0);
+  }
+  spdlog::set_default_logger(previous);
+
+  EXPECT_EQ(node.counters().bad_entity_ids, 4u);
+  ASSERT_EQ(node.entities().size(), 1u);
+  EXPECT_EQ(node.entities().entities()[0].id.entity, 7);
+  const std::string text = log.str();
+  EXPECT_NE(text.find("joined: 901:1:7"), std::string::npos) << text;
+  EXPECT_EQ(text.find('\x1b'), std::string::npos) << "a raw escape byte in the log";
+  EXPECT_NE(text.find("\\x1b[2J"), std::string::npos) << text;
 }
 
 }  // namespace
