@@ -1,7 +1,7 @@
 #pragma once
 // Stopping on SIGINT or SIGTERM, and the monotonic-clock waits such a signal cuts short: the
-// commands that run until told to stop (run, inspect, record, replay) poll stop_signal() between
-// waits.
+// tools that run until told to stop (inspect, record, replay) poll stop_signal() between waits.
+// `disnode run` takes the same signals on its event loop instead (node/run.cpp).
 
 namespace disnode::node {
 
