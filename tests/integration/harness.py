@@ -15,6 +15,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import socket
 import struct
 import subprocess
@@ -359,6 +360,40 @@ def wait_all(nodes, timeout_s=30):
 
 def sleep_until(unix_s):
     time.sleep(max(0.0, unix_s - time.time()))
+
+
+# --- captures -------------------------------------------------------------------------------
+
+CAPTURE_START_TIMEOUT_S = 20.0
+
+
+def start_capture(checks, interface, port, wrap=None):
+    """tshark writing the interface's datagrams on the port to work/INTERFACE.pcap, returned once
+    it says it is capturing; `wrap` turns the command into the one to run (in a namespace)."""
+    pcap = checks.work / f"{interface}.pcap"
+    err_path = checks.work / f"tshark-{interface}.txt"
+    command = ["tshark", "-i", interface, "-f", f"udp port {port}", "-w", str(pcap)]
+    with open(err_path, "wb") as err:
+        tshark = subprocess.Popen(wrap(command) if wrap else command,
+                                  stdout=subprocess.DEVNULL, stderr=err)
+    deadline = time.monotonic() + CAPTURE_START_TIMEOUT_S
+    while time.monotonic() < deadline and tshark.poll() is None:
+        if b"Capturing on" in err_path.read_bytes():
+            return tshark, pcap
+        time.sleep(0.1)
+    tshark.kill()
+    tshark.wait()
+    raise RuntimeError(f"tshark did not start capturing on {interface}: {err_path.read_text()}")
+
+
+def stop_capture(tshark):
+    """Ends a capture (SIGINT, so that tshark writes out what it has)."""
+    tshark.send_signal(signal.SIGINT)
+    try:
+        tshark.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        tshark.kill()
+        tshark.wait()
 
 
 # --- WGS-84 and attitudes (IEEE 1278.1 world coordinates) ------------------------------------

@@ -20,8 +20,6 @@ Skipped (77) when not root or when namespaces cannot be made here.
 
 import argparse
 import math
-import os
-import signal
 import subprocess
 import sys
 import time
@@ -85,35 +83,9 @@ def everyone_sees_everyone(checks, nodes):
 # --- cases ----------------------------------------------------------------------------------
 
 
-def capture_on_bridge(checks, lan):
-    """tshark on the switch's bridge, writing a pcap, once it says it is capturing."""
-    pcap = checks.work / "bridge.pcap"
-    err_path = checks.work / "tshark.txt"
-    err = open(err_path, "wb")
-    tshark = subprocess.Popen(lan.on_switch(["tshark", "-i", "br0", "-f", f"udp port {PORT}",
-                                             "-w", str(pcap)]),
-                              stdout=subprocess.DEVNULL, stderr=err)
-    deadline = time.monotonic() + 20
-    while time.monotonic() < deadline and tshark.poll() is None:
-        if b"Capturing on" in err_path.read_bytes():
-            return tshark, pcap
-        time.sleep(0.1)
-    tshark.kill()
-    raise RuntimeError(f"tshark did not start on the bridge: {err_path.read_text()}")
-
-
-def stop(process):
-    process.send_signal(signal.SIGINT)
-    try:
-        process.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-
-
 def case_four(checks, lan):
     duration_s = 14
-    tshark, pcap = capture_on_bridge(checks, lan)
+    tshark, pcap = harness.start_capture(checks, "br0", PORT, wrap=lan.on_switch)
 
     # host 5 listens on the port without joining the group
     listener = subprocess.Popen(lan.on(5, [sys.executable, "-c", (
@@ -134,7 +106,7 @@ def case_four(checks, lan):
         status = harness.wait_all(nodes, timeout_s=duration_s + 20)
     finally:
         time.sleep(0.5)
-        stop(tshark)
+        harness.stop_capture(tshark)
     heard = int(listener.communicate(timeout=30)[0].strip() or -1)
 
     no_errors(checks, nodes, status)

@@ -11,7 +11,6 @@ import csv
 import io
 import math
 import os
-import signal
 import subprocess
 import time
 import tomllib
@@ -20,7 +19,6 @@ import harness
 from harness import EXERCISES
 
 DURATION_S = 6.0
-CAPTURE_START_TIMEOUT_S = 20.0
 TIMESTAMP_TOL_S = 3e-6  # a DIS timestamp unit is 1.676 us; tshark prints microseconds
 LOCATION_TOL_M = 1e-3  # f64 on the wire, 8 decimals printed
 VELOCITY_TOL_MPS = 0.01  # f32 on the wire, 6 significant digits printed
@@ -74,23 +72,6 @@ def truth_on_the_wire(row, plane):
     return location, ecef_velocity, matmul(ned_to_body, plane.r)
 
 
-def start_capture(checks, port):
-    """tshark writing lo's datagrams on the port to a pcap, once it says it is capturing."""
-    pcap = checks.work / "capture.pcap"
-    err_path = checks.work / "tshark.txt"
-    err = open(err_path, "wb")
-    tshark = subprocess.Popen(["tshark", "-i", "lo", "-f", f"udp port {port}", "-w", str(pcap)],
-                              stdout=subprocess.DEVNULL, stderr=err)
-    deadline = time.monotonic() + CAPTURE_START_TIMEOUT_S
-    while time.monotonic() < deadline and tshark.poll() is None:
-        if b"Capturing on" in err_path.read_bytes():
-            return tshark, pcap, err
-        time.sleep(0.1)
-    tshark.kill()
-    tshark.wait()
-    raise RuntimeError(f"tshark did not start capturing: {err_path.read_text()}")
-
-
 def body(checks):
     if os.geteuid() != 0:
         harness.skip("capturing on lo needs root")
@@ -101,19 +82,13 @@ def body(checks):
                                        network) for n in "ab"}
 
     # the capture around the run
-    tshark, pcap, err = start_capture(checks, port)
+    tshark, pcap = harness.start_capture(checks, "lo", port)
     try:
         nodes = {n: checks.node(files[n], n, duration_s=DURATION_S) for n in "ab"}
         status = harness.wait_all(nodes.values(), timeout_s=DURATION_S + 20)
         time.sleep(0.5)
     finally:
-        tshark.send_signal(signal.SIGINT)
-        try:
-            tshark.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            tshark.kill()
-            tshark.wait()
-        err.close()
+        harness.stop_capture(tshark)
     checks.check(status == [0, 0], "both nodes exit 0", f"{status}")
 
     # what tshark makes of it
