@@ -21,6 +21,7 @@ from harness import EXERCISES
 
 ANSWER_TIMEOUT_S = 10.0  # a refusal is at once; a hang is caught here
 SOLO = str(EXERCISES / "a4_solo.toml")
+SCENARIO = str(EXERCISES.parent / "scenarios" / "circles.toml")
 
 # the values tried against every numeric option
 HOSTILE = ["nan", "inf", "-inf", "1e308", "0", "-1", "1e12"]
@@ -48,6 +49,15 @@ NUMERIC_OPTIONS = [
     (["replay", "in.pcap"], "--speed", []),
     (["replay", "in.pcap"], "--ttl", ["0"]),
     (["replay", "in.pcap"], "--port", []),
+    (["run", SOLO, "--log", "logs"], "--log-limit", []),
+    (["trim", SOLO], "--airspeed", []),
+    (["trim", SOLO], "--altitude", ["0", "-1"]),
+    (["trim", SOLO], "--flight-path-deg", ["0", "-1"]),
+    (["modes", SOLO], "--airspeed", []),
+    (["modes", SOLO], "--altitude", ["0", "-1"]),
+    (["plot", "run.csv"], "--size", []),
+    (["sweep", SCENARIO], "--jobs", []),
+    (["sweep", SCENARIO], "--live", []),
 ]
 
 
@@ -73,6 +83,7 @@ def expect_one_line(checks, what, args, status, words):
 
 def numeric_options(checks):
     (checks.work / "in.pcap").write_bytes(b"")
+    (checks.work / "run.csv").write_bytes(b"")
     for before, option, valid in NUMERIC_OPTIONS:
         for value in HOSTILE:
             if value in valid:
