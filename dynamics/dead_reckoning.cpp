@@ -131,10 +131,10 @@ Eigen::Matrix3d r2_from(const DrCoefficients& k, const Eigen::Vector3d& w, doubl
          (t2 * k.r2_identity) * Eigen::Matrix3d::Identity() + (t2 * t * k.r2_skew) * skew(w);
 }
 
-// displacement in the reported body axes: R1 v_b + R2 a_b
-Eigen::Vector3d body_displacement(const Eigen::Vector3d& w, double t, const Eigen::Vector3d& v_b,
-                                  const Eigen::Vector3d& a_b) {
-  const DrCoefficients k = coefficients(w.norm() * t);
+// displacement in the reported body axes: R1 v_b + R2 a_b (w_norm = |w|)
+Eigen::Vector3d body_displacement(const Eigen::Vector3d& w, double w_norm, double t,
+                                  const Eigen::Vector3d& v_b, const Eigen::Vector3d& a_b) {
+  const DrCoefficients k = coefficients(w_norm * t);
   return r1_from(k, w, t) * v_b + r2_from(k, w, t) * a_b;
 }
 
@@ -145,6 +145,17 @@ Eigen::Vector3d world_displacement(const Eigen::Vector3d& v, const Eigen::Vector
 
 Eigen::Vector3d reported_acceleration(const DrKinematics& sent) {
   return uses_acceleration(sent.algorithm) ? sent.acceleration_mps2 : Eigen::Vector3d::Zero();
+}
+
+// rotation_increment() with |omega| given
+Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& body_rates_rps, double rate_rps,
+                                      double dt_s) {
+  // the exact solution of q_dot = q (0, omega)/2 (8.11) for constant omega:
+  // (cos(beta/2), omega dt/2 * sinc(beta/2)), omega_hat sin(beta/2) without dividing by |omega|
+  const double half_beta = 0.5 * rate_rps * dt_s;
+  const DrCoefficients k = coefficients(half_beta);
+  const Eigen::Vector3d vec = (0.5 * dt_s * k.sinc) * body_rates_rps;
+  return Eigen::Quaterniond(k.cos_beta, vec.x(), vec.y(), vec.z());
 }
 
 }  // namespace
@@ -225,41 +236,39 @@ Eigen::Matrix3d r2_matrix(const Eigen::Vector3d& body_rates_rps, double dt_s) {
 }
 
 Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& body_rates_rps, double dt_s) {
-  // the exact solution of q_dot = q (0, omega)/2 (8.11) for constant omega:
-  // (cos(beta/2), omega dt/2 * sinc(beta/2)), omega_hat sin(beta/2) without dividing by |omega|
-  const double half_beta = 0.5 * body_rates_rps.norm() * dt_s;
-  const DrCoefficients k = coefficients(half_beta);
-  const Eigen::Vector3d vec = (0.5 * dt_s * k.sinc) * body_rates_rps;
-  return Eigen::Quaterniond(k.cos_beta, vec.x(), vec.y(), vec.z());
+  return rotation_increment(body_rates_rps, body_rates_rps.norm(), dt_s);
 }
 
-DrPose dead_reckon(const DrKinematics& sent, double dt_s) {
-  const Eigen::Quaterniond q0 = sent.orientation.normalized();
-  const Eigen::Vector3d& w = sent.body_rates_rps;
-  const Eigen::Vector3d a = reported_acceleration(sent);
+DrReckoner::DrReckoner(const DrKinematics& sent)
+    : algorithm_(sent.algorithm),
+      location_world_m_(sent.location_world_m),
+      velocity_mps_(sent.velocity_mps),
+      acceleration_mps2_(reported_acceleration(sent)),
+      body_rates_rps_(sent.body_rates_rps),
+      rate_rps_(sent.body_rates_rps.norm()),
+      orientation_(sent.orientation.normalized()) {}
+
+DrPose DrReckoner::pose(double dt_s) const {
+  const Eigen::Quaterniond& q0 = orientation_;
+  const Eigen::Vector3d& w = body_rates_rps_;
 
   // position: world polynomial (W), rotating body axes (B), or none (static)
-  DrPose pose{sent.location_world_m, q0};
-  if (sent.algorithm == DrAlgorithm::static_) return pose;
-  if (uses_body_axes(sent.algorithm)) {
-    pose.location_world_m += q0 * body_displacement(w, dt_s, sent.velocity_mps, a);
+  DrPose pose{location_world_m_, q0};
+  if (algorithm_ == DrAlgorithm::static_) return pose;
+  if (uses_body_axes(algorithm_)) {
+    pose.location_world_m +=
+        q0 * body_displacement(w, rate_rps_, dt_s, velocity_mps_, acceleration_mps2_);
   } else {
-    pose.location_world_m += world_displacement(sent.velocity_mps, a, dt_s);
+    pose.location_world_m += world_displacement(velocity_mps_, acceleration_mps2_, dt_s);
   }
 
   // orientation: q0 * dq(dt) for the rotating algorithms
-  if (rotates(sent.algorithm)) pose.orientation = q0 * rotation_increment(w, dt_s);
+  if (rotates(algorithm_)) pose.orientation = q0 * rotation_increment(w, rate_rps_, dt_s);
   return pose;
 }
 
-double position_error_m(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m) {
-  return (a_m - b_m).norm();
-}
-
-double orientation_error_rad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  // w(a* b) = a . b; |.| because q and -q are the same rotation
-  const Eigen::Quaterniond d = a.conjugate() * b;
-  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
+DrPose dead_reckon(const DrKinematics& sent, double dt_s) {
+  return DrReckoner(sent).pose(dt_s);
 }
 
 void DrTrack::reset(const DrKinematics& sent, double frame_step_s, double first_offset_s) {
@@ -296,7 +305,7 @@ void DrTrack::reset(const DrKinematics& sent, double frame_step_s, double first_
     const Eigen::Matrix3d r1 = r1_from(k, w, h);
     step_base_ = r1 * v + r2_from(k, w, h) * a;
     step_rate_ = r1 * a;
-    displacement_world_m_ = q0 * body_displacement(w, t0, v, a);
+    displacement_world_m_ = q0 * body_displacement(w, w.norm(), t0, v, a);
     return;
   }
 

@@ -14,10 +14,13 @@
 // seen in the body frame, d(v_b)/dt, NOT the inertial acceleration in body axes (which is
 // d(v_b)/dt + omega x v_b). A steady turn has a_b = 0. See docs/dead-reckoning.md.
 
+#include <cmath>
 #include <cstdint>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include "dynamics/fast_atan2.hpp"
 
 namespace disnode::dyn {
 
@@ -79,12 +82,40 @@ Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& body_rates_rps, dou
 // The exact dead-reckoned pose dt_s after the report (any dt, negative included).
 DrPose dead_reckon(const DrKinematics& sent, double dt_s);
 
+// dead_reckon() of one report at many times: what does not depend on dt (the normalized
+// attitude, |omega|, the acceleration the algorithm uses) is worked out once. pose(dt) is
+// dead_reckon(sent, dt) bit for bit; the sender's send rules evaluate it every frame.
+class DrReckoner {
+ public:
+  DrReckoner() = default;
+  explicit DrReckoner(const DrKinematics& sent);
+
+  DrPose pose(double dt_s) const;
+
+ private:
+  DrAlgorithm algorithm_ = DrAlgorithm::static_;
+  Eigen::Vector3d location_world_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_mps_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_mps2_ =
+      Eigen::Vector3d::Zero();  // zero unless the algorithm uses it
+  Eigen::Vector3d body_rates_rps_ = Eigen::Vector3d::Zero();
+  double rate_rps_ = 0;  // |omega|
+  Eigen::Quaterniond orientation_ = Eigen::Quaterniond::Identity();
+};
+
 // Distance between two locations, the position error of the DR thresholds.
-double position_error_m(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m);
+inline double position_error_m(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m) {
+  return (a_m - b_m).norm();
+}
 
 // Rotation angle between two attitudes, 2 acos(|qa . qb|) in [0, pi], evaluated as
-// 2 atan2(|vec(qa* qb)|, |w(qa* qb)|), which is the same angle but stays accurate near 0.
-double orientation_error_rad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+// 2 atan2(|vec(qa* qb)|, |w(qa* qb)|), which is the same angle but stays accurate near 0
+// (fast_atan2: `disnode sweep` measures it for every aircraft every frame).
+inline double orientation_error_rad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  // w(a* b) = a . b; |.| because q and -q are the same rotation
+  const Eigen::Quaterniond d = a.conjugate() * b;
+  return 2.0 * fast_atan2(d.vec().norm(), std::abs(d.w()));
+}
 
 // One remote entity dead-reckoned frame by frame at a fixed frame step. reset() (one call per
 // received PDU, trigonometry allowed) precomputes the per-frame rotation increment dq and the

@@ -13,6 +13,9 @@ constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 // frame times are sums of frame steps: a due time counts as met within this
 constexpr double kTimeTolS = 1e-9;
 
+// relative (position) and absolute (|cos|) half-width of the band where the exact tests decide
+constexpr double kDecisionBand = 1e-9;
+
 }  // namespace
 
 const char* to_string(SendReason reason) {
@@ -64,59 +67,94 @@ DrKinematics kinematics_for_pdu(const EntityTruth& truth, DrAlgorithm algorithm)
   return k;
 }
 
+// The tests decide as the exact expressions after them do, bit for bit: the squared forms
+// (no square root, no normalisation) settle every case outside a band of kDecisionBand around
+// the threshold, far wider than their rounding; inside it, and for NaN, the exact one decides.
+bool SendScheduler::position_over(const Eigen::Vector3d& dr_m,
+                                  const Eigen::Vector3d& truth_m) const {
+  const double d2 = (dr_m - truth_m).squaredNorm();
+  if (d2 > position_over_sq_m2_) return true;
+  if (d2 < position_under_sq_m2_) return false;
+  return position_error_m(dr_m, truth_m) > policy_.position_threshold_m;
+}
+
+bool SendScheduler::orientation_over(const Eigen::Quaterniond& dr,
+                                     const Eigen::Quaterniond& truth) const {
+  // |qa . qb| < cos(threshold/2) is 2 acos(|qa . qb|) > threshold; qb = truth / |truth|
+  const double dot = dr.dot(truth), n2 = truth.squaredNorm();
+  if (dot * dot < cos_half_under_sq_ * n2) return true;
+  if (dot * dot > cos_half_over_sq_ * n2) return false;
+  return std::abs(dr.dot(truth.normalized())) < cos_half_orientation_threshold_;
+}
+
 SendScheduler::SendScheduler(const SendPolicy& policy)
     : policy_(policy),
       cos_half_orientation_threshold_(
           std::cos(0.5 * std::min(policy.orientation_threshold_deg, 360.0) * kRadPerDeg)),
       rate_threshold_rps_(policy.rate_change_threshold_dps * kRadPerDeg),
-      fixed_period_s_(policy.fixed_rate_hz > 0 ? 1.0 / policy.fixed_rate_hz : 0.0) {}
+      fixed_period_s_(policy.fixed_rate_hz > 0 ? 1.0 / policy.fixed_rate_hz : 0.0) {
+  const double t = policy.position_threshold_m, c = cos_half_orientation_threshold_;
+  const double c_under = c - kDecisionBand, c_over = c + kDecisionBand;
+  position_over_sq_m2_ = t * t * (1 + kDecisionBand);
+  position_under_sq_m2_ = t * t * (1 - kDecisionBand);
+  // |qa . qb| below c - band: over the threshold; above c + band: not (never below c < 0)
+  cos_half_under_sq_ = c_under > 0 ? c_under * c_under : -1.0;
+  cos_half_over_sq_ = c_over > 0 ? c_over * c_over : 0.0;
+}
 
-SendReason SendScheduler::update(const EntityTruth& truth) {
-  const double t = truth.time_s;
-  const double since_s = t - sent_time_s_;
-  SendReason reason = has_sent_ ? SendReason::none : SendReason::initial;
+bool SendScheduler::fixed_due(double time_s) const {
+  return fixed_period_s_ > 0 && has_sent_ && time_s >= next_fixed_time_s_ - kTimeTolS;
+}
+
+SendReason SendScheduler::due(double time_s, const Eigen::Vector3d& location_world_m,
+                              const Eigen::Quaterniond& orientation,
+                              const Eigen::Vector3d& body_rates_rps) const {
+  if (!has_sent_) return SendReason::initial;
+  const double since_s = time_s - sent_time_s_;
 
   // dead-reckoning error: what the receivers draw against the truth
   const bool position_on = policy_.position_threshold_m > 0;
   const bool orientation_on = policy_.orientation_threshold_deg > 0;
-  if (reason == SendReason::none && (position_on || orientation_on)) {
-    const DrPose dr = dead_reckon(sent_, since_s);
-    if (position_on && position_error_m(dr.location_world_m, truth.location_world_m) >
-                           policy_.position_threshold_m) {
-      reason = SendReason::position_error;
-    } else if (orientation_on && std::abs(dr.orientation.dot(truth.orientation.normalized())) <
-                                     cos_half_orientation_threshold_) {
-      // |qa . qb| < cos(threshold/2) is 2 acos(|qa . qb|) > threshold
-      reason = SendReason::orientation_error;
+  if (position_on || orientation_on) {
+    const DrPose dr = reckoner_.pose(since_s);
+    if (position_on && position_over(dr.location_world_m, location_world_m)) {
+      return SendReason::position_error;
+    }
+    if (orientation_on && orientation_over(dr.orientation, orientation)) {
+      return SendReason::orientation_error;
     }
   }
 
   // the paper's rule: any body rate changed since the last send
-  if (reason == SendReason::none && rate_threshold_rps_ > 0 &&
-      (truth.body_rates_rps - sent_.body_rates_rps).cwiseAbs().maxCoeff() > rate_threshold_rps_) {
-    reason = SendReason::rate_change;
+  if (rate_threshold_rps_ > 0 &&
+      (body_rates_rps - sent_.body_rates_rps).cwiseAbs().maxCoeff() > rate_threshold_rps_) {
+    return SendReason::rate_change;
   }
 
   // heartbeat: the longest silence
-  if (reason == SendReason::none && policy_.heartbeat_s > 0 &&
-      since_s >= policy_.heartbeat_s - kTimeTolS) {
-    reason = SendReason::heartbeat;
+  if (policy_.heartbeat_s > 0 && since_s >= policy_.heartbeat_s - kTimeTolS) {
+    return SendReason::heartbeat;
   }
 
   // fixed rate: its own schedule
-  const bool fixed_due = fixed_period_s_ > 0 && has_sent_ && t >= next_fixed_time_s_ - kTimeTolS;
-  if (reason == SendReason::none && fixed_due) reason = SendReason::fixed_rate;
+  return fixed_due(time_s) ? SendReason::fixed_rate : SendReason::none;
+}
+
+SendReason SendScheduler::update(const EntityTruth& truth) {
+  const double t = truth.time_s;
+  const SendReason reason = due(t, truth.location_world_m, truth.orientation, truth.body_rates_rps);
   if (reason == SendReason::none) return reason;
 
   // a send: remember what the receivers held before (take_back) and now dead-reckon from; the
   // fixed-rate slot is used up even when another rule sends
   before_ = {has_sent_, sent_time_s_, next_fixed_time_s_, sent_};
-  if (fixed_due) {
+  if (fixed_due(t)) {
     const double slots = std::floor((t + kTimeTolS - next_fixed_time_s_) / fixed_period_s_) + 1.0;
     next_fixed_time_s_ += slots * fixed_period_s_;
   }
   if (!has_sent_) next_fixed_time_s_ = t + fixed_period_s_;
   sent_ = kinematics_for_pdu(truth, policy_.algorithm);
+  reckoner_ = DrReckoner(sent_);
   sent_time_s_ = t;
   has_sent_ = true;
   return reason;
@@ -127,6 +165,7 @@ void SendScheduler::take_back() {
   sent_time_s_ = before_.time_s;
   next_fixed_time_s_ = before_.next_fixed_time_s;
   sent_ = before_.kinematics;
+  reckoner_ = DrReckoner(sent_);
 }
 
 }  // namespace disnode::dyn

@@ -71,6 +71,12 @@ class SendScheduler {
   // Checks the rules against this frame's truth; on a send, last_sent() becomes the PDU content.
   SendReason update(const EntityTruth& truth);
 
+  // The rule update() would send by at this truth (none: no send), changing nothing. Of the
+  // truth it needs only these; the body rates are read only with the rate-change rule on.
+  SendReason due(double time_s, const Eigen::Vector3d& location_world_m,
+                 const Eigen::Quaterniond& orientation,
+                 const Eigen::Vector3d& body_rates_rps) const;
+
   // Undoes the send the last update() decided, which never reached the network (the kernel
   // refused it): the receivers still hold the report before it, so the next frame is judged
   // against that and the same rules send its state instead.
@@ -86,8 +92,17 @@ class SendScheduler {
   const SendPolicy& policy() const { return policy_; }
 
  private:
+  // whether the fixed-rate schedule has a slot due at this time
+  bool fixed_due(double time_s) const;
+  // the dead-reckoning error over the threshold
+  bool position_over(const Eigen::Vector3d& dr_m, const Eigen::Vector3d& truth_m) const;
+  bool orientation_over(const Eigen::Quaterniond& dr, const Eigen::Quaterniond& truth) const;
+
   SendPolicy policy_;
   double cos_half_orientation_threshold_ = 0;  // |qa . qb| below this: angle over the threshold
+  // squared bounds outside which the squared forms decide (position_over, orientation_over)
+  double position_over_sq_m2_ = 0, position_under_sq_m2_ = 0;
+  double cos_half_over_sq_ = 0, cos_half_under_sq_ = 0;
   double rate_threshold_rps_ = 0;
   double fixed_period_s_ = 0;
 
@@ -95,6 +110,7 @@ class SendScheduler {
   double sent_time_s_ = 0;
   double next_fixed_time_s_ = 0;
   DrKinematics sent_;
+  DrReckoner reckoner_;  // of sent_
 
   // the state before the last send, for take_back()
   struct Before {

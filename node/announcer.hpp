@@ -39,6 +39,8 @@ class Announcer {
   // The encoded last PDU of aircraft i, its appearance marked deactivated.
   std::span<const std::byte> deactivate(std::size_t i, const dyn::EntityTruth& truth);
 
+  // The send scheduler of aircraft i (its due() says whether update() would send).
+  const dyn::SendScheduler& scheduler(std::size_t i) const { return schedulers_[i]; }
   // The PDU last encoded for aircraft i.
   const pdu::EntityState& pdu(std::size_t i) const { return outgoing_[i]; }
   // PDUs encoded for aircraft i so far.

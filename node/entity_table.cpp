@@ -6,14 +6,6 @@
 
 namespace disnode::node {
 
-void DrErrorStats::add(double position_m, double orientation_rad) {
-  ++samples;
-  sum_sq_position_m2 += position_m * position_m;
-  max_position_m = std::max(max_position_m, position_m);
-  sum_sq_orientation_rad2 += orientation_rad * orientation_rad;
-  max_orientation_rad = std::max(max_orientation_rad, orientation_rad);
-}
-
 EntityTable::EntityTable(const EntityTableSettings& settings) : settings_(settings) {
   entities_.reserve(settings.entity_limit);
   index_.reserve(settings.entity_limit);

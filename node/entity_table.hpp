@@ -3,6 +3,7 @@
 // past its limit new entities are refused while known ones keep working. Allocation happens only
 // when an entity joins.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -29,7 +30,13 @@ struct DrErrorStats {
   double sum_sq_position_m2 = 0, max_position_m = 0;
   double sum_sq_orientation_rad2 = 0, max_orientation_rad = 0;
 
-  void add(double position_m, double orientation_rad);
+  void add(double position_m, double orientation_rad) {
+    ++samples;
+    sum_sq_position_m2 += position_m * position_m;
+    max_position_m = std::max(max_position_m, position_m);
+    sum_sq_orientation_rad2 += orientation_rad * orientation_rad;
+    max_orientation_rad = std::max(max_orientation_rad, orientation_rad);
+  }
   double rms_position_m() const {
     return samples ? std::sqrt(sum_sq_position_m2 / static_cast<double>(samples)) : 0;
   }

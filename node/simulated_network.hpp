@@ -43,6 +43,9 @@ class SimulatedLink {
   template <typename OnDatagram>
   void deliver_until(double t_s, OnDatagram&& on_datagram);
 
+  // Whether no datagram is on its way (a held one waits for the next send).
+  bool idle() const { return in_flight_.empty(); }
+
   const LinkCounters& counters() const { return counters_; }
 
  private:

@@ -122,8 +122,8 @@ std::vector<ConfigurationResult> run_grid(const Scenario& s, IndexRange range, s
   const std::size_t aircraft = truth.flight().fleet().size();
   const std::size_t frames =
       static_cast<std::size_t>(std::lround(s.axes.duration_s * s.axes.rate_hz)) + 1;
-  const std::size_t block_frames =
-      std::clamp<std::size_t>(kTruthBudgetBytes / (aircraft * sizeof(dyn::EntityTruth)), 1, frames);
+  const std::size_t block_frames = std::clamp<std::size_t>(
+      kTruthBudgetBytes / (aircraft * TruthBlock::kBytesPerAircraftFrame), 1, frames);
   const std::size_t blocks = (frames + block_frames - 1) / block_frames;
   const std::size_t count = range.end - range.begin;
   ProgressBar progress(

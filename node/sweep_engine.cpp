@@ -31,16 +31,36 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
   block.first_frame = next_frame_;
   block.frames = frames;
   block.aircraft = fleet.size();
-  block.truth.resize(frames * fleet.size());
+  block.time_s.resize(frames);
+  block.pose.resize(frames * fleet.size());
+  block.velocity_world_mps.resize(frames * fleet.size());
+  block.acceleration_world_mps2.resize(frames * fleet.size());
+  block.body_rates_rps.resize(frames * fleet.size());
   for (std::size_t k = 0; k < frames; ++k, ++next_frame_) {
     // as `disnode fly`: frame 0 is the initial state; controls, then the state, then a step
     const double t_s = static_cast<double>(next_frame_) * frame_step_s_;
     if (next_frame_ > 0) fleet.advance(frame_step_s_);
     flight_.apply_controls(t_s);
+    block.time_s[k] = t_s;
     for (std::size_t i = 0; i < fleet.size(); ++i) {
-      block.truth[k * fleet.size() + i] = ecef_truth(fleet.snapshot(i), plane_, t_s);
+      const dyn::EntityTruth truth = ecef_truth(fleet.snapshot(i), plane_, t_s);
+      const std::size_t j = k * fleet.size() + i;
+      block.pose[j] = {truth.location_world_m, truth.orientation};
+      block.velocity_world_mps[j] = truth.velocity_world_mps;
+      block.acceleration_world_mps2[j] = truth.acceleration_world_mps2;
+      block.body_rates_rps[j] = truth.body_rates_rps;
     }
   }
+}
+
+dyn::EntityTruth TruthBlock::at(std::size_t frame, std::size_t i) const {
+  const std::size_t j = frame * aircraft + i;
+  return {.time_s = time_s[frame],
+          .location_world_m = pose[j].location_world_m,
+          .velocity_world_mps = velocity_world_mps[j],
+          .acceleration_world_mps2 = acceleration_world_mps2[j],
+          .orientation = pose[j].orientation,
+          .body_rates_rps = body_rates_rps[j]};
 }
 
 ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::NetworkSettings& network,
@@ -60,6 +80,7 @@ ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::Netwo
     AircraftLoad& load = loads_.emplace_back();
     load.algorithm = configuration.algorithm.value_or(flight.setup(i).dr_algorithm);
   }
+  link_busy_.assign(links_.size(), 0);
 }
 
 void ConfigurationRun::run(const TruthBlock& block) {
@@ -73,30 +94,39 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   // the receiver's picture moves on to this frame (the clock is simulated time)
   if (frame_index > 0) receiver_.advance(t_s, [](const RemoteEntity&) {});
 
-  // the owners send as the node's send policy says
+  // the owners send as the node's send policy says; the whole truth is taken only for a send
+  const std::span<const TruthPose> poses(&block.pose[k * block.aircraft], block.aircraft);
   for (std::size_t i = 0; i < block.aircraft; ++i) {
+    const TruthPose& pose = poses[i];
+    if (announcer_.scheduler(i).due(block.time_s[k], pose.location_world_m, pose.orientation,
+                                    block.body_rates_rps[k * block.aircraft + i]) ==
+        dyn::SendReason::none) {
+      continue;
+    }
     dyn::SendReason reason{};
     const std::span<const std::byte> pdu = announcer_.update(i, block.at(k, i), reason);
-    if (pdu.empty()) continue;
     AircraftLoad& load = loads_[i];
     ++load.pdus;
     load.frame_bytes += pdu.size() + kFrameOverheadBytes;
     timeline_.push_back({t_s, static_cast<std::uint32_t>(i), reason});
     links_[i].send(pdu, t_s);
+    link_busy_[i] = 1;
   }
 
-  // what has arrived is decoded and taken, as the node takes it
-  for (SimulatedLink& link : links_) {
-    link.deliver_until(t_s, [&](std::span<const std::byte> datagram) {
+  // what has arrived is decoded and taken, as the node takes it (idle links are not looked at)
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (!link_busy_[i]) continue;
+    links_[i].deliver_until(t_s, [&](std::span<const std::byte> datagram) {
       if (pdu::decode_entity_state(datagram, incoming_).status != pdu::DecodeStatus::ok) return;
       receiver_.apply(incoming_, t_s, [](const RemoteEntity&) {});
     });
+    link_busy_[i] = links_[i].idle() ? 0 : 1;
   }
 
   // the error of everything the receiver draws, against the truth of this frame
   for (const RemoteEntity& e : receiver_.entities()) {
     const std::size_t i = aircraft_of_entity_[e.id.entity];
-    const dyn::EntityTruth& truth = block.at(k, i);
+    const TruthPose& truth = poses[i];
     loads_[i].error.add(dyn::position_error_m(e.track.location_world_m(), truth.location_world_m),
                         dyn::orientation_error_rad(e.track.orientation(), truth.orientation));
   }

@@ -24,16 +24,30 @@ namespace disnode::node {
 // Bytes a frame carries besides the PDU: UDP 8, IPv4 20, Ethernet II header 14.
 inline constexpr std::size_t kFrameOverheadBytes = 8 + 20 + 14;
 
-// The truth of every aircraft over consecutive frames, in the DIS world frame (ECEF).
+// Where an aircraft is and how it is turned at one frame: what every configuration reads every
+// frame (the send rules' dead-reckoning error, the receiver's error), in one cache line.
+struct TruthPose {
+  Eigen::Vector3d location_world_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
+};
+
+// The truth of every aircraft over consecutive frames, in the DIS world frame (ECEF), as
+// structure of arrays indexed [frame * aircraft + i]: the poses apart from what only a send
+// (velocity, acceleration) or the rate-change rule (body rates) reads.
 struct TruthBlock {
+  // bytes one aircraft-frame takes
+  static constexpr std::size_t kBytesPerAircraftFrame =
+      sizeof(TruthPose) + 3 * sizeof(Eigen::Vector3d);
+
   long first_frame = 0;
   std::size_t frames = 0;
   std::size_t aircraft = 0;
-  std::vector<dyn::EntityTruth> truth;  // [frame * aircraft + i]
+  std::vector<double> time_s;  // [frame]
+  std::vector<TruthPose> pose;
+  std::vector<Eigen::Vector3d> velocity_world_mps, acceleration_world_mps2, body_rates_rps;
 
-  const dyn::EntityTruth& at(std::size_t frame, std::size_t i) const {
-    return truth[frame * aircraft + i];
-  }
+  // Aircraft i's whole truth at a frame of the block.
+  dyn::EntityTruth at(std::size_t frame, std::size_t i) const;
 };
 
 // The exercise's aircraft flown frame by frame, as `disnode fly` flies them.
@@ -94,6 +108,7 @@ class ConfigurationRun {
   double frame_step_s_;
   Announcer announcer_;
   std::vector<SimulatedLink> links_;
+  std::vector<std::uint8_t> link_busy_;  // links_[i] may hold datagrams in flight
   EntityTable receiver_;
   std::vector<std::uint32_t> aircraft_of_entity_;  // DIS entity number -> aircraft index
   std::vector<AircraftLoad> loads_;

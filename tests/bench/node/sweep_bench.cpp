@@ -55,7 +55,7 @@ void BM_SweepTruth(benchmark::State& state) {
   for (auto _ : state) {
     TruthFlight truth(exercise, rate_hz);
     truth.fly(frames(rate_hz), block);
-    benchmark::DoNotOptimize(block.truth.data());
+    benchmark::DoNotOptimize(block.pose.data());
   }
   state.SetItemsProcessed(
       state.iterations() *
