@@ -33,9 +33,7 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
   block.aircraft = fleet.size();
   block.time_s.resize(frames);
   block.pose.resize(frames * fleet.size());
-  block.velocity_world_mps.resize(frames * fleet.size());
-  block.acceleration_world_mps2.resize(frames * fleet.size());
-  block.body_rates_rps.resize(frames * fleet.size());
+  block.motion.resize(frames * fleet.size());
   for (std::size_t k = 0; k < frames; ++k, ++next_frame_) {
     // as `disnode fly`: frame 0 is the initial state; controls, then the state, then a step
     const double t_s = static_cast<double>(next_frame_) * frame_step_s_;
@@ -46,9 +44,8 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
       const dyn::EntityTruth truth = ecef_truth(fleet.snapshot(i), plane_, t_s);
       const std::size_t j = k * fleet.size() + i;
       block.pose[j] = {truth.location_world_m, truth.orientation};
-      block.velocity_world_mps[j] = truth.velocity_world_mps;
-      block.acceleration_world_mps2[j] = truth.acceleration_world_mps2;
-      block.body_rates_rps[j] = truth.body_rates_rps;
+      block.motion[j] = {truth.velocity_world_mps, truth.acceleration_world_mps2,
+                         truth.body_rates_rps};
     }
   }
 }
@@ -57,10 +54,10 @@ dyn::EntityTruth TruthBlock::at(std::size_t frame, std::size_t i) const {
   const std::size_t j = frame * aircraft + i;
   return {.time_s = time_s[frame],
           .location_world_m = pose[j].location_world_m,
-          .velocity_world_mps = velocity_world_mps[j],
-          .acceleration_world_mps2 = acceleration_world_mps2[j],
+          .velocity_world_mps = motion[j].velocity_world_mps,
+          .acceleration_world_mps2 = motion[j].acceleration_world_mps2,
           .orientation = pose[j].orientation,
-          .body_rates_rps = body_rates_rps[j]};
+          .body_rates_rps = motion[j].body_rates_rps};
 }
 
 ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::NetworkSettings& network,
@@ -81,6 +78,7 @@ ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::Netwo
     load.algorithm = configuration.algorithm.value_or(flight.setup(i).dr_algorithm);
   }
   link_busy_.assign(links_.size(), 0);
+  sending_.reserve(links_.size());
 }
 
 void ConfigurationRun::run(const TruthBlock& block) {
@@ -94,21 +92,28 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   // the receiver's picture moves on to this frame (the clock is simulated time)
   if (frame_index > 0) receiver_.advance(t_s, [](const RemoteEntity&) {});
 
-  // the owners send as the node's send policy says; the whole truth is taken only for a send
-  const std::span<const TruthPose> poses(&block.pose[k * block.aircraft], block.aircraft);
+  // the owners send as the node's send policy says; the rest of the truth, which only a send
+  // reads, is fetched while the others are judged
+  const std::size_t first = k * block.aircraft;
+  const std::span<const TruthPose> poses(&block.pose[first], block.aircraft);
+  sending_.clear();
   for (std::size_t i = 0; i < block.aircraft; ++i) {
     const TruthPose& pose = poses[i];
-    if (announcer_.scheduler(i).due(block.time_s[k], pose.location_world_m, pose.orientation,
-                                    block.body_rates_rps[k * block.aircraft + i]) ==
-        dyn::SendReason::none) {
-      continue;
+    const TruthMotion& motion = block.motion[first + i];
+    if (announcer_.scheduler(i).due(t_s, pose.location_world_m, pose.orientation,
+                                    motion.body_rates_rps) != dyn::SendReason::none) {
+      __builtin_prefetch(&motion);  // both cache lines it may span
+      __builtin_prefetch(reinterpret_cast<const char*>(&motion) + sizeof motion - 1);
+      sending_.push_back(static_cast<std::uint32_t>(i));
     }
+  }
+  for (const std::uint32_t i : sending_) {
     dyn::SendReason reason{};
     const std::span<const std::byte> pdu = announcer_.update(i, block.at(k, i), reason);
     AircraftLoad& load = loads_[i];
     ++load.pdus;
     load.frame_bytes += pdu.size() + kFrameOverheadBytes;
-    timeline_.push_back({t_s, static_cast<std::uint32_t>(i), reason});
+    timeline_.push_back({t_s, i, reason});
     links_[i].send(pdu, t_s);
     link_busy_[i] = 1;
   }

@@ -31,20 +31,25 @@ struct TruthPose {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
 };
 
-// The truth of every aircraft over consecutive frames, in the DIS world frame (ECEF), as
-// structure of arrays indexed [frame * aircraft + i]: the poses apart from what only a send
-// (velocity, acceleration) or the rate-change rule (body rates) reads.
+// The rest of an aircraft's truth at one frame: what only a send or the rate-change rule reads.
+struct TruthMotion {
+  Eigen::Vector3d velocity_world_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_world_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();
+};
+
+// The truth of every aircraft over consecutive frames, in the DIS world frame (ECEF), as two
+// arrays indexed [frame * aircraft + i]: the poses, apart from the rest.
 struct TruthBlock {
   // bytes one aircraft-frame takes
-  static constexpr std::size_t kBytesPerAircraftFrame =
-      sizeof(TruthPose) + 3 * sizeof(Eigen::Vector3d);
+  static constexpr std::size_t kBytesPerAircraftFrame = sizeof(TruthPose) + sizeof(TruthMotion);
 
   long first_frame = 0;
   std::size_t frames = 0;
   std::size_t aircraft = 0;
   std::vector<double> time_s;  // [frame]
   std::vector<TruthPose> pose;
-  std::vector<Eigen::Vector3d> velocity_world_mps, acceleration_world_mps2, body_rates_rps;
+  std::vector<TruthMotion> motion;
 
   // Aircraft i's whole truth at a frame of the block.
   dyn::EntityTruth at(std::size_t frame, std::size_t i) const;
@@ -113,6 +118,7 @@ class ConfigurationRun {
   std::vector<std::uint32_t> aircraft_of_entity_;  // DIS entity number -> aircraft index
   std::vector<AircraftLoad> loads_;
   std::vector<SendEvent> timeline_;
+  std::vector<std::uint32_t> sending_;  // the aircraft that send in this frame
   pdu::EntityState incoming_;
 };
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <functional>
 #include <numbers>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -303,6 +304,82 @@ TEST(SendPolicyEndToEnd, AReceiverStaysWithinTheThresholds) {
       EXPECT_LE(worst_deg, policy.orientation_threshold_deg + kThresholdSlack)
           << static_cast<int>(algorithm);
     }
+  }
+}
+
+// Right at a threshold the send rules decide as the exact error does (the distance's square
+// root, the normalised attitude), to the last bit; due() says what update() then does. The
+// truths lie a few units in the last place either side of the threshold, near the origin where
+// the location resolves them; the attitude is not normalised.
+struct AtThreshold {
+  int over = 0, under = 0;
+};
+
+AtThreshold decide_at_threshold(const SendPolicy& policy,
+                                const std::function<EntityTruth(const DrPose&, double)>& near) {
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const EntityTruth first{0.0,
+                          Eigen::Vector3d(1, 2, 3),
+                          Eigen::Vector3d(100, -20, 5),
+                          Eigen::Vector3d(0.5, 0, -1),
+                          Eigen::Quaterniond(0.9, 0.1, -0.3, 0.2).normalized(),
+                          Eigen::Vector3d::Zero()};
+  AtThreshold counts;
+  for (int n = 0; n < 20000; ++n) {
+    SendScheduler scheduler(policy);
+    scheduler.update(first);
+    const double t = 0.25;
+    const EntityTruth truth = near(dead_reckon(scheduler.last_sent(), t), 2e-15 * unit(random));
+    const SendReason due =
+        scheduler.due(t, truth.location_world_m, truth.orientation, truth.body_rates_rps);
+    const DrPose dr = dead_reckon(scheduler.last_sent(), t);
+    const bool exact = policy.position_threshold_m > 0
+                           ? position_error_m(dr.location_world_m, truth.location_world_m) >
+                                 policy.position_threshold_m
+                           : std::abs(dr.orientation.dot(truth.orientation.normalized())) <
+                                 std::cos(0.5 * policy.orientation_threshold_deg * kRadPerDeg);
+    EXPECT_EQ(due != SendReason::none, exact) << n;
+    EXPECT_EQ(scheduler.update(truth), due) << n;
+    ++(exact ? counts.over : counts.under);
+  }
+  return counts;
+}
+
+TEST(SendPolicyThresholds, PositionRightAtTheThresholdIsDecidedAsTheExactDistance) {
+  for (const double threshold_m : {0.5, 1.0, 2.5}) {
+    const SendPolicy policy{.algorithm = DrAlgorithm::fvw,
+                            .position_threshold_m = threshold_m,
+                            .orientation_threshold_deg = 0,
+                            .rate_change_threshold_dps = 0,
+                            .heartbeat_s = 0};
+    const Eigen::Vector3d direction = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+    const AtThreshold counts = decide_at_threshold(policy, [&](const DrPose& dr, double r) {
+      return EntityTruth{0.25, dr.location_world_m + threshold_m * (1 + r) * direction};
+    });
+    EXPECT_GT(counts.over, 1000) << threshold_m;
+    EXPECT_GT(counts.under, 1000) << threshold_m;
+  }
+}
+
+TEST(SendPolicyThresholds, OrientationRightAtTheThresholdIsDecidedAsTheExactAngle) {
+  for (const double threshold_deg : {0.5, 3.0, 10.0}) {
+    const SendPolicy policy{.algorithm = DrAlgorithm::rvw,
+                            .position_threshold_m = 0,
+                            .orientation_threshold_deg = threshold_deg,
+                            .rate_change_threshold_dps = 0,
+                            .heartbeat_s = 0};
+    const Eigen::Vector3d axis = Eigen::Vector3d(-0.2, 0.6, 0.7).normalized();
+    const AtThreshold counts = decide_at_threshold(policy, [&](const DrPose& dr, double r) {
+      const Eigen::Quaterniond turned =
+          dr.orientation *
+          Eigen::Quaterniond(Eigen::AngleAxisd(threshold_deg * kRadPerDeg * (1 + 1e3 * r), axis));
+      EntityTruth truth{0.25, dr.location_world_m};
+      truth.orientation.coeffs() = 1.0003 * turned.coeffs();  // not of unit norm
+      return truth;
+    });
+    EXPECT_GT(counts.over, 1000) << threshold_deg;
+    EXPECT_GT(counts.under, 1000) << threshold_deg;
   }
 }
 
