@@ -96,8 +96,8 @@ class DrReckoner {
   DrAlgorithm algorithm_ = DrAlgorithm::static_;
   Eigen::Vector3d location_world_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_mps_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acceleration_mps2_ =
-      Eigen::Vector3d::Zero();  // zero unless the algorithm uses it
+  // zero unless the algorithm uses it
+  Eigen::Vector3d acceleration_mps2_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d body_rates_rps_ = Eigen::Vector3d::Zero();
   double rate_rps_ = 0;  // |omega|
   Eigen::Quaterniond orientation_ = Eigen::Quaterniond::Identity();
