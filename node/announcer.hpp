@@ -42,6 +42,8 @@ class Announcer {
   // bits 3-4 = 3), for right away: it crashed. Every later PDU of it stays marked.
   std::span<const std::byte> destroy(std::size_t i, const dyn::EntityTruth& truth);
 
+  // The send scheduler of aircraft i (its due() says whether update() would send).
+  const dyn::SendScheduler& scheduler(std::size_t i) const { return schedulers_[i]; }
   // The PDU last encoded for aircraft i.
   const pdu::EntityState& pdu(std::size_t i) const { return outgoing_[i]; }
   // PDUs encoded for aircraft i so far.
