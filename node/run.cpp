@@ -21,6 +21,10 @@ namespace {
 namespace asio = boost::asio;
 using Clock = asio::steady_timer::clock_type;  // CLOCK_MONOTONIC
 
+// The longest hold-up the loop catches up by running the missed frames back to back (a busy
+// machine's hiccup); after a longer one it skips to the present.
+constexpr double kCatchUpS = 0.1;
+
 double unix_now_s() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
@@ -79,13 +83,15 @@ class FrameLoop {
     });
   }
 
-  // frame k is due: after a hold-up (a stopped process, an overloaded machine) the frames whose
-  // time has passed are skipped, not run back to back, and the present one is run
+  // frame k is due: a frame more than a period late is counted; a hiccup of up to kCatchUpS is
+  // caught up (the frames run back to back, each at its own time), but after a longer hold-up
+  // (a stopped process) the frames whose time has passed are skipped, and the present one is run
   void on_frame_due(std::uint64_t k) {
     const Clock::time_point now = Clock::now();
     std::uint64_t present = k;
-    if (std::chrono::duration<double>(now - due(k)).count() > dt_s_) {
-      node_.count_late_frame();
+    const double late_s = std::chrono::duration<double>(now - due(k)).count();
+    if (late_s > dt_s_) node_.count_late_frame();
+    if (late_s > kCatchUpS) {
       const double behind_s = std::chrono::duration<double>(now - start_).count();
       present = std::min(last_frame_, static_cast<std::uint64_t>(std::floor(behind_s / dt_s_)));
       node_.count_skipped_frames(present - k);
