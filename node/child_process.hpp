@@ -25,7 +25,7 @@ int run_child(const std::filesystem::path& program, const std::vector<std::strin
 // (Debian's, with python3-matplotlib).
 std::filesystem::path python();
 
-// Runs a Python script the program carries (node/embedded_script.hpp.in) as `python - args`,
+// Runs a Python script the program carries (node/embedded_text.hpp.in) as `python - args`,
 // the script on standard input; returns its exit status as run_child does.
 int run_python(std::string_view script, const std::vector<std::string>& args);
 

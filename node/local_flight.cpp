@@ -56,6 +56,7 @@ LocalFlight::LocalFlight(const config::Exercise& exercise, dyn::OrientationMetho
     }
     schedules_.push_back(std::move(schedule));
   }
+  live_controls_.assign(setups_.size(), std::nullopt);
   envelope_warned_.assign(setups_.size(), false);
   contact_reported_.assign(setups_.size(), false);
 }
@@ -84,6 +85,10 @@ void LocalFlight::apply_controls(double t_s) {
   const dyn::Controls offset = test_input_offset(test_inputs_, t_s);
   for (std::size_t i = 0; i < schedules_.size(); ++i) {
     const bool piloted = setups_[i].initial.status == dyn::FlightStatus::piloted;
+    if (piloted && live_controls_[i]) {
+      fleet_.set_controls(i, *live_controls_[i]);
+      continue;
+    }
     if (!piloted || (!schedules_[i] && test_inputs_.empty())) continue;
     dyn::Controls c = schedules_[i] ? schedules_[i]->at(t_s, trim_controls_[i]) : trim_controls_[i];
     if (!test_inputs_.empty()) {  // (a schedule's -0 stays -0 without them)
@@ -94,6 +99,12 @@ void LocalFlight::apply_controls(double t_s) {
     }
     fleet_.set_controls(i, c);
   }
+}
+
+void LocalFlight::set_live_controls(std::size_t i, std::optional<dyn::Controls> controls) {
+  // back from live controls without a schedule: the trim, not the stick's last position
+  if (live_controls_[i] && !controls) fleet_.set_controls(i, trim_controls_[i]);
+  live_controls_[i] = controls;
 }
 
 }  // namespace disnode::node

@@ -39,8 +39,14 @@ class LocalFlight {
   void set_test_inputs(std::vector<TestInput> inputs) { test_inputs_ = std::move(inputs); }
 
   // Sets each piloted aircraft's controls to its schedule's at time t_s (from the start), plus
-  // the test inputs.
+  // the test inputs; an aircraft with live controls takes those instead.
   void apply_controls(double t_s);
+
+  // Live controls (a stick at the web seat) for piloted aircraft i, in place of its schedule
+  // until cleared with nullopt: then it flies its schedule again, or holds its trim.
+  void set_live_controls(std::size_t i, std::optional<dyn::Controls> controls);
+  // The controls aircraft i was trimmed with.
+  const dyn::Controls& trim_controls(std::size_t i) const { return trim_controls_[i]; }
 
   // The first time aircraft i's snapshot leaves the model's envelope, what is outside it
   // (dyn::outside_envelope); an empty text otherwise and at every later call: one warning per
@@ -64,6 +70,7 @@ class LocalFlight {
   std::vector<const config::Specification*> specs_;  // into the exercise, which outlives this
   std::vector<std::optional<config::ControlSchedule>> schedules_;
   std::vector<dyn::Controls> trim_controls_;
+  std::vector<std::optional<dyn::Controls>> live_controls_;
   std::vector<TestInput> test_inputs_;
   std::vector<bool> envelope_warned_;
   std::vector<bool> contact_reported_;

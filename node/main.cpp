@@ -14,8 +14,8 @@
 #include "dynamics/error.hpp"
 #include "node/fly.hpp"
 #include "node/inspect.hpp"
-#include "node/plot.hpp"
 #include "node/option_checks.hpp"
+#include "node/plot.hpp"
 #include "node/record.hpp"
 #include "node/replay.hpp"
 #include "node/run.hpp"
@@ -175,12 +175,25 @@ void add_run(CLI::App& app, RunOptions& o) {
   run->add_option_function<std::string>(
       "--video", [&o](const std::string& file) { o.render_options.video = file; },
       "With --render, also encode the frames into this MP4 (needs ffmpeg on PATH)");
-  add_view_option(run, o.render_options.view)->needs("--render");
-  add_size_option(run, o.render_options.width, o.render_options.height)->needs("--render");
-  run->add_option("--fps", o.render_options.fps, "Frames rendered per second of simulated time")
-      ->capture_default_str()
-      ->check(number_in(config::within(0.1, 120), "frames/s"))
-      ->needs("--render");
+  CLI::Option* web = run->add_option_function<std::string>(
+      "--web", [&o](const std::string& where) { parse_web_address(where, o.web.emplace()); },
+      "Serve the seat in a web browser on [ADDRESS:]PORT (address 127.0.0.1 unless given; any "
+      "other needs --web-token): the page, /api/entities, /api/summary, the WebSocket /ws");
+  run->add_option("--web-token", o.web_token,
+                  "With --web, a token every request and WebSocket must carry (?token=TOKEN)")
+      ->needs(web);
+  CLI::Option* view = add_view_option(run, o.render_options.view);
+  CLI::Option* size = add_size_option(run, o.render_options.width, o.render_options.height);
+  CLI::Option* fps = run->add_option("--fps", o.fps,
+                                     "Frames per second: rendered of simulated time with "
+                                     "--render (default 10), sent to the pages with --web "
+                                     "(default 15)")
+                         ->check(number_in(config::within(0.1, 120), "frames/s"));
+  run->final_callback([&o, view, size, fps] {
+    if (!o.render && !o.web && (view->count() + size->count() + fps->count()) > 0) {
+      throw CLI::ValidationError("--view, --size and --fps", "need --render or --web");
+    }
+  });
   run->add_option("--trail", o.render_options.trail_s, "Trail behind each aircraft, s (0: none)")
       ->capture_default_str()
       ->check(number_in(config::within(0, kMaxTrailS), "s"))

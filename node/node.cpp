@@ -329,7 +329,7 @@ void Node::finish(double unix_s) {
   if (!log_failure.empty()) throw RunError(log_failure);
 }
 
-void Node::write_summary(const std::filesystem::path& path, double unix_s) const {
+Json Node::summary(double unix_s) const {
   using json = Json;  // keys in the order written
   const NodeCounters& c = counters_;
   json summary = {
@@ -365,14 +365,16 @@ void Node::write_summary(const std::filesystem::path& path, double unix_s) const
   }
 
   // what the logs wrote and what they could not, per file
-  const LogCounts logs = logs_->counts();
-  json& log = summary["log"];
-  log["bytes_written"] = logs.bytes_written;
-  for (std::size_t f = 0; f < kLogFileNames.size(); ++f) {
-    log["files"][kLogFileNames[f]] = {{"rows_written", logs.written[f]},
-                                      {"rows_dropped_queue_full", logs.dropped_queue_full[f]},
-                                      {"rows_dropped_limit", logs.dropped_limit[f]},
-                                      {"rows_dropped_write_error", logs.dropped_write_error[f]}};
+  if (logs_) {
+    const LogCounts logs = logs_->counts();
+    json& log = summary["log"];
+    log["bytes_written"] = logs.bytes_written;
+    for (std::size_t f = 0; f < kLogFileNames.size(); ++f) {
+      log["files"][kLogFileNames[f]] = {{"rows_written", logs.written[f]},
+                                        {"rows_dropped_queue_full", logs.dropped_queue_full[f]},
+                                        {"rows_dropped_limit", logs.dropped_limit[f]},
+                                        {"rows_dropped_write_error", logs.dropped_write_error[f]}};
+    }
   }
 
   json& reasons = summary["send_reasons"];
@@ -417,9 +419,13 @@ void Node::write_summary(const std::filesystem::path& path, double unix_s) const
                         {"orientation_max_deg", r.error.max_orientation_rad * kRadToDeg}}}});
   }
 
+  return summary;
+}
+
+void Node::write_summary(const std::filesystem::path& path, double unix_s) const {
   // strict JSON: a non-finite number (a peer's absurd report) is written as null
   std::ofstream out(path);
-  out << summary.dump(2, ' ', true) << '\n';
+  out << summary(unix_s).dump(2, ' ', true) << '\n';
   out.close();
   if (!out) throw RunError(path.string() + ": cannot write the summary");
 }

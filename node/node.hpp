@@ -18,6 +18,7 @@
 #include "dynamics/send_policy.hpp"
 #include "node/announcer.hpp"
 #include "node/entity_table.hpp"
+#include "node/json_text.hpp"
 #include "node/local_flight.hpp"
 #include "node/render_output.hpp"
 #include "node/run_logs.hpp"
@@ -101,9 +102,14 @@ class Node {
   // Counts frames that passed while the process was held up and were never run.
   void count_skipped_frames(std::uint64_t n) { counters_.frames_skipped += n; }
 
+  // What summary.json holds, as of UNIX time unix_s (live for the web seat); "log" only with logs.
+  Json summary(double unix_s) const;
+
   const NodeCounters& counters() const { return counters_; }
   const EntityTable& entities() const { return table_; }
   const LocalFlight& flight() const { return flight_; }
+  LocalFlight& flight() { return flight_; }
+  const Announcer& announcer() const { return announcer_; }
   const dyn::TangentPlane& plane() const { return plane_; }
   Transport& transport() { return transport_; }
   // Frame period, s.

@@ -16,7 +16,7 @@
 #include "dynamics/linear_model.hpp"
 #include "node/child_process.hpp"
 #include "node/csv_writer.hpp"
-#include "node/plot_run_script.hpp"  // generated from node/plot_run.py
+#include "node/plot_run.py.hpp"  // generated from node/plot_run.py
 #include "node/usage_error.hpp"
 #include "node/workbench.hpp"
 

@@ -25,18 +25,31 @@ std::pair<int, int> parse_size(const std::string& text) {
                    config::in_quotes(text));
 }
 
-RenderWorker::RenderWorker(const RenderOptions& options) : options_(options) {
+RenderWorker::RenderWorker(int width, int height, FrameSink sink)
+    : renderer_(std::make_unique<render::Renderer>(
+          render::RenderSettings{.width = width, .height = height})),
+      sink_(std::move(sink)) {
+  thread_ = std::thread([this] { draw_loop(); });
+}
+
+RenderWorker::RenderWorker(const RenderOptions& options)
+    : RenderWorker(options.width, options.height, {}) {
+  // (the thread takes sink_ under the mutex, after the first offer)
   std::error_code ec;
   std::filesystem::create_directories(options.dir, ec);
   if (ec)
     throw UsageError(options.dir.string() + ": cannot create the frame directory: " + ec.message());
-  renderer_ = std::make_unique<render::Renderer>(
-      render::RenderSettings{.width = options.width, .height = options.height});
   if (options.video) {
     video_ = std::make_unique<render::VideoWriter>(*options.video, options.width, options.height,
                                                    options.fps);
   }
-  thread_ = std::thread([this] { draw_loop(); });
+  sink_ = [this, dir = options.dir](const render::Image& frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06llu.png",
+                  static_cast<unsigned long long>(++number_));
+    render::write_png(dir / name, frame);
+    if (video_) video_->write(frame);
+  };
 }
 
 RenderWorker::~RenderWorker() {
@@ -82,7 +95,6 @@ std::uint64_t RenderWorker::frames_written() const {
 
 void RenderWorker::draw_loop() {
   render::WorldSnapshot world;
-  std::uint64_t number = 0;
   while (true) {
     {
       std::unique_lock lock(mutex_);
@@ -92,14 +104,9 @@ void RenderWorker::draw_loop() {
       has_pending_ = false;
       busy_ = true;
     }
-    // one frame: draw, write the PNG, feed the video; a failure stops the drawing, not the run
+    // one frame: draw it and hand it on; a failure stops the drawing, not the run
     try {
-      const render::Image& frame = renderer_->render(world);
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%06llu.png",
-                    static_cast<unsigned long long>(++number));
-      render::write_png(options_.dir / name, frame);
-      if (video_) video_->write(frame);
+      sink_(renderer_->render(world));
     } catch (const std::exception& e) {
       spdlog::error("rendering stopped: {}", e.what());
       std::lock_guard lock(mutex_);

@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -34,11 +35,16 @@ inline constexpr int kMaxFrameSidePixels = 8192;
 // else.
 std::pair<int, int> parse_size(const std::string& text);
 
+// What the drawing thread does with each frame it drew, on that thread; a throw stops the drawing.
+using FrameSink = std::function<void(const render::Image&)>;
+
 class RenderWorker {
  public:
   // Creates the directory, the renderer (so that a bad size fails here) and, if asked, the video
   // stream, then starts the drawing thread. Throws UsageError or render::Error.
   explicit RenderWorker(const RenderOptions& options);
+  // Frames of width x height pixels handed to `sink` (the web seat's JPEG stream).
+  RenderWorker(int width, int height, FrameSink sink);
   // Calls finish().
   ~RenderWorker();
   RenderWorker(const RenderWorker&) = delete;
@@ -56,8 +62,9 @@ class RenderWorker {
  private:
   void draw_loop();
 
-  RenderOptions options_;
   std::unique_ptr<render::Renderer> renderer_;
+  FrameSink sink_;
+  std::uint64_t number_ = 0;  // of the last frame written to the directory, drawing thread only
   std::unique_ptr<render::VideoWriter> video_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;

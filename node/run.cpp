@@ -121,6 +121,7 @@ class FrameLoop {
     timer_.cancel();
     signals_.cancel();
     node_.transport().cancel();
+    io_.stop();  // and whatever else is on the loop (the web seat)
   }
 
   asio::io_context& io_;
@@ -139,12 +140,26 @@ class FrameLoop {
 }  // namespace
 
 int run(const RunOptions& options) {
+  std::optional<WebOptions> web_options = options.web;
+  if (web_options) {
+    web_options->token = options.web_token;
+    web_options->view = options.render_options.view;
+    web_options->width = options.render_options.width;
+    web_options->height = options.render_options.height;
+    if (options.fps) web_options->fps = *options.fps;
+    check_web_access(*web_options);  // before anything opens
+  }
   const config::Exercise exercise = config::load_exercise(options.exercise);
   for (const std::string& warning : exercise.warnings) spdlog::warn("{}", warning);
   NodeOptions node_options = options.node;
-  if (options.render) node_options.render = options.render_options;
+  if (options.render) {
+    node_options.render = options.render_options;
+    if (options.fps) node_options.render->fps = *options.fps;
+  }
   asio::io_context io;
   Node node(io, exercise, node_options);
+  std::optional<WebServer> web;
+  if (web_options) web.emplace(io, node, *web_options);
   FrameLoop loop(io, node, options.duration_s);
 
   // every way out leaves the exercise cleanly: peers drop our aircraft at once, and the

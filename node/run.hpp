@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "node/node.hpp"
+#include "node/web_server.hpp"
 
 namespace disnode::node {
 
@@ -12,8 +13,11 @@ struct RunOptions {
   std::filesystem::path exercise;
   std::optional<double> duration_s;  // run until a signal when not given
   NodeOptions node;
-  bool render = false;           // --render DIR given
-  RenderOptions render_options;  // its settings, copied into node.render when it is
+  bool render = false;            // --render DIR given
+  RenderOptions render_options;   // its settings, copied into node.render when it is
+  std::optional<double> fps;      // --fps, for --render and --web
+  std::optional<WebOptions> web;  // --web [ADDRESS:]PORT given; its view and size as --render's
+  std::optional<std::string> web_token;
 };
 
 // Runs the node; returns the process exit status. Throws on bad input (see main.cpp).

@@ -21,7 +21,7 @@
 #include "node/csv_writer.hpp"
 #include "node/sweep_engine.hpp"
 #include "node/sweep_live.hpp"
-#include "node/sweep_report_script.hpp"  // generated from node/sweep_report.py
+#include "node/sweep_report.py.hpp"  // generated from node/sweep_report.py
 #include "node/usage_error.hpp"
 
 namespace disnode::node {

@@ -30,6 +30,10 @@ class WorldView {
 
   // The world now: every local aircraft (the first piloted one is the camera's) and every
   // remote entity, if a table is given, converted into the plane's NED frame.
+  // The camera of the snapshots from now on.
+  void set_view(render::View view) { world_.camera.view = view; }
+  render::View view() const { return world_.camera.view; }
+
   const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
                                       const EntityTable* remote, const dyn::TangentPlane& plane);
 

@@ -43,6 +43,8 @@ PORTS = {
     "stall": ("239.78.8.1", 23480),
     "log_failure": ("239.78.9.1", 23490),
     "sweep_live": ("239.78.12.1", 23520),
+    "web": ("239.78.13.1", 23530),
+    "web_browser": ("239.78.16.1", 23560),
 }
 
 FRAME_S = 1.0 / 60  # disnode run's default frame period

@@ -1,0 +1,145 @@
+// The seat: one WebSocket to the node brings the entities (JSON, 10 Hz) and the rendered frames
+// (JPEG); the page sends the pilot's stick back and the view it wants. The counters come from
+// GET /api/summary once a second.
+
+import { LiveMap, entityKey } from "./map.js";
+import { Pilot } from "./pilot.js";
+
+const INPUT_PERIOD_MS = 50; // 20 messages a second while piloting
+const $ = (id) => document.getElementById(id);
+
+let entities = [];
+let selected = null;
+let socket = null;
+const pilot = new Pilot(window);
+const map = new LiveMap($("map"), (key) => {
+  selected = key;
+  renderTable();
+});
+
+const token = new URLSearchParams(location.search).get("token");
+const withToken = (path) => (token ? `${path}?token=${encodeURIComponent(token)}` : path);
+
+function cell(text) {
+  const td = document.createElement("td");
+  td.textContent = text;
+  return td;
+}
+
+const fixed = (v, digits) => (typeof v === "number" ? v.toFixed(digits) : "");
+
+function renderTable() {
+  const body = $("entities").querySelector("tbody");
+  body.replaceChildren(...entities.map((e) => {
+    const tr = document.createElement("tr");
+    const k = entityKey(e);
+    tr.dataset.key = k;
+    tr.className = (e.local ? "local" : "remote") + (k === selected ? " selected" : "");
+    for (const v of [k, e.marking, e.entity_type, e.force, e.local ? "local" : "remote",
+                     fixed(e.position_ned_m[0], 0), fixed(e.position_ned_m[1], 0),
+                     fixed(e.latitude_deg, 5), fixed(e.longitude_deg, 5), fixed(e.height_m, 0),
+                     fixed(e.heading_deg, 1), fixed(e.pitch_deg, 1), fixed(e.roll_deg, 1),
+                     fixed(e.speed_mps, 1), e.dr_algorithm, e.pdus,
+                     fixed(e.seconds_since_heard, 1)]) {
+      tr.append(cell(v));
+    }
+    tr.addEventListener("click", () => {
+      selected = k;
+      map.selected = k;
+      renderTable();
+    });
+    return tr;
+  }));
+}
+
+function renderPairs(table, pairs) {
+  table.replaceChildren(...pairs.map(([name, value]) => {
+    const tr = document.createElement("tr");
+    const th = document.createElement("th");
+    th.textContent = name;
+    tr.append(th, cell(value));
+    return tr;
+  }));
+}
+
+// PDUs a second from two summaries a second apart
+let lastSummary = null;
+async function pollSummary() {
+  try {
+    const response = await fetch(withToken("/api/summary"));
+    const s = await response.json();
+    const rate = (key) => lastSummary
+      ? ((s[key] - lastSummary[key]) / Math.max(1e-3, s.end_unix_s - lastSummary.end_unix_s)).toFixed(0)
+      : "";
+    renderPairs($("counters"), [
+      ["PDUs/s sent", rate("pdus_sent")], ["PDUs/s received", rate("pdus_received")],
+      ["remote entities", s.entities_present], ["malformed", s.malformed],
+      ["dropped", s.dropped], ["late frames", `${s.late_frames} of ${s.frames}`],
+      ["frames to this seat", s.web.frames_sent], ["frames dropped", s.web.frames_dropped],
+    ]);
+    lastSummary = s;
+  } catch (error) {
+    $("status").textContent = `summary: ${error}`;
+  }
+}
+
+function piloted() {
+  return entities.find((e) => e.local && e.piloted);
+}
+
+function connect() {
+  const scheme = location.protocol === "https:" ? "wss" : "ws";
+  socket = new WebSocket(`${scheme}://${location.host}${withToken("/ws")}`);
+  socket.binaryType = "blob";
+  socket.addEventListener("open", () => {
+    $("status").textContent = "live";
+    $("status").className = "live";
+    socket.send(JSON.stringify({ view: $("view").value }));
+  });
+  socket.addEventListener("close", () => {
+    $("status").textContent = "connection lost: reconnecting";
+    $("status").className = "lost";
+    setTimeout(connect, 1000);
+  });
+  socket.addEventListener("message", (event) => {
+    if (event.data instanceof Blob) {
+      const url = URL.createObjectURL(event.data);
+      const img = $("frame");
+      const old = img.src;
+      img.src = url;
+      if (old.startsWith("blob:")) URL.revokeObjectURL(old);
+      return;
+    }
+    const update = JSON.parse(event.data);
+    if (update.type !== "entities") return;
+    entities = update.entities;
+    map.update(entities);
+    renderTable();
+  });
+}
+
+$("view").addEventListener("change", () => {
+  if (socket?.readyState === WebSocket.OPEN) socket.send(JSON.stringify({ view: $("view").value }));
+  $("view").blur(); // the keys are for the stick
+});
+
+let lastStep = performance.now();
+setInterval(() => {
+  const now = performance.now();
+  const message = pilot.step((now - lastStep) / 1000, piloted());
+  lastStep = now;
+  const aircraft = piloted();
+  if (aircraft) {
+    const c = message ? { ...message.stick, throttle: message.throttle } : aircraft.controls;
+    renderPairs($("controls"), [
+      ["aircraft", `${entityKey(aircraft)} ${aircraft.marking}`],
+      ["flown by", aircraft.live ? "a page" : "its schedule"],
+      ...["elevator", "aileron", "rudder", "throttle"].map((n) => [n, c[n].toFixed(2)]),
+    ]);
+  }
+  if (message && socket?.readyState === WebSocket.OPEN) socket.send(JSON.stringify(message));
+}, INPUT_PERIOD_MS);
+
+connect();
+pollSummary();
+setInterval(pollSummary, 1000);

@@ -1,0 +1,346 @@
+#!/usr/bin/env python3
+"""`disnode run --web` from a plain client: the page and its modules, GET /api/entities (every
+field, latitude/longitude/height checked against the NED position by the test's own geodesy)
+and /api/summary (the keys of summary.json, live); the WebSocket's updates and JPEG frames; bad
+input (garbage, out-of-range values, an oversized and a half-open message), counted and
+survived; a thousand connections opened and dropped; a client that never reads; a flood of
+input, throttled; the stick flying the piloted aircraft (q and theta rise in local.csv, the
+peer sees it in remote.csv) and the schedule back when the page goes; the node keeping 60 Hz
+(judged when an idle node shows the machine is not busy). The token: an address other than
+127.0.0.1 without one refuses to start (exit 2), and with one every request needs it (401)."""
+
+import math
+import socket
+import subprocess
+import time
+
+import harness
+import web_client
+from web_client import WebSocket, get_json, http_get
+
+GROUP, PORT = harness.PORTS["web"]
+WEB_PORT = PORT + 5
+TOKEN_PORT = PORT + 6
+IDLE_GROUP = "239.78.13.2"
+DURATION_S = 32.0
+MAX_LATE_FRACTION = 0.02
+BUSY_FRACTION = 0.01
+ENTITY_FIELDS = ("id", "marking", "entity_type", "force", "local", "position_ned_m",
+                 "latitude_deg", "longitude_deg", "height_m", "heading_deg", "pitch_deg",
+                 "roll_deg", "speed_mps", "dr_algorithm", "pdus", "seconds_since_heard")
+NETWORK = {"group": GROUP, "port": PORT, "interface": "127.0.0.1", "ttl": 0}
+PILOTED = {"id": 1, "status": 0, "position_ned_m": [0.0, 0.0, -1000.0], "airspeed_mps": 150.0,
+           "attitude_deg": [0.0, 0.0, 0.0], "trim": True, "marking": "SEAT 1"}
+
+
+def wait_http(port, node, timeout_s=10):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and node.process.poll() is None:
+        try:
+            with socket.create_connection(("127.0.0.1", port), timeout=0.5):
+                return True
+        except OSError:
+            time.sleep(0.05)
+    return False
+
+
+def web_counters(port):
+    return get_json(port, "/api/summary")["web"]
+
+
+def check_refusals(checks, exercise):
+    """Beyond 127.0.0.1 only with a token: refused before anything is bound."""
+    r = subprocess.run([checks.disnode, "run", str(exercise), "--duration", "1", "--web",
+                        f"0.0.0.0:{TOKEN_PORT}"], capture_output=True, text=True, timeout=20)
+    lines = r.stderr.strip().splitlines()
+    checks.check(r.returncode == 2 and len(lines) == 1 and "--web-token" in lines[0]
+                 and lines[0].startswith("error: "),
+                 "--web 0.0.0.0:PORT without a token: exit 2, one line naming --web-token",
+                 f"exit {r.returncode}: {r.stderr.strip()!r}")
+    for bad in ("notaport", "127.0.0.1:0", "999.1.1.1:80", "127.0.0.1:70000"):
+        r = subprocess.run([checks.disnode, "run", str(exercise), "--duration", "1", "--web",
+                            bad], capture_output=True, text=True, timeout=20)
+        checks.check(r.returncode == 2 and "--web" in r.stderr, f"--web {bad}: exit 2",
+                     r.stderr.strip())
+
+
+def check_token(checks, exercise):
+    node = checks.node(exercise, "token", duration_s=8,
+                       extra=["--web", f"127.0.0.1:{TOKEN_PORT}", "--web-token", "s3cret"])
+    if not checks.check(wait_http(TOKEN_PORT, node), "the node with a token serves"):
+        return
+    for path, headers, expected in (
+            ("/api/entities", {}, 401), ("/", {}, 401), ("/api/summary?token=wrong", {}, 401),
+            ("/api/entities", {"Authorization": "Bearer wrong"}, 401),
+            ("/api/entities?token=s3cret", {}, 200),
+            ("/api/entities", {"Authorization": "Bearer s3cret"}, 200),
+            ("/api/entities", {"Cookie": "disnode_token=s3cret"}, 200)):
+        status, _, _ = http_get(TOKEN_PORT, path, headers)
+        checks.check(status == expected, f"with a token: GET {path} {headers or ''} -> {expected}",
+                     f"{status}")
+    status, response_headers, _ = http_get(TOKEN_PORT, "/?token=s3cret")
+    checks.check(status == 200 and "disnode_token=s3cret" in response_headers.get("Set-Cookie", ""),
+                 "the page opened with ?token= keeps it in a cookie for its modules",
+                 response_headers.get("Set-Cookie", ""))
+    ws = WebSocket(TOKEN_PORT)
+    checks.check(not ws.open and ws.status == 401, "with a token: /ws without it -> 401",
+                 f"{ws.status}")
+    ws.close()
+    ws = WebSocket(TOKEN_PORT, "/ws?token=s3cret")
+    checks.check(ws.open and ws.next_update()["type"] == "entities",
+                 "with a token: /ws?token=... opens and streams")
+    ws.close()
+    node.wait()
+
+
+def check_entities(checks, plane, entities, b_markings):
+    for e in entities:
+        missing = [f for f in ENTITY_FIELDS if f not in e]
+        if missing:
+            checks.check(False, "every entity has every field", f"{e.get('id')}: no {missing}")
+            return
+    checks.check(True, "every entity has every field", f"{len(entities)} entities")
+    remote = [e for e in entities if not e["local"]]
+    checks.check(sorted(e["marking"] for e in remote if e["id"]["site"] == 2) == b_markings,
+                 "the second node's aircraft are listed, by marking",
+                 str([e["marking"] for e in remote]))
+    local = [e for e in entities if e["local"]]
+    checks.check([e["marking"] for e in local] == ["SEAT 1"] and local[0]["piloted"]
+                 and {"controls", "trim", "live"} <= set(local[0]),
+                 "the local piloted aircraft is listed with its controls and trim")
+    worst = 0.0
+    for e in entities:
+        ned = plane.ned(harness.ecef_from_geodetic(e["latitude_deg"], e["longitude_deg"],
+                                                   e["height_m"]))
+        worst = max(worst, math.dist(ned, e["position_ned_m"]))
+    checks.check(worst < 0.05, "latitude, longitude and height are the NED position",
+                 f"worst {worst:.4f} m")
+    checks.check(all(100 < e["speed_mps"] < 200 for e in local)
+                 and all(e["seconds_since_heard"] >= 0 for e in remote)
+                 and all(e["pdus"] >= 1 for e in entities)
+                 and all(e["dr_algorithm"] for e in entities),
+                 "speeds, PDU counts, DR algorithms and ages are plausible")
+
+
+def check_bad_input(checks, ws):
+    before = web_counters(WEB_PORT)["inputs_bad"]
+    bad = ["not json", "{", "[1,2]", '{"stick": 3}', '{"stick": {"elevator": 2, "aileron": 0, '
+           '"rudder": 0}}', '{"stick": {"elevator": 0, "aileron": "x", "rudder": 0}}',
+           '{"stick": {"elevator": 0, "aileron": 0, "rudder": 0}, "throttle": 1.5}',
+           '{"stick": {"elevator": 0, "aileron": 0, "rudder": 0}, "aircraft": 99}',
+           '{"view": "sideways"}', '{"stick": {"elevator": NaN, "aileron": 0, "rudder": 0}}']
+    for text in bad:
+        ws.send(text)
+    ws.send(b"\x00\xff binary garbage", web_client.BINARY)
+    time.sleep(0.3)
+    after = web_counters(WEB_PORT)["inputs_bad"]
+    checks.check(after - before == len(bad) + 1, "every bad message is counted",
+                 f"{after - before} of {len(bad) + 1}")
+    checks.check(ws.next_update()["type"] == "entities", "the client is still served after them")
+
+    big = WebSocket(WEB_PORT)
+    big.send("x" * 20000)
+    closed = False
+    try:
+        for _ in range(200):
+            if big.recv()[0] == web_client.CLOSE:
+                closed = True
+                break
+    except (ConnectionError, OSError):
+        closed = True
+    checks.check(closed, "an oversized message closes that client's WebSocket")
+    big.close()
+
+
+def check_connections(checks):
+    """A thousand connections opened and dropped, in batches, some mid-request."""
+    opened = 0
+    for batch in range(10):
+        socks = []
+        for k in range(100):
+            try:
+                s = socket.create_connection(("127.0.0.1", WEB_PORT), timeout=2)
+            except OSError:
+                continue
+            if k % 3 == 0:
+                s.sendall(b"GET /api/entit")  # half a request
+            elif k % 3 == 1:
+                s.sendall(b"GET /ws HTTP/1.1\r\nUpgrade: websocket\r\n")
+            socks.append(s)
+        opened += len(socks)
+        for s in socks:
+            s.close()
+    time.sleep(0.5)
+    status, _, _ = http_get(WEB_PORT, "/api/entities")
+    checks.check(opened == 1000 and status == 200,
+                 "a thousand connections opened and dropped; the server still answers",
+                 f"{opened} opened, then status {status}")
+
+
+def fly(checks, node, peer):
+    """The stick, from the WebSocket: nose up for 3 s, then the page goes."""
+    ws = WebSocket(WEB_PORT)
+    seat = [e for e in ws.next_update()["entities"] if e["local"]][0]
+    trim = seat["trim"]
+    start = time.time()
+    stick = {"elevator": max(-1.0, trim["elevator"] - 0.3), "aileron": trim["aileron"],
+             "rudder": trim["rudder"]}
+    while time.time() - start < 3.0:
+        ws.send_json({"stick": stick, "throttle": trim["throttle"]})
+        time.sleep(0.05)
+    live = [e for e in get_json(WEB_PORT, "/api/entities") if e["local"]][0]
+    checks.check(live["live"] and abs(live["controls"]["elevator"] - stick["elevator"]) < 1e-9,
+                 "the stick's elevator is the aircraft's while the page flies it",
+                 f"{live['controls']['elevator']} (sent {stick['elevator']})")
+    ws.close()
+    released = time.time()
+    time.sleep(1.0)
+    back = [e for e in get_json(WEB_PORT, "/api/entities") if e["local"]][0]
+    checks.check(not back["live"] and back["controls"] == trim,
+                 "the page gone, the aircraft holds its trim again", str(back["controls"]))
+    return start, released
+
+
+def check_flight(checks, node, peer, start, released):
+    rows = [r for r in node.local() if r["id"] == 1]
+    t0 = rows[0]["t"] - (rows[0]["t"] - node.started_unix_s)  # local.csv t: UNIX time
+    before = [r for r in rows if start - 2.0 < r["t"] < start]
+    during = [r for r in rows if start + 0.5 < r["t"] < released]
+    after = [r for r in rows if released + 0.5 < r["t"]]
+    if not (before and during and after):
+        checks.check(False, "local.csv covers the flight", f"{len(rows)} rows, t0 {t0}")
+        return
+    q_before = max(abs(r["q"]) for r in before)
+    q_during = max(r["q"] for r in during)
+    theta_rise = during[-1]["theta"] - before[-1]["theta"]
+    checks.check(q_during > 0.05 and q_during > 5 * q_before and theta_rise > math.radians(2),
+                 "the held stick pitches the aircraft up: q and theta rise in local.csv",
+                 f"q before <= {q_before:.4f}, during up to {q_during:.3f} rad/s; theta "
+                 f"+{math.degrees(theta_rise):.1f} deg")
+    checks.check(all(r["elevator"] == rows[0]["elevator"] for r in after),
+                 "after the page, local.csv shows the trim elevator again",
+                 f"{rows[0]['elevator']}")
+    seen = [r for r in peer.remote() if (r["site"], r["application"], r["entity"]) == (1, 1, 1)]
+    seen_before = [r for r in seen if start - 2.0 < r["t"] < start]
+    seen_during = [r for r in seen if start + 0.5 < r["t"] < released + 0.5]
+    if seen_before and seen_during:
+        rise = max(r["theta"] for r in seen_during) - seen_before[-1]["theta"]
+        checks.check(rise > math.radians(2), "the peer sees the pitch-up in its remote.csv",
+                     f"theta +{math.degrees(rise):.1f} deg")
+    else:
+        checks.check(False, "the peer's remote.csv covers the flight", f"{len(seen)} rows")
+
+
+def body(checks):
+    harness.require_loopback_multicast(GROUP, PORT)
+    ex = harness.EXERCISES
+    seat_file = harness.write_exercise(ex / "node_a.toml", checks.work / "seat.toml",
+                                       network={**NETWORK, "site": 1}, aircraft=[PILOTED])
+    peer_file = harness.write_exercise(ex / "node_b.toml", checks.work / "peer.toml",
+                                       network={**NETWORK, "site": 2})
+    idle_file = harness.write_exercise(harness.REPO / "tests/integration/listener.toml",
+                                       checks.work / "idle.toml",
+                                       network={**NETWORK, "group": IDLE_GROUP, "port": PORT + 1})
+    check_refusals(checks, seat_file)
+    check_token(checks, seat_file)
+
+    peer = checks.node(peer_file, "peer", duration_s=DURATION_S + 2)
+    idle = checks.node(idle_file, "idle", duration_s=DURATION_S)
+    node = checks.node(seat_file, "seat", duration_s=DURATION_S,
+                       extra=["--web", f"127.0.0.1:{WEB_PORT}", "--size", "320x240"])
+    if not checks.check(wait_http(WEB_PORT, node), "the seat serves on 127.0.0.1"):
+        return
+    time.sleep(2.0)
+
+    status, headers, page = http_get(WEB_PORT, "/")
+    checks.check(status == 200 and b'src="seat.js"' in page
+                 and headers.get("Content-Type", "").startswith("text/html"),
+                 "GET / serves the page")
+    for path in ("/seat.js", "/map.js", "/pilot.js", "/style.css"):
+        status, headers, text = http_get(WEB_PORT, path)
+        checks.check(status == 200 and len(text) > 200, f"GET {path} serves the page's file",
+                     headers.get("Content-Type", ""))
+    checks.check(http_get(WEB_PORT, "/nothing")[0] == 404, "an unknown path is 404")
+
+    peer_markings = sorted(s["marking"] for s in harness.tomllib.load(
+        open(peer_file, "rb"))["aircraft"])
+    import tomllib
+    with open(seat_file, "rb") as f:
+        origin = tomllib.load(f)["exercise"]["origin"]
+    plane = harness.TangentPlane(origin["latitude_deg"], origin["longitude_deg"],
+                                 origin["altitude_m"])
+    check_entities(checks, plane, get_json(WEB_PORT, "/api/entities"), peer_markings)
+    live = get_json(WEB_PORT, "/api/summary")
+
+    ws = WebSocket(WEB_PORT)
+    checks.check(ws.open, "the WebSocket /ws opens")
+    update = ws.next_update()
+    checks.check(update["type"] == "entities" and len(update["entities"]) == 3,
+                 "the WebSocket pushes the entities", f"{len(update['entities'])} entities")
+    frames = [ws.next_frame() for _ in range(2)]
+    sizes = [web_client.jpeg_size(f) for f in frames]
+    checks.check(sizes == [(320, 240)] * 2, "and JPEG frames of --size", str(sizes))
+    started = time.monotonic()
+    count = 0
+    while time.monotonic() - started < 2.0:
+        if ws.recv()[0] == web_client.BINARY:
+            count += 1
+    checks.check(20 <= count <= 34, "frames come at --fps (15 a second)", f"{count} in 2 s")
+    ws.send_json({"view": "map"})
+    checks.check(any(ws.next_update()["view"] == "map" for _ in range(5)),
+                 "the page chooses the view")
+
+    check_bad_input(checks, ws)
+    half = WebSocket(WEB_PORT)
+    half.sock.sendall(WebSocket.frame(web_client.TEXT, b"0123456789", declared_length=1000))
+    slow = WebSocket(WEB_PORT, receive_buffer=4096)  # opened, then never read
+    check_connections(checks)
+
+    # a flood of input from one client: throttled, the frame kept
+    flood = WebSocket(WEB_PORT)
+    throttled_before = web_counters(WEB_PORT)["inputs_throttled"]
+    message = WebSocket.frame(web_client.TEXT, b'{"view": "map"}')
+    flood.sock.settimeout(0.5)
+    sent = 0
+    try:
+        for _ in range(3000):
+            flood.sock.sendall(message)
+            sent += 1
+    except OSError:
+        pass
+    time.sleep(1.0)
+    throttled = web_counters(WEB_PORT)["inputs_throttled"] - throttled_before
+    checks.check(throttled > 0, "a client sending too fast is throttled",
+                 f"{throttled} waits for {sent} messages")
+    flood.close()
+
+    start, released = fly(checks, node, peer)
+
+    # the client that never read: its frames dropped, the others still served
+    w = web_counters(WEB_PORT)
+    checks.check(w["frames_dropped"] > 0, "the client that never reads has frames dropped",
+                 f"{w['frames_dropped']} dropped, {w['frames_sent']} sent")
+    checks.check(ws.next_frame() is not None, "the reading client still gets frames")
+    slow.close()
+    half.close()
+    ws.close()
+
+    checks.check(harness.wait_all([node, peer, idle], timeout_s=DURATION_S + 20) == [0, 0, 0],
+                 "the nodes exit 0")
+    s, i = node.summary(), idle.summary()
+    missing = [k for k in s if k not in live]
+    checks.check(not missing and "web" in live,
+                 "GET /api/summary holds every key of summary.json, and the server's counters",
+                 f"missing {missing}")
+    check_flight(checks, node, peer, start, released)
+    late = f"{s['late_frames']} of {s['frames']} frames late, the idle node {i['late_frames']}"
+    if i["late_frames"] > BUSY_FRACTION * i["frames"]:
+        print(f"note: frame rate not judged, the machine is busy: {late}", flush=True)
+    else:
+        checks.check(s["late_frames"] <= MAX_LATE_FRACTION * s["frames"],
+                     f"the seat keeps 60 Hz through it all (late frames under "
+                     f"{MAX_LATE_FRACTION:.0%})", late)
+
+
+if __name__ == "__main__":
+    harness.run_test("web", __doc__, body)
