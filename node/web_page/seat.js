@@ -94,7 +94,6 @@ function connect() {
   socket.addEventListener("open", () => {
     $("status").textContent = "live";
     $("status").className = "live";
-    socket.send(JSON.stringify({ view: $("view").value }));
   });
   socket.addEventListener("close", () => {
     $("status").textContent = "connection lost: reconnecting";
@@ -113,6 +112,8 @@ function connect() {
     const update = JSON.parse(event.data);
     if (update.type !== "entities") return;
     entities = update.entities;
+    // the frames' view, whoever chose it (the command line, this page or another)
+    if (document.activeElement !== $("view")) $("view").value = update.view;
     map.update(entities);
     renderTable();
   });

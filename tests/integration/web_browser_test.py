@@ -1,0 +1,212 @@
+#!/usr/bin/env python3
+"""The web seat in a real browser: headless Chromium, driven over the DevTools protocol, opens
+the page of `disnode run --web` on 127.0.0.1 while a second node flies. The page loads and lists
+the second node's aircraft, shows a rendered frame that is not blank and changes over time, and
+a held Down arrow pitches the piloted aircraft up: q and theta rise in its local.csv and the peer
+sees the pitch-up in its remote.csv. Skipped (77) when chromium is not installed. With
+--screenshot FILE, a JPEG screenshot of the page is kept there (docs/images/web-seat.jpg)."""
+
+import base64
+import json
+import math
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import harness
+from web_client import WebSocket
+
+GROUP, PORT = harness.PORTS["web_browser"]
+WEB_PORT = PORT + 5
+DURATION_S = 30.0
+NETWORK = {"group": GROUP, "port": PORT, "interface": "127.0.0.1", "ttl": 0}
+PILOTED = {"id": 1, "status": 0, "position_ned_m": [0.0, 0.0, -1000.0], "airspeed_mps": 150.0,
+           "attitude_deg": [0.0, 0.0, 0.0], "trim": True, "marking": "SEAT 1"}
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync", "--no-first-run",
+                  "--remote-debugging-address=127.0.0.1", "--remote-debugging-port=0",
+                  "--window-size=1400,1100"]
+SCREENSHOT = None
+if "--screenshot" in sys.argv:  # not one of harness's options: taken off before it parses
+    at = sys.argv.index("--screenshot")
+    SCREENSHOT = Path(sys.argv[at + 1])
+    del sys.argv[at:at + 2]
+
+# the page's frame: how many distinct colours it has, and a hash of its pixels
+FRAME_STATS = """(() => {
+  const img = document.getElementById('frame');
+  if (!img.complete || img.naturalWidth === 0) return null;
+  const c = document.createElement('canvas');
+  c.width = img.naturalWidth; c.height = img.naturalHeight;
+  const g = c.getContext('2d');
+  g.drawImage(img, 0, 0);
+  const d = g.getImageData(0, 0, c.width, c.height).data;
+  const colours = new Set();
+  let hash = 0;
+  for (let i = 0; i < d.length; i += 4) {
+    colours.add((d[i] >> 3) << 10 | (d[i + 1] >> 3) << 5 | (d[i + 2] >> 3));
+    hash = (hash * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
+  }
+  return {width: c.width, height: c.height, colours: colours.size, hash};
+})()"""
+
+
+class DevTools:
+    """Commands to one page target over the DevTools protocol."""
+
+    def __init__(self, url):
+        path = "/" + url.split("/", 3)[3]
+        port = int(url.split("/")[2].split(":")[1])
+        self.ws = WebSocket(port, path, timeout_s=30)
+        if not self.ws.open:
+            raise RuntimeError(f"DevTools WebSocket refused: {self.ws.status}")
+        self.next_id = 0
+
+    def call(self, method, **params):
+        self.next_id += 1
+        self.ws.send_json({"id": self.next_id, "method": method, "params": params})
+        while True:
+            _, payload = self.ws.recv()
+            reply = json.loads(payload)
+            if reply.get("id") == self.next_id:
+                if "error" in reply:
+                    raise RuntimeError(f"{method}: {reply['error']}")
+                return reply["result"]
+
+    def evaluate(self, expression):
+        result = self.call("Runtime.evaluate", expression=expression, returnByValue=True)
+        return result["result"].get("value")
+
+    def key(self, kind, key, code):
+        self.call("Input.dispatchKeyEvent", type=kind, key=key, code=code,
+                  windowsVirtualKeyCode=40 if key == "ArrowDown" else 0)
+
+
+def start_chromium(checks, profile):
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        harness.skip("chromium is not installed (scripts/setup installs it)")
+    log = open(checks.work / "chromium.txt", "wb")
+    process = subprocess.Popen([chromium, *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
+                                "about:blank"], stdout=log, stderr=subprocess.STDOUT)
+    active = Path(profile) / "DevToolsActivePort"
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and process.poll() is None:
+        if active.exists() and len(active.read_text().splitlines()) >= 2:
+            return process, int(active.read_text().splitlines()[0])
+        time.sleep(0.1)
+    process.kill()
+    raise RuntimeError("chromium did not open its DevTools port")
+
+
+def page_target(port):
+    import urllib.request
+    with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as r:
+        targets = json.loads(r.read())
+    return next(t["webSocketDebuggerUrl"] for t in targets if t["type"] == "page")
+
+
+def body(checks):
+    harness.require_loopback_multicast(GROUP, PORT)
+    if shutil.which("chromium") is None and shutil.which("chromium-browser") is None:
+        harness.skip("chromium is not installed (scripts/setup installs it)")
+    ex = harness.EXERCISES
+    seat_file = harness.write_exercise(ex / "node_a.toml", checks.work / "seat.toml",
+                                       network={**NETWORK, "site": 1}, aircraft=[PILOTED])
+    peer_file = harness.write_exercise(ex / "node_b.toml", checks.work / "peer.toml",
+                                       network={**NETWORK, "site": 2})
+    peer = checks.node(peer_file, "peer", duration_s=DURATION_S + 2)
+    node = checks.node(seat_file, "seat", duration_s=DURATION_S,
+                       extra=["--web", f"127.0.0.1:{WEB_PORT}", "--view", "chase"])
+    if not checks.check(node.wait_started() and peer.wait_started(), "both nodes start"):
+        return
+
+    profile = tempfile.mkdtemp(prefix="disnode-chromium-")
+    chromium, devtools_port = start_chromium(checks, profile)
+    try:
+        page = DevTools(page_target(devtools_port))
+        page.call("Page.enable")
+        page.call("Runtime.enable")
+        page.call("Page.navigate", url=f"http://127.0.0.1:{WEB_PORT}/")
+
+        # the page lists the second node's aircraft
+        markings = []
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline:
+            markings = page.evaluate("[...document.querySelectorAll('#entities tbody tr')]"
+                                     ".map(r => r.children[1].textContent)") or []
+            if "NAVION 2" in markings and "NAVION 5" in markings:
+                break
+            time.sleep(0.3)
+        checks.check({"NAVION 2", "NAVION 5", "SEAT 1"} <= set(markings),
+                     "the page lists the second node's aircraft (and its own)", str(markings))
+        status = page.evaluate("document.getElementById('status').textContent")
+        checks.check(status == "live", "the page's WebSocket is live", str(status))
+
+        # a frame, not blank, that changes
+        first = None
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and first is None:
+            first = page.evaluate(FRAME_STATS)
+            time.sleep(0.3)
+        time.sleep(1.5)
+        second = page.evaluate(FRAME_STATS)
+        checks.check(first is not None and first["width"] == 640 and first["colours"] >= 20,
+                     "the page shows a rendered frame, not blank", str(first))
+        checks.check(second is not None and first is not None and second["hash"] != first["hash"],
+                     "the frame changes over time", f"{first} then {second}")
+        shots = [page.call("Page.captureScreenshot", format="png")["data"] for _ in range(2)]
+        checks.check(all(len(s) > 20000 for s in shots),
+                     "the page's screenshot is not blank", f"{[len(s) for s in shots]} base64 bytes")
+        if SCREENSHOT is not None:  # small, for the docs
+            shot = page.call("Page.captureScreenshot", format="jpeg", quality=70)["data"]
+            SCREENSHOT.write_bytes(base64.b64decode(shot))
+
+        # a held Down arrow: stick back, nose up
+        time.sleep(1.0)
+        start = time.time()
+        page.key("keyDown", "ArrowDown", "ArrowDown")
+        time.sleep(3.0)
+        page.key("keyUp", "ArrowDown", "ArrowDown")
+        released = time.time()
+        flown_by = page.evaluate("[...document.querySelectorAll('#controls tr')]"
+                                 ".map(r => r.textContent).join(' | ')")
+        checks.check("a page" in (flown_by or ""), "the page flies the aircraft", str(flown_by))
+        page.ws.close()
+    finally:
+        chromium.terminate()
+        try:
+            chromium.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            chromium.kill()
+        shutil.rmtree(profile, ignore_errors=True)
+
+    checks.check(harness.wait_all([node, peer], timeout_s=DURATION_S + 20) == [0, 0],
+                 "the nodes exit 0")
+    rows = [r for r in node.local() if r["id"] == 1]
+    before = [r for r in rows if start - 2.0 < r["t"] < start]
+    during = [r for r in rows if start < r["t"] < released + 0.5]
+    if not (before and during):
+        checks.check(False, "local.csv covers the key press", f"{len(rows)} rows")
+        return
+    q_before = max(abs(r["q"]) for r in before)
+    q_during = max(r["q"] for r in during)
+    theta_rise = max(r["theta"] for r in during) - before[-1]["theta"]
+    checks.check(q_during > 0.05 and q_during > 5 * q_before and theta_rise > math.radians(2),
+                 "the held key pitches the aircraft up: q and theta rise in local.csv",
+                 f"q before <= {q_before:.4f}, during up to {q_during:.3f} rad/s; theta "
+                 f"+{math.degrees(theta_rise):.1f} deg")
+    seen = [r for r in peer.remote() if (r["site"], r["application"], r["entity"]) == (1, 1, 1)]
+    seen_before = [r for r in seen if start - 2.0 < r["t"] < start]
+    seen_during = [r for r in seen if start < r["t"] < released + 1.0]
+    rise = (max(r["theta"] for r in seen_during) - seen_before[-1]["theta"]
+            if seen_before and seen_during else float("nan"))
+    checks.check(rise > math.radians(2), "the peer sees the pitch-up in its remote.csv",
+                 f"theta +{math.degrees(rise):.1f} deg")
+
+
+if __name__ == "__main__":
+    harness.run_test("web_browser", __doc__, body)
