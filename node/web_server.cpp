@@ -534,6 +534,30 @@ bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
     return true;
   }
 
+  // {"select": {"site": s, "application": a, "entity": e}} or {"select": null}: the tower follows
+  if (const auto select = message.find("select"); select != message.end()) {
+    if (select->is_null()) {
+      world_view_.set_tower_target(std::nullopt);
+      return true;
+    }
+    const auto site = number_in(*select, "site", 0, 65535);
+    const auto application = number_in(*select, "application", 0, 65535);
+    const auto entity = number_in(*select, "entity", 0, 65535);
+    if (!site || !application || !entity) return false;
+    const pdu::EntityId id{.site = static_cast<std::uint16_t>(*site),
+                           .application = static_cast<std::uint16_t>(*application),
+                           .entity = static_cast<std::uint16_t>(*entity)};
+    // the snapshot's ids: a local aircraft's number, a remote entity's key (WorldView::update)
+    std::uint64_t snapshot_id = pdu::entity_key(id);
+    for (std::size_t i = 0; i < node_.announcer().size(); ++i) {
+      if (pdu::entity_key(node_.announcer().pdu(i).entity_id) == snapshot_id) {
+        snapshot_id = static_cast<std::uint64_t>(node_.flight().setup(i).initial.id);
+      }
+    }
+    world_view_.set_tower_target(snapshot_id);
+    return true;
+  }
+
   // {"stick": {"elevator": e, "aileron": a, "rudder": r}, "throttle": t, "aircraft": id}
   const auto stick = message.find("stick");
   if (stick == message.end() || !stick->is_object()) return false;

@@ -83,10 +83,18 @@ CameraPose chase(const WorldSnapshot& world, const CameraSettings& settings) {
 }
 
 CameraPose tower(const WorldSnapshot& world, const CameraSettings& settings) {
-  // fixed, looking down the runway at its 36 threshold, wide: traffic flies through the frame
+  // fixed, looking down the runway at its 36 threshold, wide: traffic flies through the frame;
+  // or turned to follow the target, when it has one
   CameraPose pose;
   pose.position_ned_m = world.camera.tower_position_ned_m.value_or(kDefaultTowerNed_m);
-  const Vector3d aim(-0.5 * kRunwayLength_m, 0, 0);
+  Vector3d aim(-0.5 * kRunwayLength_m, 0, 0);
+  const EntitySnapshot* target =
+      world.camera.tower_target_id ? find_entity(world, *world.camera.tower_target_id) : nullptr;
+  if (target != nullptr && target->position_ned_m.allFinite() &&
+      (target->position_ned_m - pose.position_ned_m).norm() > 1.0) {
+    aim = target->position_ned_m;
+    pose.subject = static_cast<std::size_t>(target - world.entities.data());
+  }
   pose.camera_to_ned = look_at(pose.position_ned_m, aim);
   pose.vfov_rad = settings.tower_vfov_deg * kDeg;
   pose.near_m = 1.0;

@@ -44,7 +44,8 @@ struct EntitySnapshot {
 enum class View {
   cockpit,  // from the piloted aircraft's eye point, along its nose, with the HUD
   chase,    // behind and above the piloted aircraft (else the first entity), level
-  tower,    // fixed near the runway, looking down it at the runway-36 threshold, wide
+  tower,    // fixed near the runway, looking down it at the runway-36 threshold, wide (or at
+            // the camera's tower_target_id, following it)
   map,      // top-down orthographic, north up, with call-sign labels
 };
 
@@ -76,6 +77,7 @@ struct CameraSpec {
   View view = View::cockpit;
   std::optional<std::uint64_t> piloted_id = {};              // the entity flown from this node
   std::optional<Eigen::Vector3d> tower_position_ned_m = {};  // default: kDefaultTowerNed_m
+  std::optional<std::uint64_t> tower_target_id = {};  // the tower turns to follow it, if there
 };
 
 // Tower camera position when the snapshot names none: abeam the runway's middle, 300 m east

@@ -12,10 +12,16 @@ let entities = [];
 let selected = null;
 let socket = null;
 const pilot = new Pilot(window);
-const map = new LiveMap($("map"), (key) => {
+const map = new LiveMap($("map"), (key) => select(key));
+
+// the selected entity: highlighted in the map and the table, followed by the tower view
+function select(key) {
   selected = key;
+  map.selected = key;
+  const e = entities.find((x) => entityKey(x) === key);
+  if (socket?.readyState === WebSocket.OPEN) socket.send(JSON.stringify({ select: e ? e.id : null }));
   renderTable();
-});
+}
 
 const token = new URLSearchParams(location.search).get("token");
 const withToken = (path) => (token ? `${path}?token=${encodeURIComponent(token)}` : path);
@@ -43,11 +49,7 @@ function renderTable() {
                      fixed(e.seconds_since_heard, 1)]) {
       tr.append(cell(v));
     }
-    tr.addEventListener("click", () => {
-      selected = k;
-      map.selected = k;
-      renderTable();
-    });
+    tr.addEventListener("click", () => select(k));
     return tr;
   }));
 }

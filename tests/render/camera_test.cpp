@@ -125,6 +125,28 @@ TEST(CameraPose, TowerWithoutAircraftLooksAtTheRunway36Threshold) {
             kTol);
 }
 
+TEST(CameraPose, TowerTurnsToFollowItsTarget) {
+  WorldSnapshot world;
+  world.camera.view = View::tower;
+  world.entities.push_back(entity(1, {-3000, 0, -300}));
+  world.entities.push_back(entity(7, {2000, 4000, -800}));
+  world.camera.tower_target_id = 7;
+  const CameraPose pose = camera_pose(world, kAspect, {});
+  EXPECT_LT((pose.position_ned_m - kDefaultTowerNed_m).norm(), kTol);
+  const Vector3d to_target = (world.entities[1].position_ned_m - pose.position_ned_m).normalized();
+  EXPECT_LT((pose.camera_to_ned.col(0) - to_target).norm(), kTol);
+  ASSERT_TRUE(pose.subject.has_value());
+  EXPECT_EQ(*pose.subject, 1u);
+
+  // a target that is not there: down the runway again
+  world.camera.tower_target_id = 99;
+  const CameraPose runway = camera_pose(world, kAspect, {});
+  const Vector3d threshold(-0.5 * kRunwayLength_m, 0, 0);
+  EXPECT_LT((runway.camera_to_ned.col(0) - (threshold - runway.position_ned_m).normalized()).norm(),
+            kTol);
+  EXPECT_FALSE(runway.subject.has_value());
+}
+
 TEST(CameraPose, MapIsNorthUpAndShowsEveryEntityAndTheRunway) {
   WorldSnapshot world;
   world.camera.view = View::map;
