@@ -290,7 +290,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
           ->start(std::move(request));
       return;
     }
-    if (request.method() != http::verb::get && request.method() != http::verb::head) {
+    if (request.method() != http::verb::get) {
       ++server_.count().bad_requests;
       respond(http::status::method_not_allowed, "text/plain", "GET only\n", request.keep_alive());
       return;

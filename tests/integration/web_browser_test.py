@@ -8,7 +8,6 @@ sees the pitch-up in its remote.csv. Skipped (77) when chromium is not installed
 
 import base64
 import json
-import math
 import shutil
 import subprocess
 import sys
@@ -17,6 +16,7 @@ import time
 from pathlib import Path
 
 import harness
+import web_client
 from web_client import WebSocket
 
 GROUP, PORT = harness.PORTS["web_browser"]
@@ -186,27 +186,7 @@ def body(checks):
 
     checks.check(harness.wait_all([node, peer], timeout_s=DURATION_S + 20) == [0, 0],
                  "the nodes exit 0")
-    rows = [r for r in node.local() if r["id"] == 1]
-    before = [r for r in rows if start - 2.0 < r["t"] < start]
-    during = [r for r in rows if start < r["t"] < released + 0.5]
-    if not (before and during):
-        checks.check(False, "local.csv covers the key press", f"{len(rows)} rows")
-        return
-    q_before = max(abs(r["q"]) for r in before)
-    q_during = max(r["q"] for r in during)
-    theta_rise = max(r["theta"] for r in during) - before[-1]["theta"]
-    checks.check(q_during > 0.05 and q_during > 5 * q_before and theta_rise > math.radians(2),
-                 "the held key pitches the aircraft up: q and theta rise in local.csv",
-                 f"q before <= {q_before:.4f}, during up to {q_during:.3f} rad/s; theta "
-                 f"+{math.degrees(theta_rise):.1f} deg")
-    seen = [r for r in peer.remote() if (r["site"], r["application"], r["entity"]) == (1, 1, 1)]
-    seen_before = [r for r in seen if start - 2.0 < r["t"] < start]
-    seen_during = [r for r in seen if start < r["t"] < released + 1.0]
-    rise = (max(r["theta"] for r in seen_during) - seen_before[-1]["theta"]
-            if seen_before and seen_during else float("nan"))
-    checks.check(rise > math.radians(2), "the peer sees the pitch-up in its remote.csv",
-                 f"theta +{math.degrees(rise):.1f} deg")
-
+    web_client.check_pitch_up(checks, node, peer, start, released, "the held key")
 
 if __name__ == "__main__":
     harness.run_test("web_browser", __doc__, body)

@@ -4,6 +4,7 @@
 import base64
 import hashlib
 import json
+import math
 import os
 import socket
 import struct
@@ -154,3 +155,28 @@ class WebSocket:
             if opcode == CLOSE:
                 raise ConnectionError("closed by the server")
         raise AssertionError("no frame among the messages")
+
+
+def check_pitch_up(checks, seat, peer, start, released, what):
+    """The seat's aircraft 1 pitched up between start and released (UNIX times): q and theta
+    rise in its local.csv, and the peer sees theta rise in its remote.csv."""
+    rows = [r for r in seat.local() if r["id"] == 1]
+    before = [r for r in rows if start - 2.0 < r["t"] < start]
+    during = [r for r in rows if start < r["t"] < released + 0.5]
+    if not (before and during):
+        checks.check(False, "local.csv covers the flight", f"{len(rows)} rows")
+        return
+    q_before = max(abs(r["q"]) for r in before)
+    q_during = max(r["q"] for r in during)
+    theta_rise = max(r["theta"] for r in during) - before[-1]["theta"]
+    checks.check(q_during > 0.05 and q_during > 5 * q_before and theta_rise > math.radians(2),
+                 f"{what} pitches the aircraft up: q and theta rise in local.csv",
+                 f"q before <= {q_before:.4f}, during up to {q_during:.3f} rad/s; theta "
+                 f"+{math.degrees(theta_rise):.1f} deg")
+    seen = [r for r in peer.remote() if (r["site"], r["application"], r["entity"]) == (1, 1, 1)]
+    seen_before = [r for r in seen if start - 2.0 < r["t"] < start]
+    seen_during = [r for r in seen if start < r["t"] < released + 1.0]
+    rise = (max(r["theta"] for r in seen_during) - seen_before[-1]["theta"]
+            if seen_before and seen_during else float("nan"))
+    checks.check(rise > math.radians(2), "the peer sees the pitch-up in its remote.csv",
+                 f"theta +{math.degrees(rise):.1f} deg")

@@ -13,6 +13,7 @@ import math
 import socket
 import subprocess
 import time
+import tomllib
 
 import harness
 import web_client
@@ -202,33 +203,12 @@ def fly(checks, node, peer):
 
 
 def check_flight(checks, node, peer, start, released):
+    web_client.check_pitch_up(checks, node, peer, start, released, "the held stick")
     rows = [r for r in node.local() if r["id"] == 1]
-    t0 = rows[0]["t"] - (rows[0]["t"] - node.started_unix_s)  # local.csv t: UNIX time
-    before = [r for r in rows if start - 2.0 < r["t"] < start]
-    during = [r for r in rows if start + 0.5 < r["t"] < released]
     after = [r for r in rows if released + 0.5 < r["t"]]
-    if not (before and during and after):
-        checks.check(False, "local.csv covers the flight", f"{len(rows)} rows, t0 {t0}")
-        return
-    q_before = max(abs(r["q"]) for r in before)
-    q_during = max(r["q"] for r in during)
-    theta_rise = during[-1]["theta"] - before[-1]["theta"]
-    checks.check(q_during > 0.05 and q_during > 5 * q_before and theta_rise > math.radians(2),
-                 "the held stick pitches the aircraft up: q and theta rise in local.csv",
-                 f"q before <= {q_before:.4f}, during up to {q_during:.3f} rad/s; theta "
-                 f"+{math.degrees(theta_rise):.1f} deg")
-    checks.check(all(r["elevator"] == rows[0]["elevator"] for r in after),
+    checks.check(bool(after) and all(r["elevator"] == rows[0]["elevator"] for r in after),
                  "after the page, local.csv shows the trim elevator again",
-                 f"{rows[0]['elevator']}")
-    seen = [r for r in peer.remote() if (r["site"], r["application"], r["entity"]) == (1, 1, 1)]
-    seen_before = [r for r in seen if start - 2.0 < r["t"] < start]
-    seen_during = [r for r in seen if start + 0.5 < r["t"] < released + 0.5]
-    if seen_before and seen_during:
-        rise = max(r["theta"] for r in seen_during) - seen_before[-1]["theta"]
-        checks.check(rise > math.radians(2), "the peer sees the pitch-up in its remote.csv",
-                     f"theta +{math.degrees(rise):.1f} deg")
-    else:
-        checks.check(False, "the peer's remote.csv covers the flight", f"{len(seen)} rows")
+                 f"{rows[0]['elevator'] if rows else None}")
 
 
 def body(checks):
@@ -262,9 +242,8 @@ def body(checks):
                      headers.get("Content-Type", ""))
     checks.check(http_get(WEB_PORT, "/nothing")[0] == 404, "an unknown path is 404")
 
-    peer_markings = sorted(s["marking"] for s in harness.tomllib.load(
-        open(peer_file, "rb"))["aircraft"])
-    import tomllib
+    with open(peer_file, "rb") as f:
+        peer_markings = sorted(a["marking"] for a in tomllib.load(f)["aircraft"])
     with open(seat_file, "rb") as f:
         origin = tomllib.load(f)["exercise"]["origin"]
     plane = harness.TangentPlane(origin["latitude_deg"], origin["longitude_deg"],
