@@ -118,10 +118,12 @@ def body(checks):
                                        network={**NETWORK, "site": 1}, aircraft=[PILOTED])
     peer_file = harness.write_exercise(ex / "node_b.toml", checks.work / "peer.toml",
                                        network={**NETWORK, "site": 2})
-    peer = checks.node(peer_file, "peer", duration_s=DURATION_S + 2)
+    # the seat first, so that it hears the peer's first PDUs (the next come a heartbeat later)
     node = checks.node(seat_file, "seat", duration_s=DURATION_S,
                        extra=["--web", f"127.0.0.1:{WEB_PORT}", "--view", "chase"])
-    if not checks.check(node.wait_started() and peer.wait_started(), "both nodes start"):
+    started = node.wait_started()
+    peer = checks.node(peer_file, "peer", duration_s=DURATION_S)
+    if not checks.check(started and peer.wait_started(), "both nodes start"):
         return
 
     profile = tempfile.mkdtemp(prefix="disnode-chromium-")
@@ -146,14 +148,19 @@ def body(checks):
         status = page.evaluate("document.getElementById('status').textContent")
         checks.check(status == "live", "the page's WebSocket is live", str(status))
 
-        # a frame, not blank, that changes
-        first = None
-        deadline = time.monotonic() + 10
-        while time.monotonic() < deadline and first is None:
-            first = page.evaluate(FRAME_STATS)
-            time.sleep(0.3)
+        # a frame, not blank, that changes (a frame still loading has no stats yet: again)
+        def frame_stats():
+            deadline = time.monotonic() + 10
+            while time.monotonic() < deadline:
+                stats = page.evaluate(FRAME_STATS)
+                if stats is not None:
+                    return stats
+                time.sleep(0.05)
+            return None
+
+        first = frame_stats()
         time.sleep(1.5)
-        second = page.evaluate(FRAME_STATS)
+        second = frame_stats()
         checks.check(first is not None and first["width"] == 640 and first["colours"] >= 20,
                      "the page shows a rendered frame, not blank", str(first))
         checks.check(second is not None and first is not None and second["hash"] != first["hash"],

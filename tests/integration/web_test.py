@@ -224,13 +224,17 @@ def body(checks):
     check_refusals(checks, seat_file)
     check_token(checks, seat_file)
 
-    peer = checks.node(peer_file, "peer", duration_s=DURATION_S + 2)
+    # the seat first, so that it hears the peer's first PDUs (the next come a heartbeat later)
     idle = checks.node(idle_file, "idle", duration_s=DURATION_S)
     node = checks.node(seat_file, "seat", duration_s=DURATION_S,
                        extra=["--web", f"127.0.0.1:{WEB_PORT}", "--size", "320x240"])
     if not checks.check(wait_http(WEB_PORT, node), "the seat serves on 127.0.0.1"):
         return
-    time.sleep(2.0)
+    peer = checks.node(peer_file, "peer", duration_s=DURATION_S)
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and sum(
+            not e["local"] for e in get_json(WEB_PORT, "/api/entities")) < 2:
+        time.sleep(0.2)
 
     status, headers, page = http_get(WEB_PORT, "/")
     checks.check(status == 200 and b'src="seat.js"' in page
