@@ -7,16 +7,20 @@ target_link_libraries(disnode_dynamics PUBLIC Eigen3::Eigen)
 # dynamics/lanes.hpp passes GCC vectors of doubles only to always-inlined functions, so the
 # note that their calling convention differs with and without AVX does not apply
 target_compile_options(disnode_dynamics PUBLIC -Wno-psabi)
-# the flight model is built without floating-point contraction (no fused multiply-add), so that
-# its x86-64-v4, x86-64-v3 and baseline clones (model.cpp, model_lanes.cpp) give the same bits
-# and an aircraft flown in a lane of advance_frame() gets the bits of heun_step(); and without
-# errno from sqrt, so that a sqrt of Lanes is one instruction
+# the flight model is built without floating-point contraction (no fused multiply-add: the top
+# level's -ffp-contract=off), so that its x86-64-v4, x86-64-v3 and baseline clones (model.cpp,
+# model_lanes.cpp), its portable build and an aircraft flown in a lane of advance_frame() get the
+# bits of heun_step(); and without errno from sqrt, so that a sqrt of Lanes is one instruction
 set_source_files_properties(model_lanes.cpp trim.cpp fleet.cpp scripted_flight.cpp
-  orientation.cpp atmosphere.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+  orientation.cpp atmosphere.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # the one-aircraft step also without the auto-vectoriser's packing into short vectors, which
 # measured slower (110 against 93 ns a step); advance_frame's vectors are written out, not found
 set_source_files_properties(model.cpp
-  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-tree-slp-vectorize")
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-tree-slp-vectorize")
+# the kernel without x86 intrinsics and clones, as on other CPUs (dynamics/lanes.hpp)
+if(DISNODE_PORTABLE_KERNEL)
+  target_compile_definitions(disnode_dynamics PUBLIC DISNODE_PORTABLE_KERNEL)
+endif()
 # ThreadSanitizer instruments the target_clones resolvers of model.cpp and model_lanes.cpp, which
 # the loader runs before TSan is set up (a crash at start); the model has no threads of its own,
 # so those two files are built without it

@@ -13,11 +13,30 @@
 //
 // Everything taking or returning Lanes is always inlined: such a function has no out-of-line
 // copy whose calling convention could differ between the x86-64-v3 and baseline builds.
-
-#include <emmintrin.h>
+//
+// The CPU is chosen here, once, at build time. On x86-64 the kernel's entry points (heun_step,
+// advance_frame) are compiled for x86-64-v4, x86-64-v3 and the baseline and the loader picks one
+// (DISNODE_KERNEL_TARGETS), and a Pair's sqrt is one SSE2 instruction. Elsewhere, or with
+// DISNODE_PORTABLE_KERNEL (the CMake option of that name), the same code is compiled once for
+// the target with GCC vector extensions and plain loops only; every operation is still the IEEE
+// one, so the bits are those of the x86 path. DISNODE_KERNEL_ARCH (say "x86-64-v3") builds the
+// entry points for that one x86 level instead of the three, so that a test can fly each clone.
 
 #include <cmath>
 #include <cstdint>
+
+#if defined(__x86_64__) && !defined(DISNODE_PORTABLE_KERNEL)
+#define DISNODE_X86_KERNEL 1
+#include <emmintrin.h>
+#if defined(DISNODE_KERNEL_ARCH)
+#define DISNODE_KERNEL_TARGETS gnu::target("arch=" DISNODE_KERNEL_ARCH)
+#else
+#define DISNODE_KERNEL_TARGETS gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")
+#endif
+#else
+#define DISNODE_X86_KERNEL 0
+#define DISNODE_KERNEL_TARGETS
+#endif
 
 namespace disnode::dyn {
 
@@ -53,7 +72,12 @@ inline constexpr int kLaneCount<Lanes> = kLanes;
 }
 
 [[gnu::always_inline]] inline Pair sqrt_of(Pair x) {
+#if DISNODE_X86_KERNEL
   return reinterpret_cast<Pair>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x)));  // one sqrtpd
+#else
+  for (int i = 0; i < 2; ++i) x[i] = std::sqrt(x[i]);
+  return x;
+#endif
 }
 
 [[gnu::always_inline]] inline double abs_of(double x) {

@@ -154,11 +154,12 @@ template <OrientationMethod M>
 
 }  // namespace
 
-// built for x86-64-v4 (AVX-512: 32 registers, so fewer spills), x86-64-v3 (AVX2) and the
-// baseline; the loader picks what the CPU has. Without contraction all give the same bits.
-[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] bool heun_step(
-    const Airframe& airframe, const FrameInputs& inputs, OrientationMethod method, bool renormalise,
-    double dt_s, State& state) {
+// on x86-64 built for x86-64-v4 (AVX-512: 32 registers, so fewer spills), x86-64-v3 (AVX2) and
+// the baseline, the loader picking what the CPU has; elsewhere once (dynamics/lanes.hpp).
+// Without contraction all give the same bits.
+[[DISNODE_KERNEL_TARGETS]] bool heun_step(const Airframe& airframe, const FrameInputs& inputs,
+                                          OrientationMethod method, bool renormalise, double dt_s,
+                                          State& state) {
   return method == OrientationMethod::quaternion
              ? heun_step_as<OrientationMethod::quaternion>(airframe, inputs, renormalise, dt_s,
                                                            state)

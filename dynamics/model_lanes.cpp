@@ -75,10 +75,11 @@ struct BatchLanes {
 
 }  // namespace
 
-// built for x86-64-v4 (AVX-512: 32 registers, so fewer spills), x86-64-v3 (AVX2) and the
-// baseline; the loader picks what the CPU has. Without contraction all give the same bits.
-[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] unsigned advance_frame(
-    const Airframe& airframe, const LaneBatch& batch, bool renormalise, double frame_dt_s) {
+// on x86-64 built for x86-64-v4 (AVX-512: 32 registers, so fewer spills), x86-64-v3 (AVX2) and
+// the baseline, the loader picking what the CPU has; elsewhere once (dynamics/lanes.hpp).
+// Without contraction all give the same bits.
+[[DISNODE_KERNEL_TARGETS]] unsigned advance_frame(const Airframe& airframe, const LaneBatch& batch,
+                                                  bool renormalise, double frame_dt_s) {
   assert(batch.count >= 1 && batch.count <= kLanes);
   BatchLanes b = load(batch, frame_dt_s);
   const auto [fewest, most] = std::minmax_element(batch.substeps, batch.substeps + batch.count);

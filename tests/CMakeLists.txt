@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 include(GoogleTest)
+if(DISNODE_CORE_ONLY)
+  set(DISNODE_BENCHMARKS OFF)
+endif()
+if(DISNODE_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
 
 # tests/<lib>/*_test.cpp -> build/bin/<lib>_test, one executable per library, run by ctest
 function(disnode_test lib)
@@ -26,12 +31,22 @@ function(disnode_bench lib)
   endif()
 endfunction()
 
-foreach(lib pdu dynamics config render node)
+set(libs pdu dynamics config)
+if(NOT DISNODE_CORE_ONLY)
+  list(APPEND libs render node)
+endif()
+foreach(lib IN LISTS libs)
   disnode_test(${lib})
   if(DISNODE_BENCHMARKS)
     disnode_bench(${lib})
   endif()
 endforeach()
+
+# the stored-hash flights on every CPU variant (tests/dynamics/flight_hashes.txt)
+add_subdirectory(dynamics/flight_csv)
+if(DISNODE_CORE_ONLY)
+  return()
+endif()
 
 # the scripts a person runs: scripts/setup on a machine without its packages (stand-ins for
 # dpkg-query, apt-get, sudo and id)
