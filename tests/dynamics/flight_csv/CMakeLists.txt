@@ -21,8 +21,8 @@ endfunction()
 add_executable(flight_csv flight_csv.cpp)
 target_link_libraries(flight_csv PRIVATE disnode::config)
 if(CMAKE_CROSSCOMPILING)
-  flight_hash_test(${CMAKE_SYSTEM_PROCESSOR} $<TARGET_FILE:flight_csv>
-                   --runner "${CMAKE_CROSSCOMPILING_EMULATOR}")
+  string(JOIN " " runner ${CMAKE_CROSSCOMPILING_EMULATOR})
+  flight_hash_test(${CMAKE_SYSTEM_PROCESSOR} $<TARGET_FILE:flight_csv> "--runner=${runner}")
   return()
 endif()
 if(TARGET disnode)  # and `disnode fly`'s CSV

@@ -1,14 +1,18 @@
 // flight_csv FILE [quaternion|euler]: flies the aircraft of an aircraft data or exercise file for
-// 60 s at 60 Hz (as `disnode fly FILE` does), hands off at the trimmed controls, and writes one
-// CSV row per aircraft per frame to standard output: t, id and every number of the snapshot in
-// C's exact hexadecimal form (%a). tests/dynamics/flight_hashes.py hashes it on each CPU variant
-// the build can choose. Needs only the dynamics and config libraries, so that it cross-builds.
+// 60 s at 60 Hz as `disnode fly FILE` does (piloted aircraft through their controls schedule, or
+// hands off at the trimmed controls), and writes one CSV row per aircraft per frame to standard
+// output: t, id and every number of the snapshot in C's exact hexadecimal form (%a).
+// tests/dynamics/flight_hashes.py hashes it on each CPU variant the build can choose. Needs only
+// the dynamics and config libraries, so that it cross-builds.
 
 #include <cstdio>
 #include <exception>
 #include <initializer_list>
+#include <optional>
 #include <string_view>
+#include <vector>
 
+#include "config/controls.hpp"
 #include "config/exercise.hpp"
 #include "dynamics/fleet.hpp"
 
@@ -65,18 +69,24 @@ void write_row(double t_s, const dyn::Snapshot& s) {
 int fly(const char* path, dyn::OrientationMethod method) {
   const config::Exercise exercise = config::load_exercise(path);
   dyn::Fleet fleet;
+  std::vector<std::optional<config::ControlSchedule>> schedules;
+  std::vector<dyn::Controls> trimmed;
   for (const config::AircraftSetup& setup : exercise.aircraft) {
-    if (!setup.controls_path.empty()) {
-      std::fprintf(stderr,
-                   "error: %s: expected no controls schedule (flight_csv flies hands off)\n", path);
-      return 2;
-    }
-    fleet.add(exercise.find_specification(setup.initial.type)->spec, setup.initial, method);
+    const std::size_t i =
+        fleet.add(exercise.find_specification(setup.initial.type)->spec, setup.initial, method);
+    trimmed.push_back(fleet.controls(i));
+    const bool piloted = setup.initial.status == dyn::FlightStatus::piloted;
+    schedules.push_back(piloted && !setup.controls_path.empty()
+                            ? std::optional(config::load_controls(setup.controls_path))
+                            : std::nullopt);
   }
   const double dt_s = 1.0 / kRateHz;
   const int frames = static_cast<int>(kDurationS) * kRateHz;
   for (int frame = 0;; ++frame) {
     const double t_s = static_cast<double>(frame) * dt_s;
+    for (std::size_t i = 0; i < fleet.size(); ++i) {
+      if (schedules[i]) fleet.set_controls(i, schedules[i]->at(t_s, trimmed[i]));
+    }
     for (std::size_t i = 0; i < fleet.size(); ++i) write_row(t_s, fleet.snapshot(i));
     if (frame == frames) break;
     fleet.advance(dt_s);
