@@ -17,12 +17,14 @@ set_source_files_properties(model_lanes.cpp trim.cpp fleet.cpp scripted_flight.c
 # measured slower (110 against 93 ns a step); advance_frame's vectors are written out, not found
 set_source_files_properties(model.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-tree-slp-vectorize")
-# Eigen's vector code for ARM (NEON) multiplies and adds in one fused instruction (vfmaq_f64),
-# which -ffp-contract=off does not reach: a product such as Fleet::snapshot's C (v-dot + omega x
-# v) then differs from x86-64's in the last bit (tests/dynamics/flight_hashes.txt); Eigen's
-# scalar code rounds as its SSE2 code does
-if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
-  target_compile_definitions(disnode_dynamics PUBLIC EIGEN_DONT_VECTORIZE)
+# Eigen's vector code for ARM (NEON) multiplies and adds in one fused instruction (vfmaq_f64
+# where __ARM_FEATURE_FMA is defined), which -ffp-contract=off does not reach: a product such as
+# Fleet::snapshot's C (v-dot + omega x v) then differs from x86-64's in the last bit
+# (tests/dynamics/flight_hashes.txt). Without the macro Eigen's NEON code multiplies, then adds
+# (vmlaq_f64), in the order of its SSE2 code; its scalar code (EIGEN_DONT_VECTORIZE) would sum
+# in another order.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  target_compile_options(disnode_dynamics PUBLIC -U__ARM_FEATURE_FMA)
 endif()
 # the kernel without x86 intrinsics and clones, as on other CPUs (dynamics/lanes.hpp)
 if(DISNODE_PORTABLE_KERNEL)

@@ -1,7 +1,7 @@
 // flight_csv FILE [quaternion|euler]: flies the aircraft of an aircraft data or exercise file for
 // 60 s at 60 Hz as `disnode fly FILE` does (piloted aircraft through their controls schedule, or
 // hands off at the trimmed controls), and writes one CSV row per aircraft per frame to standard
-// output: t, id and every number of the snapshot in C's exact hexadecimal form (%a).
+// output: t, id, every number of the state and of the snapshot in C's exact hexadecimal form (%a).
 // tests/dynamics/flight_hashes.py hashes it on each CPU variant the build can choose. Needs only
 // the dynamics and config libraries, so that it cross-builds.
 
@@ -15,6 +15,7 @@
 #include "config/controls.hpp"
 #include "config/exercise.hpp"
 #include "dynamics/fleet.hpp"
+#include "tests/dynamics/state_bits.hpp"
 
 namespace {
 
@@ -23,44 +24,16 @@ using namespace disnode;
 constexpr double kDurationS = 60.0;
 constexpr int kRateHz = 60;
 
-void write_row(double t_s, const dyn::Snapshot& s) {
+// t, id, every number of the state (tests/dynamics/state_bits.hpp), then what the snapshot
+// derives from it
+void write_row(double t_s, const dyn::State& state, const dyn::Snapshot& s) {
   std::printf("%a,%d", t_s, s.id);
-  const Eigen::Vector3d& x = s.position_ned_m;
-  const Eigen::Vector3d& v = s.velocity_body_mps;
-  const Eigen::Vector3d& w = s.body_rates_rps;
+  for (const double value : dyn::test::numbers_of(state)) std::printf(",%a", value);
   const Eigen::Vector3d& vn = s.velocity_ned_mps;
   const Eigen::Vector3d& an = s.acceleration_ned_mps2;
-  for (const double value : {x[0],
-                             x[1],
-                             x[2],
-                             v[0],
-                             v[1],
-                             v[2],
-                             w[0],
-                             w[1],
-                             w[2],
-                             s.attitude[0],
-                             s.attitude[1],
-                             s.attitude[2],
-                             s.attitude[3],
-                             s.euler.psi_rad,
-                             s.euler.theta_rad,
-                             s.euler.phi_rad,
-                             s.alpha_rad,
-                             s.beta_rad,
-                             s.airspeed_mps,
-                             s.rpm,
-                             s.thrust_n,
-                             s.elevator_rad,
-                             s.aileron_rad,
-                             s.rudder_rad,
-                             s.throttle,
-                             vn[0],
-                             vn[1],
-                             vn[2],
-                             an[0],
-                             an[1],
-                             an[2]}) {
+  for (const double value : {s.euler.psi_rad, s.euler.theta_rad, s.euler.phi_rad, s.alpha_rad,
+                             s.beta_rad, s.airspeed_mps, s.thrust_n, s.elevator_rad, s.aileron_rad,
+                             s.rudder_rad, s.throttle, vn[0], vn[1], vn[2], an[0], an[1], an[2]}) {
     std::printf(",%a", value);
   }
   std::printf("\n");
@@ -87,7 +60,8 @@ int fly(const char* path, dyn::OrientationMethod method) {
     for (std::size_t i = 0; i < fleet.size(); ++i) {
       if (schedules[i]) fleet.set_controls(i, schedules[i]->at(t_s, trimmed[i]));
     }
-    for (std::size_t i = 0; i < fleet.size(); ++i) write_row(t_s, fleet.snapshot(i));
+    for (std::size_t i = 0; i < fleet.size(); ++i)
+      write_row(t_s, fleet.state(i), fleet.snapshot(i));
     if (frame == frames) break;
     fleet.advance(dt_s);
   }
