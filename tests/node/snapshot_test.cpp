@@ -16,16 +16,9 @@ using disnode::testing::run_disnode;
 
 const std::string kMixed = DISNODE_SOURCE_DIR "/config/exercises/mixed.toml";
 
-class RenderCommands : public ::testing::Test {
+class RenderCommands : public disnode::testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("disnode_snapshot_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  RenderCommands() : ScratchDirectoryTest("snapshot_test") {}
 };
 
 TEST_F(RenderCommands, SnapshotWritesAFrameOfTheAskedSizeForEveryView) {

@@ -183,16 +183,9 @@ TEST(Workbench, ModesJsonHasEveryModeWithNullsWhereAFigureDoesNotApply) {
   EXPECT_TRUE(j["aircraft"][1]["id"].is_null());
 }
 
-class PlotCommand : public ::testing::Test {
+class PlotCommand : public disnode::testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("disnode_plot_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  PlotCommand() : ScratchDirectoryTest("plot_test") {}
 };
 
 TEST_F(PlotCommand, FlyInputsMoveEveryPilotedAircraftsSurfacesOnTopOfTrim) {
