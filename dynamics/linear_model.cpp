@@ -10,6 +10,9 @@ namespace disnode::dyn {
 namespace {
 
 using ComplexVector = Eigen::Matrix<std::complex<double>, kLinearStates, 1>;
+// one solver of dynamic size for the whole matrix and its blocks: each fixed size would be a
+// template instance of its own, and together they made this the slowest file to compile
+using Solver = Eigen::EigenSolver<Eigen::MatrixXd>;
 
 // an eigenvalue whose modulus is below this (1/s) is neutral: no time constant
 constexpr double kNeutralRps = 1e-9;
@@ -43,12 +46,8 @@ double eigenvalue_change(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
 Eigen::VectorXcd split_eigenvalues(const StateMatrix& a) {
   constexpr int lon = kLongitudinalStates, lat = kLinearStates - kLongitudinalStates;
   Eigen::VectorXcd all(kLinearStates);
-  all.head<lon>() =
-      Eigen::EigenSolver<Eigen::Matrix<double, lon, lon>>(a.topLeftCorner<lon, lon>(), false)
-          .eigenvalues();
-  all.tail<lat>() =
-      Eigen::EigenSolver<Eigen::Matrix<double, lat, lat>>(a.bottomRightCorner<lat, lat>(), false)
-          .eigenvalues();
+  all.head<lon>() = Solver(a.topLeftCorner<lon, lon>(), false).eigenvalues();
+  all.tail<lat>() = Solver(a.bottomRightCorner<lat, lat>(), false).eigenvalues();
   return all;
 }
 
@@ -144,13 +143,13 @@ ModeFigures mode_figures(std::complex<double> eigenvalue) {
 ModeAnalysis analyse_modes(const Airframe& af, const Trim& trim) {
   ModeAnalysis out;
   out.model = linearise(af, trim);
-  const Eigen::EigenSolver<StateMatrix> eigen(out.model.a);
+  const Solver eigen(out.model.a);
   const Eigen::VectorXcd lambda = eigen.eigenvalues();
 
   // convergence in the step and the size of the coupling, on the eigenvalues
   const StateMatrix half_step = linearise(af, trim, kLinearStep / 2).a;
   out.step_change =
-      eigenvalue_change(lambda, Eigen::EigenSolver<StateMatrix>(half_step, false).eigenvalues());
+      eigenvalue_change(lambda, Solver(half_step, false).eigenvalues());
   out.coupling = eigenvalue_change(lambda, split_eigenvalues(out.model.a));
 
   // one mode per real eigenvalue and per pair, named from its eigenvector
@@ -180,10 +179,10 @@ std::vector<StateVector> simulate(const LinearModel& model, const std::vector<In
                                   double dt_s) {
   // zero-order hold: exp([A B; 0 0] dt) = [Phi Gamma; 0 I]
   constexpr int n = kLinearStates, m = kLinearInputs;
-  Eigen::Matrix<double, n + m, n + m> augmented = Eigen::Matrix<double, n + m, n + m>::Zero();
+  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + m, n + m);
   augmented.topLeftCorner<n, n>() = model.a * dt_s;
   augmented.topRightCorner<n, m>() = model.b * dt_s;
-  const Eigen::Matrix<double, n + m, n + m> transition = augmented.exp();
+  const Eigen::MatrixXd transition = augmented.exp();
   const StateMatrix phi = transition.topLeftCorner<n, n>();
   const InputMatrix gamma = transition.topRightCorner<n, m>();
 
