@@ -99,51 +99,62 @@ void report_ground_contact(int id, const dyn::GroundContact& g) {
                g.attitude.phi_rad * kDeg, crashed ? "frozen where it hit" : "stopped there");
 }
 
-}  // namespace
-
-int fly(const FlyOptions& options) {
-  const config::Exercise exercise = config::load_exercise(options.input);
+// the exercise's warnings on stderr, and the exercise
+config::Exercise loaded_with_warnings(const std::filesystem::path& input) {
+  config::Exercise exercise = config::load_exercise(input);
   for (const std::string& warning : exercise.warnings) {
     std::fprintf(stderr, "warning: %s\n", warning.c_str());
   }
+  return exercise;
+}
+
+// the options, after checking that they ask for no more than kMaxFlyFrames frames
+const FlyOptions& checked_frames(const FlyOptions& options) {
   if (options.duration_s * options.rate_hz > kMaxFlyFrames) {
     throw UsageError("--duration " + config::format_number(options.duration_s) + " s at --rate " +
                      config::format_number(options.rate_hz) + " Hz: expected at most " +
                      config::format_number(kMaxFlyFrames) + " frames");
   }
-  LocalFlight flight(exercise, options.orientation, options.controls,
-                     {.renormalise_quaternion = options.renormalise});
-  flight.set_test_inputs(options.test_inputs);
-  dyn::Fleet& fleet = flight.fleet();
+  return options;
+}
 
-  // with --plot and no --out file, the CSV goes beside the plots
-  const std::filesystem::path out =
-      options.plot && options.out == "-" ? *options.plot / "run.csv" : options.out;
-  if (options.plot) std::filesystem::create_directories(*options.plot);
-  CsvWriter csv(out, kStateCsvHeader);
-  const double dt_s = 1.0 / options.rate_hz;
-  const long frames = std::lround(options.duration_s * options.rate_hz);
-  Progress progress(options.duration_s);
+}  // namespace
+
+OfflineFlight::OfflineFlight(const FlyOptions& options)
+    : options_(options),
+      exercise_(loaded_with_warnings(options.input)),
+      flight_(exercise_, checked_frames(options).orientation, options.controls,
+              {.renormalise_quaternion = options.renormalise}),
+      frames_(std::lround(options.duration_s * options.rate_hz)) {
+  flight_.set_test_inputs(options.test_inputs);
+}
+
+std::size_t OfflineFlight::rows() const {
+  return static_cast<std::size_t>(frames_ + 1) * flight_.fleet().size();
+}
+
+std::vector<std::string> OfflineFlight::run(const FlightRowSink& row) {
+  dyn::Fleet& fleet = flight_.fleet();
+  const double dt_s = 1.0 / options_.rate_hz;
+  Progress progress(options_.duration_s);
   std::optional<PduRecorder> pdus;
-  if (options.pdus) pdus.emplace(exercise, flight, *options.pdus, options.dis_version);
+  if (options_.pdus) pdus.emplace(exercise_, flight_, *options_.pdus, options_.dis_version);
 
   // one row per aircraft per frame, the initial state first
   for (long frame = 0;; ++frame) {
     const double t_s = static_cast<double>(frame) * dt_s;
-    flight.apply_controls(t_s);
-    for (const std::size_t i : flight.new_ground_contacts()) {
-      report_ground_contact(flight.setup(i).initial.id, fleet.ground_contact(i));
+    flight_.apply_controls(t_s);
+    for (const std::size_t i : flight_.new_ground_contacts()) {
+      report_ground_contact(flight_.setup(i).initial.id, fleet.ground_contact(i));
       if (pdus && fleet.ground_contact(i).touchdown == dyn::Touchdown::crashed) {
         pdus->destroyed(i, fleet.snapshot(i), t_s);
       }
     }
     for (std::size_t i = 0; i < fleet.size(); ++i) {
       const dyn::Snapshot s = fleet.snapshot(i);
-      csv.field(t_s);
-      write_state_fields(csv, s);
-      csv.end_row();
+      row(t_s, s);
       if (pdus) pdus->record(i, s, t_s);
-      const std::string outside = flight.check_envelope(i, s);
+      const std::string outside = flight_.check_envelope(i, s);
       if (!outside.empty()) {
         std::fprintf(stderr,
                      "warning: aircraft %d at t = %.3f s left the model's envelope: %s (further "
@@ -152,21 +163,39 @@ int fly(const FlyOptions& options) {
       }
     }
     progress.update(t_s);
-    if (frame == frames) break;
+    if (frame == frames_) break;
     fleet.advance(dt_s);
   }
-  csv.flush();
   if (pdus) pdus->flush();
 
   // frozen aircraft are reported, never propagated (aircraft on the ground were reported when
   // they reached it)
-  int status = 0;
+  std::vector<std::string> frozen;
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     if (const char* reason = fleet.freeze_reason(i)) {
-      std::fprintf(stderr, "aircraft %d frozen: %s\n", flight.setup(i).initial.id, reason);
-      status = 1;
+      frozen.push_back("aircraft " + std::to_string(flight_.setup(i).initial.id) +
+                       " frozen: " + reason);
     }
   }
+  return frozen;
+}
+
+int fly(const FlyOptions& options) {
+  OfflineFlight flight(options);
+
+  // with --plot and no --out file, the CSV goes beside the plots
+  const std::filesystem::path out =
+      options.plot && options.out == "-" ? *options.plot / "run.csv" : options.out;
+  if (options.plot) std::filesystem::create_directories(*options.plot);
+  CsvWriter csv(out, state_csv_header());
+  const std::vector<std::string> frozen = flight.run([&csv](double t_s, const dyn::Snapshot& s) {
+    csv.field(t_s);
+    write_state_fields(csv, s);
+    csv.end_row();
+  });
+  csv.flush();
+  for (const std::string& line : frozen) std::fprintf(stderr, "%s\n", line.c_str());
+
   if (options.plot) {
     PlotOptions p;
     p.run = out;
@@ -175,7 +204,7 @@ int fly(const FlyOptions& options) {
     p.exercise = options.input;
     plot(p);
   }
-  return status;
+  return frozen.empty() ? 0 : 1;
 }
 
 }  // namespace disnode::node

@@ -1,12 +1,18 @@
 #pragma once
 // `disnode fly`: simulate an exercise's aircraft offline, as fast as possible, into a CSV.
 
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <optional>
-
+#include <string>
 #include <vector>
 
+#include "config/exercise.hpp"
+#include "config/text.hpp"
+#include "dynamics/fleet.hpp"
 #include "dynamics/model.hpp"
+#include "node/local_flight.hpp"
 #include "node/test_input.hpp"
 
 namespace disnode::node {
@@ -26,7 +32,41 @@ struct FlyOptions {
   bool plot_linear = false;                   // with the linear model's response over them
 };
 
-// Runs the offline flight; returns the process exit status. Throws on bad input (see main.cpp).
+// The frame rates `disnode fly` takes, Hz.
+inline constexpr config::Range kFlyRateRangeHz{.low = 1e-3, .high = 1e5};
+
+// What an offline flight hands out, one call per row of `disnode fly`'s CSV: the time (s) and
+// one aircraft's snapshot then.
+using FlightRowSink = std::function<void(double t_s, const dyn::Snapshot& aircraft)>;
+
+// An offline flight ready to fly: the exercise loaded (its warnings printed on stderr), the
+// number of frames checked, every aircraft added to the fleet (piloted ones trimmed) with its
+// controls. The CSV of `disnode fly` and the arrays of the Python module's fly() are both what
+// run() hands out. Throws InputError (config::ParseError, UsageError, dyn::ScriptError).
+class OfflineFlight {
+ public:
+  explicit OfflineFlight(const FlyOptions& options);
+  OfflineFlight(const OfflineFlight&) = delete;
+  OfflineFlight& operator=(const OfflineFlight&) = delete;
+
+  // The rows run() hands out: one per aircraft per frame, the initial frame included.
+  std::size_t rows() const;
+
+  // Flies the whole duration, handing each row to `row` frame by frame, in the fleet's order
+  // within a frame; prints on stderr what `disnode fly` reports while flying (an aircraft that
+  // reached the ground or left the model's envelope) and writes the --pdus pcap. Returns one
+  // line per aircraft frozen on the way ("aircraft 2 frozen: ..."), none when all flew.
+  std::vector<std::string> run(const FlightRowSink& row);
+
+ private:
+  FlyOptions options_;
+  config::Exercise exercise_;
+  LocalFlight flight_;  // points into exercise_
+  long frames_ = 0;
+};
+
+// `disnode fly`: the rows of an OfflineFlight into a CSV, then the plots; returns the process
+// exit status (1 when an aircraft froze). Throws on bad input (see main.cpp).
 int fly(const FlyOptions& options);
 
 }  // namespace disnode::node

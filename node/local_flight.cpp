@@ -7,24 +7,15 @@
 
 namespace disnode::node {
 
+std::string state_csv_header() {
+  std::string header = "t,id";
+  for (const StateColumn& column : kStateColumns) (header += ',') += column.name;
+  return header;
+}
+
 void write_state_fields(CsvWriter& csv, const dyn::Snapshot& s) {
   csv.field(s.id);
-  for (int k = 0; k < 3; ++k) csv.field(s.position_ned_m[k]);
-  for (int k = 0; k < 3; ++k) csv.field(s.velocity_body_mps[k]);
-  for (int k = 0; k < 3; ++k) csv.field(s.body_rates_rps[k]);
-  for (int k = 0; k < 4; ++k) csv.field(s.attitude[k]);
-  csv.field(s.euler.psi_rad);
-  csv.field(s.euler.theta_rad);
-  csv.field(s.euler.phi_rad);
-  csv.field(s.alpha_rad);
-  csv.field(s.beta_rad);
-  csv.field(s.airspeed_mps);
-  csv.field(s.rpm);
-  csv.field(s.thrust_n);
-  csv.field(s.elevator_rad);
-  csv.field(s.aileron_rad);
-  csv.field(s.rudder_rad);
-  csv.field(s.throttle);
+  for (const StateColumn& column : kStateColumns) csv.field(column.value(s));
 }
 
 LocalFlight::LocalFlight(const config::Exercise& exercise, dyn::OrientationMethod method,

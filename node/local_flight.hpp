@@ -2,6 +2,7 @@
 // The aircraft an exercise gives this process to fly, ready to step: the fleet, each aircraft's
 // setup and its controls schedule. Shared by `disnode fly` and `disnode run`.
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -15,14 +16,48 @@
 
 namespace disnode::node {
 
-// The CSV header of aircraft truth: `disnode fly` output and `run`'s local.csv.
-inline constexpr std::string_view kStateCsvHeader =
-    "t,id,x_n,y_e,z_d,u,v,w,p,q,r,q0,q1,q2,q3,psi,theta,phi,alpha,beta,vt,rpm,thrust,"
-    "elevator,aileron,rudder,throttle";
+// One number column of aircraft truth: its name in the CSV and its value in a snapshot.
+struct StateColumn {
+  std::string_view name;
+  double (*value)(const dyn::Snapshot& s);
+};
+
+// The columns of aircraft truth (`disnode fly`'s CSV, `run`'s local.csv, the arrays of the
+// Python module's fly()) after t (s) and id, in order.
+inline constexpr std::array<StateColumn, 25> kStateColumns{{
+    {"x_n", [](const dyn::Snapshot& s) { return s.position_ned_m[0]; }},
+    {"y_e", [](const dyn::Snapshot& s) { return s.position_ned_m[1]; }},
+    {"z_d", [](const dyn::Snapshot& s) { return s.position_ned_m[2]; }},
+    {"u", [](const dyn::Snapshot& s) { return s.velocity_body_mps[0]; }},
+    {"v", [](const dyn::Snapshot& s) { return s.velocity_body_mps[1]; }},
+    {"w", [](const dyn::Snapshot& s) { return s.velocity_body_mps[2]; }},
+    {"p", [](const dyn::Snapshot& s) { return s.body_rates_rps[0]; }},
+    {"q", [](const dyn::Snapshot& s) { return s.body_rates_rps[1]; }},
+    {"r", [](const dyn::Snapshot& s) { return s.body_rates_rps[2]; }},
+    {"q0", [](const dyn::Snapshot& s) { return s.attitude[0]; }},
+    {"q1", [](const dyn::Snapshot& s) { return s.attitude[1]; }},
+    {"q2", [](const dyn::Snapshot& s) { return s.attitude[2]; }},
+    {"q3", [](const dyn::Snapshot& s) { return s.attitude[3]; }},
+    {"psi", [](const dyn::Snapshot& s) { return s.euler.psi_rad; }},
+    {"theta", [](const dyn::Snapshot& s) { return s.euler.theta_rad; }},
+    {"phi", [](const dyn::Snapshot& s) { return s.euler.phi_rad; }},
+    {"alpha", [](const dyn::Snapshot& s) { return s.alpha_rad; }},
+    {"beta", [](const dyn::Snapshot& s) { return s.beta_rad; }},
+    {"vt", [](const dyn::Snapshot& s) { return s.airspeed_mps; }},
+    {"rpm", [](const dyn::Snapshot& s) { return s.rpm; }},
+    {"thrust", [](const dyn::Snapshot& s) { return s.thrust_n; }},
+    {"elevator", [](const dyn::Snapshot& s) { return s.elevator_rad; }},
+    {"aileron", [](const dyn::Snapshot& s) { return s.aileron_rad; }},
+    {"rudder", [](const dyn::Snapshot& s) { return s.rudder_rad; }},
+    {"throttle", [](const dyn::Snapshot& s) { return s.throttle; }},
+}};
+
+// The CSV header of aircraft truth: "t,id," and the names of kStateColumns.
+std::string state_csv_header();
 
 class CsvWriter;
 
-// Writes every column of kStateCsvHeader after t (which the caller has written).
+// Writes id and every column of kStateColumns (after t, which the caller has written).
 void write_state_fields(CsvWriter& csv, const dyn::Snapshot& s);
 
 class LocalFlight {

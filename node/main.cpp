@@ -58,7 +58,7 @@ void add_fly(CLI::App& app, FlyOptions& o) {
       ->check(duration_check());
   fly->add_option("--rate", o.rate_hz, "Frame rate, Hz")
       ->capture_default_str()
-      ->check(number_in(config::within(1e-3, 1e5), "Hz"));
+      ->check(number_in(kFlyRateRangeHz, "Hz"));
   add_path_option(fly, "--controls", o.controls,
                   "Controls CSV (t,elevator,aileron,rudder,throttle; stick -1..1, throttle "
                   "0..1, each row held until the next) for every piloted aircraft")
@@ -302,11 +302,11 @@ void add_condition_options(CLI::App* command, ConditionOptions& c) {
   command
       ->add_option("--airspeed", c.airspeed_mps,
                    "Airspeed, m/s (default: an exercise aircraft's, else 150)")
-      ->check(number_in(config::within(1, 1000), "m/s"));
+      ->check(number_in(kAirspeedRangeMps, "m/s"));
   command
       ->add_option("--altitude", c.altitude_m,
                    "Altitude, m (default: an exercise aircraft's, else 1000)")
-      ->check(number_in(config::within(-500, 20000), "m"));
+      ->check(number_in(kAltitudeRangeM, "m"));
 }
 
 void add_trim(CLI::App& app, TrimOptions& o) {
@@ -322,7 +322,7 @@ void add_trim(CLI::App& app, TrimOptions& o) {
   trim->add_option("--flight-path-deg", o.condition.flight_path_deg,
                    "Flight path angle, deg (> 0 climbing)")
       ->capture_default_str()
-      ->check(number_in(config::within(-30, 30), "deg"));
+      ->check(number_in(kFlightPathRangeDeg, "deg"));
   trim->add_flag("--json", o.json, "Print one JSON object");
 }
 

@@ -14,7 +14,7 @@ CLI::Validator number_in(const config::Range& range, const std::string& unit) {
 }
 
 CLI::Validator duration_check() {
-  return number_in(config::Range{.low = 0, .high = kMaxDurationS, .low_open = true}, "s");
+  return number_in(kDurationRangeS, "s");
 }
 
 }  // namespace disnode::node

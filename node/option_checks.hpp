@@ -13,6 +13,8 @@ namespace disnode::node {
 inline constexpr double kMaxDurationS = 1e7;
 // The longest trail behind an aircraft, s.
 inline constexpr double kMaxTrailS = 3600;
+// The durations every --duration takes, s.
+inline constexpr config::Range kDurationRangeS{.low = 0, .high = kMaxDurationS, .low_open = true};
 // The most frames `disnode fly` computes (--duration times --rate).
 inline constexpr double kMaxFlyFrames = 1e9;
 

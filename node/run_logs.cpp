@@ -66,7 +66,7 @@ class RunLogs::Files {
  public:
   Files(const std::filesystem::path& dir, const dyn::TangentPlane& plane)
       : plane_(plane),
-        local_(dir / kLogFileNames[kLocal], kStateCsvHeader),
+        local_(dir / kLogFileNames[kLocal], state_csv_header()),
         remote_(dir / kLogFileNames[kRemote],
                 "t,site,application,entity,x_n,y_e,z_d,psi,theta,phi"),
         events_(dir / kLogFileNames[kEvents], "t,kind,site,application,entity,bytes") {}

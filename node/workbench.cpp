@@ -305,12 +305,39 @@ std::vector<TrimmedAircraft> piloted_aircraft(const config::Exercise& exercise,
   return out;
 }
 
+Json trim_report(const std::vector<TrimmedAircraft>& aircraft) {
+  Json all = Json::array();
+  for (const TrimmedAircraft& a : aircraft) all.push_back(aircraft_json(a));
+  return Json{{"aircraft", all}};
+}
+
+Json modes_report(const std::vector<TrimmedAircraft>& aircraft,
+                  const std::vector<dyn::ModeAnalysis>& analyses, bool matrices) {
+  Json all = Json::array();
+  for (std::size_t i = 0; i < aircraft.size(); ++i) {
+    Json j = aircraft_json(aircraft[i]);
+    const dyn::ModeAnalysis& m = analyses[i];
+    j["linearisation"] = {{"step_change", m.step_change},
+                          {"coupling", m.coupling},
+                          {"sets_split", m.coupling < kNegligibleCoupling}};
+    Json modes_json = Json::array();
+    for (const dyn::Mode& mode : m.modes) modes_json.push_back(mode_json(mode));
+    j["modes"] = modes_json;
+    if (matrices) {
+      j["states"] = kStateNames;
+      j["inputs"] = kInputNames;
+      j["a"] = matrix_json(m.model.a);
+      j["b"] = matrix_json(m.model.b);
+    }
+    all.push_back(j);
+  }
+  return Json{{"aircraft", all}};
+}
+
 int trim(const TrimOptions& options) {
   const std::vector<TrimmedAircraft> aircraft = trimmed_aircraft(options.input, options.condition);
   if (options.json) {
-    Json all = Json::array();
-    for (const TrimmedAircraft& a : aircraft) all.push_back(aircraft_json(a));
-    std::printf("%s\n", Json{{"aircraft", all}}.dump(2).c_str());
+    std::printf("%s\n", trim_report(aircraft).dump(2).c_str());
     return 0;
   }
   Table table(aircraft.size());
@@ -336,25 +363,7 @@ int modes(const ModesOptions& options) {
   }
 
   if (options.json) {
-    Json all = Json::array();
-    for (std::size_t i = 0; i < aircraft.size(); ++i) {
-      Json j = aircraft_json(aircraft[i]);
-      const dyn::ModeAnalysis& m = analyses[i];
-      j["linearisation"] = {{"step_change", m.step_change},
-                            {"coupling", m.coupling},
-                            {"sets_split", m.coupling < kNegligibleCoupling}};
-      Json modes_json = Json::array();
-      for (const dyn::Mode& mode : m.modes) modes_json.push_back(mode_json(mode));
-      j["modes"] = modes_json;
-      if (options.matrices) {
-        j["states"] = kStateNames;
-        j["inputs"] = kInputNames;
-        j["a"] = matrix_json(m.model.a);
-        j["b"] = matrix_json(m.model.b);
-      }
-      all.push_back(j);
-    }
-    std::printf("%s\n", Json{{"aircraft", all}}.dump(2).c_str());
+    std::printf("%s\n", modes_report(aircraft, analyses, options.matrices).dump(2).c_str());
     return 0;
   }
 

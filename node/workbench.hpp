@@ -7,10 +7,12 @@
 // 1000 m, heading 0; the options replace either.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "config/text.hpp"
 #include "dynamics/linear_model.hpp"
 #include "dynamics/model.hpp"
 #include "dynamics/trim.hpp"
@@ -21,6 +23,11 @@ struct Exercise;
 }
 
 namespace node {
+
+// The airspeeds (m/s), altitudes (m) and flight path angles (deg) a condition may ask for.
+inline constexpr config::Range kAirspeedRangeMps{.low = 1, .high = 1000};
+inline constexpr config::Range kAltitudeRangeM{.low = -500, .high = 20000};
+inline constexpr config::Range kFlightPathRangeDeg{.low = -30, .high = 30};
 
 // What the command line says of the flight condition; unset means the file's or the default.
 struct ConditionOptions {
@@ -49,6 +56,15 @@ std::vector<TrimmedAircraft> piloted_aircraft(const config::Exercise& exercise,
 // UsageError (no such type, no piloted aircraft) or dyn::TrimError.
 std::vector<TrimmedAircraft> trimmed_aircraft(const std::filesystem::path& input,
                                               const ConditionOptions& condition);
+
+// What `disnode trim --json` prints: {"aircraft": [...]}, each aircraft's file, name, type, id,
+// condition and trim with its limits and margins (degrees where the key says so).
+nlohmann::ordered_json trim_report(const std::vector<TrimmedAircraft>& aircraft);
+
+// What `disnode modes --json` prints: the trim report's aircraft, each with its linearisation's
+// convergence, its modes and, with `matrices`, the state and input names and A and B.
+nlohmann::ordered_json modes_report(const std::vector<TrimmedAircraft>& aircraft,
+                                    const std::vector<dyn::ModeAnalysis>& analyses, bool matrices);
 
 struct TrimOptions {
   std::filesystem::path input;  // exercise (.toml) or aircraft data file (.dat)
