@@ -58,6 +58,7 @@ if(NOT DISNODE_CORE_ONLY)
   find_package(Freetype REQUIRED)
   add_subdirectory(render)
   add_subdirectory(node)
+  add_subdirectory(python)
 endif()
 
 if(DISNODE_TESTS)

@@ -1,0 +1,31 @@
+#pragma once
+// The parts of the Python module `disnode` (python/module.cpp), each adding its functions and
+// classes to the module.
+
+#include <pybind11/pybind11.h>
+
+#include <string>
+
+#include "config/text.hpp"
+#include "dynamics/error.hpp"
+
+namespace disnode::python {
+
+// An Entity State PDU that did not decode: disnode.DecodeError, a disnode.InputError.
+class DecodeError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// Throws InputError "NAME: expected a number in [1, 1000] UNIT, got X" unless range holds value:
+// the program's message for an option out of range, with the argument's name.
+void check_argument(const char* name, double value, const config::Range& range,
+                    const std::string& unit);
+
+// load, trim, modes, fly and Fleet (python/flight.cpp).
+void add_flight(pybind11::module_& m);
+
+// EntityState and its parts, encode, decode and dead_reckon (python/pdu.cpp).
+void add_pdu(pybind11::module_& m);
+
+}  // namespace disnode::python
