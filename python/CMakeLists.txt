@@ -2,6 +2,12 @@
 # python/disnode/ holds the extension and the package's __init__.py, so that
 # PYTHONPATH=build/python imports it; `cmake --install` puts both into
 # lib/python3/dist-packages/disnode (component python).
+# Not under the sanitizers: a module built with them cannot be loaded by an interpreter built
+# without them.
+if(DISNODE_SANITIZE)
+  return()
+endif()
+
 set(PYBIND11_FINDPYTHON ON)
 set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
 find_package(pybind11 2.10 CONFIG REQUIRED)
@@ -27,7 +33,8 @@ function(disnode_position_independent target)
 endfunction()
 
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/disnode)
-pybind11_add_module(disnode_python MODULE module.cpp flight.cpp pdu.cpp)
+# NO_EXTRAS: without pybind11's link-time optimisation and stripping, built as the libraries are
+pybind11_add_module(disnode_python MODULE NO_EXTRAS module.cpp flight.cpp pdu.cpp)
 target_link_libraries(disnode_python PRIVATE disnode::node)
 disnode_position_independent(disnode::node)
 # only the shared libraries it calls (not the renderer's OSMesa): a shorter import

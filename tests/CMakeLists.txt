@@ -56,8 +56,10 @@ endif()
 add_test(NAME scripts.setup COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/setup_test.py)
 set_tests_properties(scripts.setup PROPERTIES TIMEOUT 60)
 
-# the Python module's tests (pytest)
-add_subdirectory(python)
+# the Python module's tests (pytest), where the module is built
+if(TARGET disnode_python)
+  add_subdirectory(python)
+endif()
 
 # end-to-end tests of the disnode program (scripts run by ctest)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)

@@ -6,5 +6,5 @@ foreach(test_file IN LISTS test_files)
   add_test(NAME python.${name}
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
   set_tests_properties(python.${name} PROPERTIES TIMEOUT 300 LABELS python
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;DISNODE=$<TARGET_FILE:disnode>")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;DISNODE=$<TARGET_FILE:disnode>;DISNODE_BUILD_DIR=${CMAKE_BINARY_DIR};CMAKE=${CMAKE_COMMAND}")
 endforeach()
