@@ -13,8 +13,8 @@ CASES = [
     ("config/exercises/mixed.toml", {}),
     ("config/exercises/workbench.toml", {"flight_path_deg": -2.0}),
 ]
-OPTION = {"airspeed": "--airspeed", "altitude": "--altitude", "flight_path_deg": "--flight-path-deg",
-          "type": "--type"}
+OPTION = {"airspeed": "--airspeed", "altitude": "--altitude",
+          "flight_path_deg": "--flight-path-deg", "type": "--type"}
 
 
 def options(kwargs):
