@@ -59,25 +59,29 @@ std::vector<Station> far_stations(const std::vector<Station>& stations) {
   return outline;
 }
 
-// collects triangles with their flat normals
+// collects triangles with their flat normals, each wound counter-clockwise seen from outside
+// (so its normal points out and the renderer can cull the faces turned away)
 class Builder {
  public:
   explicit Builder(Mesh& mesh) : mesh_(mesh) {}
 
-  // one triangle; a degenerate one (from a ring that shrinks to a point) is dropped
-  void triangle(const Vector3f& a, const Vector3f& b, const Vector3f& c, float paint) {
+  // one triangle of a convex part, turned to face away from a point inside that part; a
+  // degenerate one (from a ring that shrinks to a point) is dropped
+  void triangle(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& inside,
+                float paint) {
     const Vector3f normal = (b - a).cross(c - a);
     if (normal.norm() < kDegenerateArea_m2) return;
-    const Vector3f unit = normal.normalized();
-    mesh_.vertices.push_back({a, unit, paint});
-    mesh_.vertices.push_back({b, unit, paint});
-    mesh_.vertices.push_back({c, unit, paint});
+    if (normal.dot(a + b + c - 3 * inside) >= 0) {
+      face(a, b, c, normal.normalized(), paint);
+    } else {
+      face(a, c, b, -normal.normalized(), paint);
+    }
   }
 
   void quad(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& d,
-            float paint) {
-    triangle(a, b, c, paint);
-    triangle(a, c, d, paint);
+            const Vector3f& inside, float paint) {
+    triangle(a, b, c, inside, paint);
+    triangle(a, c, d, inside, paint);
   }
 
   // a closed body through the stations; ends that are not points get a cap
@@ -91,21 +95,26 @@ class Builder {
       return Vector3f(s.x_m, s.y_m + s.half_width_m * std::cos(angle),
                       s.z_m + s.half_height_m * std::sin(angle));
     };
+    const auto centre = [](const Station& s) { return Vector3f(s.x_m, s.y_m, s.z_m); };
 
-    // the skin, one band of quads between consecutive stations
+    // the skin, one band of quads between consecutive stations (a convex frustum: its axis'
+    // midpoint is inside)
     for (std::size_t k = 0; k + 1 < stations.size(); ++k) {
+      const Vector3f inside = 0.5f * (centre(stations[k]) + centre(stations[k + 1]));
       for (int i = 0; i < sides; ++i) {
         const int j = (i + 1) % sides;
         quad(ring(stations[k], i), ring(stations[k], j), ring(stations[k + 1], j),
-             ring(stations[k + 1], i), paint);
+             ring(stations[k + 1], i), inside, paint);
       }
     }
 
-    // end caps, fans around the centre
-    for (const Station* end : {&stations.front(), &stations.back()}) {
-      const Vector3f centre(end->x_m, end->y_m, end->z_m);
+    // end caps, fans around the centre, facing away from the next station
+    const Station* ends[2][2] = {{&stations.front(), &stations[1]},
+                                 {&stations.back(), &stations[stations.size() - 2]}};
+    for (const auto& [end, next] : ends) {
+      const Vector3f inside = 0.5f * (centre(*end) + centre(*next));
       for (int i = 0; i < sides; ++i)
-        triangle(centre, ring(*end, i), ring(*end, (i + 1) % sides), cap_paint);
+        triangle(centre(*end), ring(*end, i), ring(*end, (i + 1) % sides), inside, cap_paint);
     }
   }
 
@@ -118,20 +127,24 @@ class Builder {
     const Vector3f down0 = mid0 - 0.5f * s.root_thickness_m * axis;
     const Vector3f up1 = mid1 + 0.5f * s.tip_thickness_m * axis;
     const Vector3f down1 = mid1 - 0.5f * s.tip_thickness_m * axis;
+    const Vector3f inside = 0.5f * (mid0 + mid1);
 
     // upper and lower skins, front and back of the thickest line, then the root and tip ribs
-    quad(le0, le1, up1, up0, s.paint);
-    quad(up0, up1, te1, te0, s.paint);
-    quad(le0, down0, down1, le1, s.paint);
-    quad(down0, te0, te1, down1, s.paint);
-    quad(le0, up0, te0, down0, s.paint);
-    quad(le1, down1, te1, up1, s.paint);
+    quad(le0, le1, up1, up0, inside, s.paint);
+    quad(up0, up1, te1, te0, inside, s.paint);
+    quad(le0, down0, down1, le1, inside, s.paint);
+    quad(down0, te0, te1, down1, inside, s.paint);
+    quad(le0, up0, te0, down0, inside, s.paint);
+    quad(le1, down1, te1, up1, inside, s.paint);
   }
 
-  // the surface as one flat quad (both faces are drawn, so it is seen from either side)
+  // the surface as one flat quad, twice back to back so that it is seen from either side
   void flat_surface(const Surface& s, const Vector3f& le0, const Vector3f& te0, const Vector3f& le1,
                     const Vector3f& te1) {
-    quad(le0, le1, te1, te0, s.paint);
+    for (const float side : {1.0f, -1.0f}) {
+      const Vector3f inside = 0.5f * (le0 + te1) - side * (le1 - le0).cross(te0 - le0);
+      quad(le0, le1, te1, te0, inside, s.paint);
+    }
   }
 
   void airframe(const Airframe& a, Detail detail) {
@@ -161,6 +174,14 @@ class Builder {
   }
 
  private:
+  // the three corners as given, with the face's unit normal
+  void face(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& unit,
+            float paint) {
+    mesh_.vertices.push_back({a, unit, paint});
+    mesh_.vertices.push_back({b, unit, paint});
+    mesh_.vertices.push_back({c, unit, paint});
+  }
+
   Mesh& mesh_;
 };
 

@@ -31,6 +31,7 @@ constexpr float kMapSymbolPx = 28;           // aircraft length on the map, HUD 
 constexpr float kMapFieldContrast = 0.35f;   // fields muted under the map's symbols
 constexpr float kTrailAlphaOld = 0.15f, kTrailAlphaNew = 0.85f;
 constexpr int kNumbersFontPx = 64;  // runway designators
+constexpr float kSkyMarginPx = 2;   // the sky pass reaches this far below the horizon
 
 // per-instance data of the aircraft shader
 struct Instance {
@@ -106,6 +107,36 @@ Eigen::Matrix4f pixel_matrix(int width, int height) {
   m(1, 1) = -2.0f / static_cast<float>(height);
   m(1, 3) = 1;
   return m;
+}
+
+// The screen above the horizon, widened by margin_px below it: the square of clip units cut by
+// the half-plane where the ray through a point climbs (its NED z falls), as a convex polygon
+// (none when the whole view is below the horizon).
+std::vector<Vector2f> sky_polygon(const Eigen::Matrix3d& camera_to_ned, Vector2f tan_half,
+                                  int width, int height, float margin_px) {
+  // the ray through clip point (x, y) is forward + x tan_x right - y tan_y down; its climb
+  // (minus its NED z) is linear in x and y: c0 + cx x + cy y
+  const float c0 = -static_cast<float>(camera_to_ned(2, 0));
+  const float cx = -tan_half.x() * static_cast<float>(camera_to_ned(2, 1));
+  const float cy = tan_half.y() * static_cast<float>(camera_to_ned(2, 2));
+  const float per_px = std::hypot(2 * cx / static_cast<float>(width),
+                                  2 * cy / static_cast<float>(height));
+  const auto climb = [&](const Vector2f& p) {
+    return c0 + cx * p.x() + cy * p.y() + margin_px * per_px;
+  };
+
+  // Sutherland-Hodgman against the one edge
+  const std::array<Vector2f, 4> square = {Vector2f(-1, -1), Vector2f(1, -1), Vector2f(1, 1),
+                                          Vector2f(-1, 1)};
+  std::vector<Vector2f> polygon;
+  for (std::size_t i = 0; i < square.size(); ++i) {
+    const Vector2f& a = square[i];
+    const Vector2f& b = square[(i + 1) % square.size()];
+    const float ha = climb(a), hb = climb(b);
+    if (ha >= 0) polygon.push_back(a);
+    if ((ha >= 0) != (hb >= 0)) polygon.push_back(a + (b - a) * (ha / (ha - hb)));
+  }
+  return polygon;
 }
 
 // one aircraft mesh with its instance buffer
@@ -187,6 +218,8 @@ struct Renderer::Gpu {
   gl::VertexArray empty_vao = gl::make_vertex_array();  // for shaders that make their vertices
   std::vector<ShapeBuffers> shapes;  // shape k: full mesh at 2k, far mesh at 2k + 1
   OverlayBuffers airfield_buffers, trail_buffers, screen_buffers;
+  gl::VertexArray sky_vao = gl::make_vertex_array();
+  gl::Buffer sky_vbo = gl::make_buffer();
   GLsizei airfield_count = 0;
   gl::Texture hud_texture, numbers_texture;
   OverlayBatch screen_batch;
@@ -216,6 +249,12 @@ struct Renderer::Gpu {
     build_airfield(batch);
     airfield_buffers.upload(batch.vertices(), GL_STATIC_DRAW);
     airfield_count = static_cast<GLsizei>(batch.vertices().size());
+
+    glBindVertexArray(sky_vao.get());
+    glBindBuffer(GL_ARRAY_BUFFER, sky_vbo.get());
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vector2f), nullptr);
+    glBindVertexArray(0);
 
     if (s.msaa_samples > 1) make_msaa_target();
     const GLenum error = glGetError();
@@ -273,21 +312,30 @@ struct Renderer::Gpu {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   }
 
-  // the sky: every pixel's ray coloured by its elevation, ground haze below the horizon
+  // the sky: every pixel's ray coloured by its elevation, ground haze below the horizon; drawn
+  // only down to a few pixels under the horizon, as the clear colour is that haze
   void draw_sky(const Frame& f) {
+    const float tan_half = static_cast<float>(std::tan(0.5 * f.pose.vfov_rad));
+    const Vector2f tan_xy(tan_half * static_cast<float>(f.aspect), tan_half);
+    const std::vector<Vector2f> polygon =
+        sky_polygon(f.pose.camera_to_ned, tan_xy, f.width, f.height, kSkyMarginPx);
+    if (polygon.empty()) return;
+    glBindVertexArray(sky_vao.get());
+    glBindBuffer(GL_ARRAY_BUFFER, sky_vbo.get());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(polygon.size() * sizeof(Vector2f)),
+                 polygon.data(), GL_STREAM_DRAW);
+
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glUseProgram(sky.get());
     set(gl::uniform(sky, "u_forward"), f.pose.camera_to_ned.col(0).cast<float>());
     set(gl::uniform(sky, "u_right"), f.pose.camera_to_ned.col(1).cast<float>());
     set(gl::uniform(sky, "u_down"), f.pose.camera_to_ned.col(2).cast<float>());
-    const float tan_half = static_cast<float>(std::tan(0.5 * f.pose.vfov_rad));
-    glUniform2f(gl::uniform(sky, "u_tan_half"), tan_half * static_cast<float>(f.aspect), tan_half);
+    glUniform2f(gl::uniform(sky, "u_tan_half"), tan_xy.x(), tan_xy.y());
     set(gl::uniform(sky, "u_zenith"), sky_zenith_colour());
     set(gl::uniform(sky, "u_haze"), horizon_haze_colour());
     set(gl::uniform(sky, "u_ground_far"), ground_far_colour());
-    glBindVertexArray(empty_vao.get());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDrawArrays(GL_TRIANGLE_FAN, 0, static_cast<GLsizei>(polygon.size()));
   }
 
   // the ground square around the camera; it and the airfield paint (painter's order on the
@@ -357,9 +405,12 @@ struct Renderer::Gpu {
            {paint.x(), paint.y(), paint.z(), static_cast<float>(scale)}});
     }
 
+    // the meshes are closed and wound counter-clockwise seen from outside: the faces turned
+    // away are hidden, and culling them halves the triangles llvmpipe rasterises
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_BLEND);
+    glEnable(GL_CULL_FACE);
     glUseProgram(mesh.get());
     glUniformMatrix3fv(gl::uniform(mesh, "u_view"), 1, GL_FALSE, f.view.data());
     glUniformMatrix4fv(gl::uniform(mesh, "u_projection"), 1, GL_FALSE, f.projection.data());
@@ -375,6 +426,7 @@ struct Renderer::Gpu {
                    b.staged.data(), GL_STREAM_DRAW);
       glDrawArraysInstanced(GL_TRIANGLES, 0, b.vertex_count, static_cast<GLsizei>(b.staged.size()));
     }
+    glDisable(GL_CULL_FACE);
   }
 
   // trails: line segments through the past positions to the aircraft, fading with age

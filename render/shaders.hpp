@@ -4,13 +4,14 @@
 
 namespace disnode::render::shaders {
 
-// sky: one full-screen triangle; each pixel's ray colours itself by its elevation
+// sky: the part of the screen above the horizon (a polygon in clip units); each pixel's ray
+// colours itself by its elevation
 inline constexpr const char* kSkyVertex = R"(#version 330 core
+layout(location = 0) in vec2 a_ndc;
 out vec2 v_ndc;
 void main() {
-  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
-  v_ndc = p;
-  gl_Position = vec4(p, 0.0, 1.0);
+  v_ndc = a_ndc;
+  gl_Position = vec4(a_ndc, 0.0, 1.0);
 })";
 
 inline constexpr const char* kSkyFragment = R"(#version 330 core
@@ -102,8 +103,7 @@ uniform vec3 u_fog_colour;
 uniform float u_fog_per_m;
 out vec4 colour;
 void main() {
-  vec3 n = normalize(v_normal);
-  if (!gl_FrontFacing) n = -n;
+  vec3 n = normalize(v_normal);  // outward: only faces turned towards the camera are drawn
   float shade = 0.42 + 0.58 * max(dot(n, u_sun), 0.0);
   float fog = 1.0 - exp(-v_distance * u_fog_per_m);
   colour = vec4(mix(v_colour * shade, u_fog_colour, fog), 1.0);

@@ -66,6 +66,36 @@ TEST_P(AircraftMesh, IsClosedEveryEdgeSharedByAnEvenNumberOfTriangles) {
   for (const auto& [edge, count] : edges) EXPECT_EQ(count % 2, 0);
 }
 
+// both meshes: each edge is walked once each way (faces wound consistently), the normals agree
+// with the winding, and the enclosed volume is positive (counter-clockwise seen from outside),
+// which the renderer's back-face culling relies on
+TEST_P(AircraftMesh, FacesAreWoundCounterClockwiseSeenFromOutside) {
+  for (const Detail detail : {Detail::full, Detail::far}) {
+    const Mesh m = make_aircraft_mesh(GetParam(), detail);
+    using Key = std::tuple<float, float, float, float, float, float>;
+    std::map<Key, int> directed;
+    double volume_m3 = 0;
+    for (std::size_t i = 0; i < m.vertices.size(); i += 3) {
+      const Eigen::Vector3f a = m.vertices[i].position_body_m;
+      const Eigen::Vector3f b = m.vertices[i + 1].position_body_m;
+      const Eigen::Vector3f c = m.vertices[i + 2].position_body_m;
+      EXPECT_GT((b - a).cross(c - a).dot(m.vertices[i].normal_body), 0.0f) << "triangle " << i / 3;
+      volume_m3 += a.cast<double>().dot(b.cast<double>().cross(c.cast<double>())) / 6;
+      for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+        ++directed[{p.x(), p.y(), p.z(), q.x(), q.y(), q.z()}];
+      }
+    }
+    for (const auto& [edge, count] : directed) {
+      const auto& [px, py, pz, qx, qy, qz] = edge;
+      const auto reverse = directed.find({qx, qy, qz, px, py, pz});
+      EXPECT_EQ(count, reverse == directed.end() ? 0 : reverse->second)
+          << (detail == Detail::full ? "full" : "far") << " edge " << px << "," << py << "," << pz
+          << " -> " << qx << "," << qy << "," << qz;
+    }
+    EXPECT_GT(volume_m3, 0.0);
+  }
+}
+
 TEST_P(AircraftMesh, IsSymmetricAboutTheBodyXzPlane) {
   // every vertex has a mirror image (y -> -y) somewhere in the mesh
   for (const MeshVertex& v : mesh.vertices) {
