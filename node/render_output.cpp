@@ -43,7 +43,7 @@ RenderWorker::RenderWorker(const RenderOptions& options)
     video_ = std::make_unique<render::VideoWriter>(*options.video, options.width, options.height,
                                                    options.fps);
   }
-  sink_ = [this, dir = options.dir](const render::Image& frame) {
+  sink_ = [this, dir = options.dir](const render::Image& frame, const render::CameraSpec&) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06llu.png",
                   static_cast<unsigned long long>(++number_));
@@ -74,7 +74,8 @@ void RenderWorker::finish() {
   }
 }
 
-bool RenderWorker::offer(const render::WorldSnapshot& world) {
+bool RenderWorker::offer(const render::WorldSnapshot& world,
+                         std::vector<render::CameraSpec> cameras) {
   {
     std::lock_guard lock(mutex_);
     if (busy_ || has_pending_ || stopping_) {
@@ -82,6 +83,8 @@ bool RenderWorker::offer(const render::WorldSnapshot& world) {
       return false;
     }
     pending_ = world;
+    pending_cameras_ = std::move(cameras);
+    if (pending_cameras_.empty()) pending_cameras_.push_back(world.camera);
     has_pending_ = true;
   }
   wake_.notify_one();
@@ -95,18 +98,24 @@ std::uint64_t RenderWorker::frames_written() const {
 
 void RenderWorker::draw_loop() {
   render::WorldSnapshot world;
+  std::vector<render::CameraSpec> cameras;
   while (true) {
     {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, [this] { return has_pending_ || stopping_; });
       if (!has_pending_) return;
       std::swap(world, pending_);
+      std::swap(cameras, pending_cameras_);
       has_pending_ = false;
       busy_ = true;
     }
-    // one frame: draw it and hand it on; a failure stops the drawing, not the run
+    // one frame from each camera: draw it and hand it on; a failure stops the drawing, not the
+    // run
     try {
-      sink_(renderer_->render(world));
+      for (const render::CameraSpec& camera : cameras) {
+        world.camera = camera;
+        sink_(renderer_->render(world), camera);
+      }
     } catch (const std::exception& e) {
       spdlog::error("rendering stopped: {}", e.what());
       std::lock_guard lock(mutex_);
@@ -116,7 +125,7 @@ void RenderWorker::draw_loop() {
     }
     std::lock_guard lock(mutex_);
     busy_ = false;
-    ++written_;
+    written_ += cameras.size();
   }
 }
 

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "render/renderer.hpp"
 #include "render/snapshot.hpp"
@@ -35,8 +36,9 @@ inline constexpr int kMaxFrameSidePixels = 8192;
 // else.
 std::pair<int, int> parse_size(const std::string& text);
 
-// What the drawing thread does with each frame it drew, on that thread; a throw stops the drawing.
-using FrameSink = std::function<void(const render::Image&)>;
+// What the drawing thread does with each frame it drew, and the camera it was drawn from, on
+// that thread; a throw stops the drawing.
+using FrameSink = std::function<void(const render::Image&, const render::CameraSpec&)>;
 
 class RenderWorker {
  public:
@@ -50,8 +52,9 @@ class RenderWorker {
   RenderWorker(const RenderWorker&) = delete;
   RenderWorker& operator=(const RenderWorker&) = delete;
 
-  // Hands over a snapshot without waiting; false (and counted) when the thread is still busy.
-  bool offer(const render::WorldSnapshot& world);
+  // Hands over a snapshot without waiting, to be drawn once from each camera (from its own when
+  // none are given); false (and counted) when the thread is still busy.
+  bool offer(const render::WorldSnapshot& world, std::vector<render::CameraSpec> cameras = {});
 
   // Draws the frame in hand, joins the thread and closes the video; later offers are skipped.
   void finish();
@@ -68,7 +71,8 @@ class RenderWorker {
   std::unique_ptr<render::VideoWriter> video_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  render::WorldSnapshot pending_;  // guarded by mutex_
+  render::WorldSnapshot pending_;                // guarded by mutex_
+  std::vector<render::CameraSpec> pending_cameras_;  // guarded by mutex_
   bool has_pending_ = false, busy_ = false, stopping_ = false;
   std::uint64_t written_ = 0;  // guarded by mutex_
   std::uint64_t skipped_ = 0;  // frame loop only

@@ -7,6 +7,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -157,6 +158,9 @@ class WebSession : public std::enable_shared_from_this<WebSession> {
     });
   }
 
+  // the server's name for this session
+  std::uintptr_t key() const { return reinterpret_cast<std::uintptr_t>(this); }
+
   // queues a message; false (the caller counts it) when the client is that far behind
   bool send(std::shared_ptr<const std::string> message, bool binary) {
     if (!open_ || queue_.size() >= kMaxQueuedMessages) return false;
@@ -170,8 +174,6 @@ class WebSession : public std::enable_shared_from_this<WebSession> {
     std::shared_ptr<const std::string> bytes;
     bool binary;
   };
-
-  std::uintptr_t key() const { return reinterpret_cast<std::uintptr_t>(this); }
 
   void read() {
     ws_.async_read(buffer_, [self = shared_from_this()](const beast::error_code& ec, std::size_t) {
@@ -390,9 +392,11 @@ WebServer::WebServer(asio::io_context& io, Node& node, const WebOptions& options
                      ": cannot listen: " + ec.message());
   }
   render_ = std::make_unique<RenderWorker>(
-      options.width, options.height, [this](const render::Image& frame) {
+      options.width, options.height,
+      [this](const render::Image& frame, const render::CameraSpec& camera) {
         auto jpeg = std::make_shared<const std::string>(jpeg_of(frame));
-        asio::post(io_, [this, jpeg] { broadcast(jpeg, true); });
+        const PageView view{camera.view, camera.tower_target_id};
+        asio::post(io_, [this, jpeg, view] { send_frame(jpeg, view); });
       });
   spdlog::info("web seat on http://{}:{}/{}", options.address, port(),
                options.token ? " (with a token)" : "");
@@ -530,14 +534,15 @@ bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
     } catch (const InputError&) {
       return false;  // a cockpit with nobody in it
     }
-    world_view_.set_view(*v);
+    views_[session].view = *v;
+    send_view(session);
     return true;
   }
 
   // {"select": {"site": s, "application": a, "entity": e}} or {"select": null}: the tower follows
   if (const auto select = message.find("select"); select != message.end()) {
     if (select->is_null()) {
-      world_view_.set_tower_target(std::nullopt);
+      views_[session].tower_target_id.reset();
       return true;
     }
     const auto site = number_in(*select, "site", 0, 65535);
@@ -554,7 +559,7 @@ bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
         snapshot_id = static_cast<std::uint64_t>(node_.flight().setup(i).initial.id);
       }
     }
-    world_view_.set_tower_target(snapshot_id);
+    views_[session].tower_target_id = snapshot_id;
     return true;
   }
 
@@ -598,6 +603,7 @@ bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
 }
 
 void WebServer::release(std::uintptr_t session) {
+  views_.erase(session);
   for (std::size_t i = 0; i < pilots_.size(); ++i) {
     if (pilots_[i] != session) continue;
     pilots_[i].reset();
@@ -609,18 +615,37 @@ void WebServer::release(std::uintptr_t session) {
 void WebServer::add_session(const std::shared_ptr<WebSession>& session) {
   std::erase_if(sessions_, [](const std::weak_ptr<WebSession>& s) { return s.expired(); });
   sessions_.push_back(session);
+  views_[session->key()] = {.view = options_.view, .tower_target_id = std::nullopt};
+  send_view(session->key());
 }
 
-void WebServer::broadcast(std::shared_ptr<const std::string> message, bool binary) {
+void WebServer::broadcast(std::shared_ptr<const std::string> message) {
   for (const std::weak_ptr<WebSession>& weak : sessions_) {
     const std::shared_ptr<WebSession> s = weak.lock();
     if (!s) continue;
-    const bool sent = s->send(message, binary);
-    if (binary) {
-      ++(sent ? counters_.frames_sent : counters_.frames_dropped);
-    } else {
-      ++(sent ? counters_.updates_sent : counters_.updates_dropped);
-    }
+    ++(s->send(message, false) ? counters_.updates_sent : counters_.updates_dropped);
+  }
+}
+
+void WebServer::send_frame(const std::shared_ptr<const std::string>& jpeg, const PageView& view) {
+  for (const std::weak_ptr<WebSession>& weak : sessions_) {
+    const std::shared_ptr<WebSession> s = weak.lock();
+    if (!s) continue;
+    const auto asked = views_.find(s->key());
+    if (asked == views_.end() || asked->second != view) continue;
+    ++(s->send(jpeg, true) ? counters_.frames_sent : counters_.frames_dropped);
+  }
+}
+
+void WebServer::send_view(std::uintptr_t session) {
+  // {"type": "view", "view": "map"}: the view of the frames this page gets from now on
+  const auto view = views_.find(session);
+  if (view == views_.end()) return;
+  const auto message = std::make_shared<const std::string>(
+      json_text({{"type", "view"}, {"view", render::view_name(view->second.view)}}));
+  for (const std::weak_ptr<WebSession>& weak : sessions_) {
+    const std::shared_ptr<WebSession> s = weak.lock();
+    if (s && s->key() == session) s->send(message, false);
   }
 }
 
@@ -628,11 +653,8 @@ void WebServer::push_update() {
   std::erase_if(sessions_, [](const std::weak_ptr<WebSession>& s) { return s.expired(); });
   if (!sessions_.empty()) {
     const double now = unix_now_s();
-    const Json update = {{"type", "entities"},
-                         {"unix_s", now},
-                         {"view", render::view_name(world_view_.view())},
-                         {"entities", entities(now)}};
-    broadcast(std::make_shared<const std::string>(json_text(update)), false);
+    const Json update = {{"type", "entities"}, {"unix_s", now}, {"entities", entities(now)}};
+    broadcast(std::make_shared<const std::string>(json_text(update)));
   }
   update_timer_.expires_after(kUpdatePeriod);
   update_timer_.async_wait([this](const boost::system::error_code& ec) {
@@ -641,10 +663,32 @@ void WebServer::push_update() {
 }
 
 void WebServer::offer_frame() {
-  // a frame only for someone to see; the drawing thread skips it when still busy
-  if (!sessions_.empty()) {
-    render_->offer(world_view_.update(node_.flight().fleet().time_s(), node_.flight(),
-                                      &node_.entities(), node_.plane()));
+  // a frame in each view some page asks for, up to kMaxViewsPerFrame (the views take turns
+  // beyond that); the drawing thread skips the tick when still busy
+  std::vector<PageView> distinct;
+  for (const auto& [session, view] : views_) {
+    if (std::find(distinct.begin(), distinct.end(), view) == distinct.end())
+      distinct.push_back(view);
+  }
+  if (!distinct.empty()) {
+    // a fixed order (the map's is not), so that the turns go round every view
+    const auto order = [](const PageView& a, const PageView& b) {
+      return std::pair(static_cast<int>(a.view), a.tower_target_id) <
+             std::pair(static_cast<int>(b.view), b.tower_target_id);
+    };
+    std::sort(distinct.begin(), distinct.end(), order);
+    const render::WorldSnapshot& world = world_view_.update(
+        node_.flight().fleet().time_s(), node_.flight(), &node_.entities(), node_.plane());
+    std::vector<render::CameraSpec> cameras;
+    const std::size_t count = std::min(distinct.size(), kMaxViewsPerFrame);
+    for (std::size_t k = 0; k < count; ++k) {
+      const PageView& view = distinct[(view_turn_ + k) % distinct.size()];
+      render::CameraSpec camera = world.camera;
+      camera.view = view.view;
+      camera.tower_target_id = view.tower_target_id;
+      cameras.push_back(camera);
+    }
+    if (render_->offer(world, std::move(cameras))) view_turn_ = (view_turn_ + count) % distinct.size();
   }
   frame_timer_.expires_after(std::chrono::duration_cast<asio::steady_timer::duration>(
       std::chrono::duration<double>(1.0 / options_.fps)));

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "node/json_text.hpp"
@@ -60,13 +61,23 @@ inline constexpr std::size_t kMaxQueuedMessages = 4;
 inline constexpr double kMaxInputsPerSecond = 100.0;
 // Largest message a client may send, bytes; a larger one closes its WebSocket.
 inline constexpr std::size_t kMaxInputMessageBytes = 4096;
+// Distinct views drawn for one frame tick; when the pages ask for more, they take turns.
+inline constexpr std::size_t kMaxViewsPerFrame = 4;
+
+// The frames one page asks for: its view and, for the tower, the entity it follows (a snapshot
+// id, see WorldView::update), or none: down the runway.
+struct PageView {
+  render::View view = render::View::cockpit;
+  std::optional<std::uint64_t> tower_target_id;
+  bool operator==(const PageView&) const = default;
+};
 
 class WebSession;
 
 class WebServer {
  public:
-  // Binds and listens on the node's event loop; pushes entities at 10 Hz and frames at --fps to
-  // each WebSocket. Throws UsageError when the address cannot be bound, render::Error when the
+  // Binds and listens on the node's event loop; pushes entities at 10 Hz to each WebSocket and
+  // frames at --fps, each page's in the view it asks for (all drawn on one thread). Throws UsageError when the address cannot be bound, render::Error when the
   // renderer cannot be made.
   WebServer(boost::asio::io_context& io, Node& node, const WebOptions& options);
   ~WebServer();
@@ -96,7 +107,9 @@ class WebServer {
   void accept();
   void push_update();
   void offer_frame();
-  void broadcast(std::shared_ptr<const std::string> message, bool binary);
+  void broadcast(std::shared_ptr<const std::string> message);
+  void send_frame(const std::shared_ptr<const std::string>& jpeg, const PageView& view);
+  void send_view(std::uintptr_t session);
   Json entities(double unix_s) const;
 
   boost::asio::io_context& io_;
@@ -108,6 +121,8 @@ class WebServer {
   std::unique_ptr<RenderWorker> render_;
   std::shared_ptr<const char> ticket_;
   std::vector<std::weak_ptr<WebSession>> sessions_;
+  std::unordered_map<std::uintptr_t, PageView> views_;  // per open WebSocket session
+  std::size_t view_turn_ = 0;  // the first of the distinct views drawn next, when they take turns
   std::vector<std::optional<std::uintptr_t>> pilots_;  // per local aircraft: the session flying it
   WebCounters counters_;
 };

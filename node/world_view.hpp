@@ -30,12 +30,6 @@ class WorldView {
 
   // The world now: every local aircraft (the first piloted one is the camera's) and every
   // remote entity, if a table is given, converted into the plane's NED frame.
-  // The camera of the snapshots from now on.
-  void set_view(render::View view) { world_.camera.view = view; }
-  render::View view() const { return world_.camera.view; }
-  // The entity the tower view follows (a snapshot id, see update()), or none: down the runway.
-  void set_tower_target(std::optional<std::uint64_t> id) { world_.camera.tower_target_id = id; }
-
   const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
                                       const EntityTable* remote, const dyn::TangentPlane& plane);
 

@@ -112,10 +112,13 @@ function connect() {
       return;
     }
     const update = JSON.parse(event.data);
+    // the view of this page's frames: the command line's at first, then the one it chose
+    if (update.type === "view") {
+      if (document.activeElement !== $("view")) $("view").value = update.view;
+      return;
+    }
     if (update.type !== "entities") return;
     entities = update.entities;
-    // the frames' view, whoever chose it (the command line, this page or another)
-    if (document.activeElement !== $("view")) $("view").value = update.view;
     map.update(entities);
     renderTable();
   });

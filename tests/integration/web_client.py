@@ -8,6 +8,7 @@ import math
 import os
 import socket
 import struct
+import subprocess
 import urllib.error
 import urllib.request
 
@@ -46,6 +47,28 @@ def jpeg_size(data):
             return width, height
         i += 2 + length
     return None
+
+
+def jpeg_top_colour(data, band=0.15):
+    """Mean (r, g, b), 0..255, of the top `band` of a JPEG's rows, decoded by djpeg
+    (libjpeg-turbo-progs): an oracle apart from the server's own libjpeg-turbo calls' results."""
+    ppm = subprocess.run(["djpeg", "-pnm"], input=data, capture_output=True, check=True).stdout
+    fields, rest = [], ppm
+    while len(fields) < 4:  # P6, width, height, maximum; each after white space
+        rest = rest.lstrip()
+        end = next(i for i, c in enumerate(rest) if chr(c).isspace())
+        fields.append(rest[:end])
+        rest = rest[end:]
+    if fields[0] != b"P6" or fields[3] != b"255":
+        raise AssertionError(f"djpeg gave no 8-bit colour image: {fields}")
+    width, height = int(fields[1]), int(fields[2])
+    pixels = rest[1:]
+    rows = max(1, int(band * height))
+    sums = [0, 0, 0]
+    for i in range(0, rows * width * 3, 3):
+        for c in range(3):
+            sums[c] += pixels[i + c]
+    return tuple(v / (rows * width) for v in sums)
 
 
 class WebSocket:
@@ -137,15 +160,25 @@ class WebSocket:
             if b0 & 0x80:  # FIN
                 return message_opcode, message
 
-    def next_update(self, limit=100):
-        """The next entities update (JSON) from the server, skipping frames."""
+    def next_text(self, kind, limit=100):
+        """The next text message (JSON) of type `kind` from the server, skipping the others."""
         for _ in range(limit):
             opcode, payload = self.recv()
             if opcode == TEXT:
-                return json.loads(payload)
+                message = json.loads(payload)
+                if message.get("type") == kind:
+                    return message
             if opcode == CLOSE:
                 raise ConnectionError("closed by the server")
-        raise AssertionError("no update among the messages")
+        raise AssertionError(f"no {kind} message among the messages")
+
+    def next_update(self, limit=100):
+        """The next entities update from the server."""
+        return self.next_text("entities", limit)
+
+    def next_view(self, limit=100):
+        """The view the server says this client's frames are in, from its next view message."""
+        return self.next_text("view", limit)["view"]
 
     def next_frame(self, limit=100):
         for _ in range(limit):

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """`disnode run --web` from a plain client: the page and its modules, GET /api/entities (every
 field, latitude/longitude/height checked against the NED position by the test's own geodesy)
-and /api/summary (the keys of summary.json, live); the WebSocket's updates and JPEG frames; bad
+and /api/summary (the keys of summary.json, live); the WebSocket's updates and JPEG frames,
+each client's in the view it asked for (two clients, two views, told apart by djpeg's pixels); bad
 input (garbage, out-of-range values, an oversized and a half-open message), counted and
 survived; a thousand connections opened and dropped; a client that never reads; a flood of
 input, throttled; the stick flying the piloted aircraft (q and theta rise in local.csv, the
@@ -26,6 +27,7 @@ IDLE_GROUP = "239.78.13.2"
 DURATION_S = 32.0
 MAX_LATE_FRACTION = 0.02
 BUSY_FRACTION = 0.01
+GREEN_OVER_BLUE = 10  # of 255: grass is greener than blue, the sky bluer than green
 ENTITY_FIELDS = ("id", "marking", "entity_type", "force", "local", "position_ned_m",
                  "latitude_deg", "longitude_deg", "height_m", "heading_deg", "pitch_deg",
                  "roll_deg", "speed_mps", "dr_algorithm", "pdus", "seconds_since_heard")
@@ -47,6 +49,32 @@ def wait_http(port, node, timeout_s=10):
 
 def web_counters(port):
     return get_json(port, "/api/summary")["web"]
+
+
+def check_views(checks, ws):
+    """Each client its own view: one asks for the map, another for the chase view, and each gets
+    frames of its own, told apart by their pixels (ground at the top of the map, sky at the top
+    of the chase view)."""
+    other = WebSocket(WEB_PORT)
+    checks.check(other.next_view() == "cockpit", "a new client's frames start in --view",
+                 "cockpit (the default)")
+    ws.send_json({"view": "map"})
+    checks.check(ws.next_view() == "map", "a client chooses its view")
+    other.send_json({"view": "chase"})
+    checks.check(other.next_view() == "chase", "and another client another")
+
+    def tops(client):
+        for _ in range(4):  # frames drawn before the change may still be on their way
+            client.next_frame()
+        return [web_client.jpeg_top_colour(client.next_frame()) for _ in range(3)]
+
+    mine, theirs = tops(ws), tops(other)
+    ground = all(g > b + GREEN_OVER_BLUE for _, g, b in mine)
+    sky = all(b > g + GREEN_OVER_BLUE for _, g, b in theirs)
+    shown = lambda colours: ", ".join("rgb(%.0f %.0f %.0f)" % c for c in colours)
+    checks.check(ground and sky, "two clients in two views get different frames: each its own",
+                 f"map tops {shown(mine)}; chase tops {shown(theirs)}")
+    other.close()
 
 
 def check_refusals(checks, exercise):
@@ -269,9 +297,7 @@ def body(checks):
         if ws.recv()[0] == web_client.BINARY:
             count += 1
     checks.check(20 <= count <= 34, "frames come at --fps (15 a second)", f"{count} in 2 s")
-    ws.send_json({"view": "map"})
-    checks.check(any(ws.next_update()["view"] == "map" for _ in range(5)),
-                 "the page chooses the view")
+    check_views(checks, ws)
 
     check_bad_input(checks, ws)
     half = WebSocket(WEB_PORT)
