@@ -46,6 +46,7 @@ PORTS = {
     "sweep_live": ("239.78.12.1", 23520),
     "web": ("239.78.13.1", 23530),
     "web_browser": ("239.78.16.1", 23560),
+    "web_firefox": ("239.78.17.1", 23570),
 }
 
 FRAME_S = 1.0 / 60  # disnode run's default frame period

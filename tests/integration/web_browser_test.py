@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""The web seat in a real browser: headless Chromium, driven over the DevTools protocol, opens
-the page of `disnode run --web` on 127.0.0.1 while a second node flies. The page loads and lists
-the second node's aircraft, shows a rendered frame that is not blank and changes over time, and
-a held Down arrow pitches the piloted aircraft up: q and theta rise in its local.csv and the peer
-sees the pitch-up in its remote.csv. Skipped (77) when chromium is not installed. With
---screenshot FILE, a JPEG screenshot of the page is kept there (docs/images/web-seat.jpg)."""
+"""The web seat in a real browser: headless Chromium driven over the DevTools protocol, or (with
+--browser firefox) headless Firefox ESR driven over WebDriver BiDi, opens the page of `disnode
+run --web` on 127.0.0.1 while a second node flies. The page loads and lists the second node's
+aircraft, shows a rendered frame that is not blank and changes over time, and a held Down arrow
+pitches the piloted aircraft up: q and theta rise in its local.csv and the peer sees the
+pitch-up in its remote.csv. Skipped (77) when the browser is not installed. With --screenshot
+FILE, a JPEG screenshot of the page is kept there (docs/images/web-seat.jpg)."""
 
 import base64
 import json
@@ -19,7 +20,13 @@ import harness
 import web_client
 from web_client import WebSocket
 
-GROUP, PORT = harness.PORTS["web_browser"]
+BROWSER = "chromium"
+if "--browser" in sys.argv:  # not one of harness's options: taken off before it parses
+    at = sys.argv.index("--browser")
+    BROWSER = sys.argv[at + 1]
+    del sys.argv[at:at + 2]
+TEST_NAME = "web_browser" if BROWSER == "chromium" else f"web_{BROWSER}"
+GROUP, PORT = harness.PORTS[TEST_NAME]
 WEB_PORT = PORT + 5
 DURATION_S = 30.0
 NETWORK = {"group": GROUP, "port": PORT, "interface": "127.0.0.1", "ttl": 0}
@@ -29,6 +36,32 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-back
                   "--disable-component-update", "--disable-sync", "--no-first-run",
                   "--remote-debugging-address=127.0.0.1", "--remote-debugging-port=0",
                   "--window-size=1400,1100"]
+# Firefox reaches nothing beyond this machine: every other address goes to a proxy on a closed
+# loopback port, and the services that call home (updates, telemetry, remote settings and
+# experiments, safe browsing, captive-portal and connectivity checks, DNS prefetch and DNS over
+# HTTPS, push, WebRTC) are off
+FIREFOX_PREFS = {
+    "network.proxy.type": 1, "network.proxy.share_proxy_settings": True,
+    "network.proxy.http": "127.0.0.1", "network.proxy.http_port": 9,
+    "network.proxy.ssl": "127.0.0.1", "network.proxy.ssl_port": 9,
+    "network.proxy.no_proxies_on": "", "network.proxy.allow_hijacking_localhost": False,
+    "network.dns.forceResolve": "127.0.0.1", "network.dns.disablePrefetch": True, "network.predictor.enabled": False,
+    "network.prefetch-next": False, "network.http.speculative-parallel-limit": 0,
+    "network.trr.mode": 5, "network.captive-portal-service.enabled": False,
+    "network.connectivity-service.enabled": False, "app.update.disabledForTesting": True,
+    "app.update.auto": False, "services.settings.server": "http://127.0.0.1:9/",
+    "toolkit.telemetry.enabled": False, "toolkit.telemetry.unified": False,
+    "datareporting.policy.dataSubmissionEnabled": False,
+    "datareporting.healthreport.uploadEnabled": False,
+    "browser.safebrowsing.malware.enabled": False, "browser.safebrowsing.phishing.enabled": False,
+    "browser.safebrowsing.downloads.enabled": False, "browser.safebrowsing.update.enabled": False,
+    "extensions.update.enabled": False, "extensions.getAddons.cache.enabled": False,
+    "browser.search.update": False, "media.peerconnection.enabled": False,
+    "dom.push.connection.enabled": False, "browser.startup.page": 0,
+    "browser.newtabpage.enabled": False, "browser.shell.checkDefaultBrowser": False,
+    "messaging-system.rsexperimentloader.enabled": False, "app.normandy.enabled": False,
+    "app.shield.optoutstudies.enabled": False,
+}
 SCREENSHOT = None
 if "--screenshot" in sys.argv:  # not one of harness's options: taken off before it parses
     at = sys.argv.index("--screenshot")
@@ -76,19 +109,102 @@ class DevTools:
                     raise RuntimeError(f"{method}: {reply['error']}")
                 return reply["result"]
 
+    def navigate(self, url):
+        self.call("Page.enable")
+        self.call("Runtime.enable")
+        self.call("Page.navigate", url=url)
+
     def evaluate(self, expression):
         result = self.call("Runtime.evaluate", expression=expression, returnByValue=True)
         return result["result"].get("value")
 
-    def key(self, kind, key, code):
-        self.call("Input.dispatchKeyEvent", type=kind, key=key, code=code,
-                  windowsVirtualKeyCode=40 if key == "ArrowDown" else 0)
+    def arrow_down(self, pressed):
+        self.call("Input.dispatchKeyEvent", type="keyDown" if pressed else "keyUp",
+                  key="ArrowDown", code="ArrowDown", windowsVirtualKeyCode=40)
+
+    def screenshot(self, jpeg=False):
+        """Base64 of a PNG (or JPEG) of the page."""
+        options = {"format": "jpeg", "quality": 70} if jpeg else {"format": "png"}
+        return self.call("Page.captureScreenshot", **options)["data"]
+
+    def close(self):
+        self.ws.close()
+
+
+class Bidi:
+    """Commands to Firefox's first tab over WebDriver BiDi."""
+
+    ARROW_DOWN = "\ue015"  # the WebDriver key code
+
+    def __init__(self, port):
+        self.ws = WebSocket(port, "/session", timeout_s=30)
+        if not self.ws.open:
+            raise RuntimeError(f"WebDriver BiDi WebSocket refused: {self.ws.status}")
+        self.next_id = 0
+        self.call("session.new", capabilities={})
+        self.context = self.call("browsingContext.getTree")["contexts"][0]["context"]
+
+    def call(self, method, **params):
+        self.next_id += 1
+        self.ws.send_json({"id": self.next_id, "method": method, "params": params})
+        while True:
+            _, payload = self.ws.recv()
+            reply = json.loads(payload)
+            if reply.get("id") == self.next_id:
+                if reply.get("type") == "error":
+                    raise RuntimeError(f"{method}: {reply.get('error')}: {reply.get('message')}")
+                return reply["result"]
+
+    def navigate(self, url):
+        self.call("browsingContext.navigate", context=self.context, url=url, wait="complete")
+
+    def evaluate(self, expression):
+        # through JSON, so that the value comes back as plain data
+        result = self.call("script.evaluate", expression=f"JSON.stringify({expression})",
+                           target={"context": self.context}, awaitPromise=False)
+        value = result["result"]
+        if result.get("type") == "exception" or value.get("type") != "string":
+            return None
+        return json.loads(value["value"])
+
+    def arrow_down(self, pressed):
+        action = {"type": "keyDown" if pressed else "keyUp", "value": self.ARROW_DOWN}
+        self.call("input.performActions", context=self.context,
+                  actions=[{"type": "key", "id": "keyboard", "actions": [action]}])
+
+    def screenshot(self, jpeg=False):
+        """Base64 of a PNG (or JPEG) of the page."""
+        options = {"format": {"type": "image/jpeg", "quality": 0.7}} if jpeg else {}
+        return self.call("browsingContext.captureScreenshot", context=self.context,
+                         **options)["data"]
+
+    def close(self):
+        self.ws.close()
+
+
+def start_firefox(checks, profile):
+    """Firefox ESR on a fresh profile; (process, the page)."""
+    firefox = shutil.which("firefox-esr") or shutil.which("firefox")
+    lines = [f"user_pref({json.dumps(k)}, {json.dumps(v)});" for k, v in FIREFOX_PREFS.items()]
+    (Path(profile) / "user.js").write_text("\n".join(lines) + "\n")
+    log = open(checks.work / "firefox.txt", "wb")
+    process = subprocess.Popen([firefox, "--headless", "--no-remote", "--profile", profile,
+                                "--remote-debugging-port", "0", "--window-size", "1400,1100",
+                                "about:blank"], stdout=log, stderr=subprocess.STDOUT)
+    server = Path(profile) / "WebDriverBiDiServer.json"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and process.poll() is None:
+        try:
+            return process, Bidi(json.loads(server.read_text())["ws_port"])
+        except (OSError, ValueError, KeyError):
+            time.sleep(0.2)
+    process.kill()
+    raise RuntimeError("firefox did not open its WebDriver BiDi port")
 
 
 def start_chromium(checks, profile):
+    """Chromium on a fresh profile; (process, the page)."""
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    if chromium is None:
-        harness.skip("chromium is not installed (scripts/setup installs it)")
     log = open(checks.work / "chromium.txt", "wb")
     process = subprocess.Popen([chromium, *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
                                 "about:blank"], stdout=log, stderr=subprocess.STDOUT)
@@ -96,7 +212,7 @@ def start_chromium(checks, profile):
     deadline = time.monotonic() + 30
     while time.monotonic() < deadline and process.poll() is None:
         if active.exists() and len(active.read_text().splitlines()) >= 2:
-            return process, int(active.read_text().splitlines()[0])
+            return process, DevTools(page_target(int(active.read_text().splitlines()[0])))
         time.sleep(0.1)
     process.kill()
     raise RuntimeError("chromium did not open its DevTools port")
@@ -111,8 +227,11 @@ def page_target(port):
 
 def body(checks):
     harness.require_loopback_multicast(GROUP, PORT)
-    if shutil.which("chromium") is None and shutil.which("chromium-browser") is None:
-        harness.skip("chromium is not installed (scripts/setup installs it)")
+    if BROWSER not in BROWSERS:
+        raise ValueError(f"--browser {BROWSER}: chromium or firefox")
+    names, start = BROWSERS[BROWSER]
+    if not any(shutil.which(n) for n in names):
+        harness.skip(f"{names[0]} is not installed (scripts/setup installs it)")
     ex = harness.EXERCISES
     seat_file = harness.write_exercise(ex / "node_a.toml", checks.work / "seat.toml",
                                        network={**NETWORK, "site": 1}, aircraft=[PILOTED])
@@ -126,13 +245,10 @@ def body(checks):
     if not checks.check(started and peer.wait_started(), "both nodes start"):
         return
 
-    profile = tempfile.mkdtemp(prefix="disnode-chromium-")
-    chromium, devtools_port = start_chromium(checks, profile)
+    profile = tempfile.mkdtemp(prefix=f"disnode-{BROWSER}-")
+    browser, page = start(checks, profile)
     try:
-        page = DevTools(page_target(devtools_port))
-        page.call("Page.enable")
-        page.call("Runtime.enable")
-        page.call("Page.navigate", url=f"http://127.0.0.1:{WEB_PORT}/")
+        page.navigate(f"http://127.0.0.1:{WEB_PORT}/")
 
         # the page lists the second node's aircraft
         markings = []
@@ -165,35 +281,38 @@ def body(checks):
                      "the page shows a rendered frame, not blank", str(first))
         checks.check(second is not None and first is not None and second["hash"] != first["hash"],
                      "the frame changes over time", f"{first} then {second}")
-        shots = [page.call("Page.captureScreenshot", format="png")["data"] for _ in range(2)]
+        shots = [page.screenshot() for _ in range(2)]
         checks.check(all(len(s) > 20000 for s in shots),
                      "the page's screenshot is not blank", f"{[len(s) for s in shots]} base64 bytes")
         if SCREENSHOT is not None:  # small, for the docs
-            shot = page.call("Page.captureScreenshot", format="jpeg", quality=70)["data"]
-            SCREENSHOT.write_bytes(base64.b64decode(shot))
+            SCREENSHOT.write_bytes(base64.b64decode(page.screenshot(jpeg=True)))
 
         # a held Down arrow: stick back, nose up
         time.sleep(1.0)
         start = time.time()
-        page.key("keyDown", "ArrowDown", "ArrowDown")
+        page.arrow_down(True)
         time.sleep(3.0)
-        page.key("keyUp", "ArrowDown", "ArrowDown")
+        page.arrow_down(False)
         released = time.time()
         flown_by = page.evaluate("[...document.querySelectorAll('#controls tr')]"
                                  ".map(r => r.textContent).join(' | ')")
         checks.check("a page" in (flown_by or ""), "the page flies the aircraft", str(flown_by))
-        page.ws.close()
+        page.close()
     finally:
-        chromium.terminate()
+        browser.terminate()
         try:
-            chromium.wait(timeout=10)
+            browser.wait(timeout=10)
         except subprocess.TimeoutExpired:
-            chromium.kill()
+            browser.kill()
         shutil.rmtree(profile, ignore_errors=True)
 
     checks.check(harness.wait_all([node, peer], timeout_s=DURATION_S + 20) == [0, 0],
                  "the nodes exit 0")
     web_client.check_pitch_up(checks, node, peer, start, released, "the held key")
 
+# each browser: the names of its program, and how to start it
+BROWSERS = {"chromium": (("chromium", "chromium-browser"), start_chromium),
+            "firefox": (("firefox-esr", "firefox"), start_firefox)}
+
 if __name__ == "__main__":
-    harness.run_test("web_browser", __doc__, body)
+    harness.run_test(TEST_NAME, __doc__, body)
