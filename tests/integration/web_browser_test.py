@@ -32,8 +32,12 @@ DURATION_S = 30.0
 NETWORK = {"group": GROUP, "port": PORT, "interface": "127.0.0.1", "ttl": 0}
 PILOTED = {"id": 1, "status": 0, "position_ned_m": [0.0, 0.0, -1000.0], "airspeed_mps": 150.0,
            "attitude_deg": [0.0, 0.0, 0.0], "trim": True, "marking": "SEAT 1"}
+# Chromium reaches nothing beyond this machine either: no name resolves but 127.0.0.1 (so no DNS
+# query leaves), and other addresses go to a proxy on a closed loopback port
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                   "--disable-component-update", "--disable-sync", "--no-first-run",
+                  "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE 127.0.0.1",
+                  "--proxy-server=127.0.0.1:9",
                   "--remote-debugging-address=127.0.0.1", "--remote-debugging-port=0",
                   "--window-size=1400,1100"]
 # Firefox reaches nothing beyond this machine: every other address goes to a proxy on a closed
