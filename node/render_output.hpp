@@ -71,7 +71,7 @@ class RenderWorker {
   std::unique_ptr<render::VideoWriter> video_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  render::WorldSnapshot pending_;                // guarded by mutex_
+  render::WorldSnapshot pending_;                    // guarded by mutex_
   std::vector<render::CameraSpec> pending_cameras_;  // guarded by mutex_
   bool has_pending_ = false, busy_ = false, stopping_ = false;
   std::uint64_t written_ = 0;  // guarded by mutex_

@@ -3,11 +3,11 @@
 #include <spdlog/spdlog.h>
 #include <turbojpeg.h>
 
+#include <algorithm>
 #include <boost/asio/post.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -688,7 +688,8 @@ void WebServer::offer_frame() {
       camera.tower_target_id = view.tower_target_id;
       cameras.push_back(camera);
     }
-    if (render_->offer(world, std::move(cameras))) view_turn_ = (view_turn_ + count) % distinct.size();
+    if (render_->offer(world, std::move(cameras)))
+      view_turn_ = (view_turn_ + count) % distinct.size();
   }
   frame_timer_.expires_after(std::chrono::duration_cast<asio::steady_timer::duration>(
       std::chrono::duration<double>(1.0 / options_.fps)));

@@ -77,8 +77,8 @@ class WebSession;
 class WebServer {
  public:
   // Binds and listens on the node's event loop; pushes entities at 10 Hz to each WebSocket and
-  // frames at --fps, each page's in the view it asks for (all drawn on one thread). Throws UsageError when the address cannot be bound, render::Error when the
-  // renderer cannot be made.
+  // frames at --fps, each page's in the view it asks for (all drawn on one thread). Throws
+  // UsageError when the address cannot be bound, render::Error when the renderer cannot be made.
   WebServer(boost::asio::io_context& io, Node& node, const WebOptions& options);
   ~WebServer();
   WebServer(const WebServer&) = delete;

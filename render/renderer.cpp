@@ -119,8 +119,8 @@ std::vector<Vector2f> sky_polygon(const Eigen::Matrix3d& camera_to_ned, Vector2f
   const float c0 = -static_cast<float>(camera_to_ned(2, 0));
   const float cx = -tan_half.x() * static_cast<float>(camera_to_ned(2, 1));
   const float cy = tan_half.y() * static_cast<float>(camera_to_ned(2, 2));
-  const float per_px = std::hypot(2 * cx / static_cast<float>(width),
-                                  2 * cy / static_cast<float>(height));
+  const float per_px =
+      std::hypot(2 * cx / static_cast<float>(width), 2 * cy / static_cast<float>(height));
   const auto climb = [&](const Vector2f& p) {
     return c0 + cx * p.x() + cy * p.y() + margin_px * per_px;
   };
