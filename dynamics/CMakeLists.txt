@@ -2,11 +2,12 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(disnode_dynamics STATIC ${sources})
 add_library(disnode::dynamics ALIAS disnode_dynamics)
-target_include_directories(disnode_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(disnode_dynamics PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(disnode_dynamics PUBLIC Eigen3::Eigen)
 # dynamics/lanes.hpp passes GCC vectors of doubles only to always-inlined functions, so the
-# note that their calling convention differs with and without AVX does not apply
-target_compile_options(disnode_dynamics PUBLIC -Wno-psabi)
+# note that their calling convention differs with and without AVX does not apply (the build
+# tree only: there the tests include it; no installed header does)
+target_compile_options(disnode_dynamics PUBLIC $<BUILD_INTERFACE:-Wno-psabi>)
 # the flight model is built without floating-point contraction (no fused multiply-add: the top
 # level's -ffp-contract=off), so that its x86-64-v4, x86-64-v3 and baseline clones (model.cpp,
 # model_lanes.cpp), its portable build and an aircraft flown in a lane of advance_frame() get the
@@ -26,9 +27,10 @@ set_source_files_properties(model.cpp
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
   target_compile_options(disnode_dynamics PUBLIC -U__ARM_FEATURE_FMA)
 endif()
-# the kernel without x86 intrinsics and clones, as on other CPUs (dynamics/lanes.hpp)
+# the kernel without x86 intrinsics and clones, as on other CPUs (dynamics/lanes.hpp, which is
+# internal: the installed headers do not depend on it)
 if(DISNODE_PORTABLE_KERNEL)
-  target_compile_definitions(disnode_dynamics PUBLIC DISNODE_PORTABLE_KERNEL)
+  target_compile_definitions(disnode_dynamics PUBLIC $<BUILD_INTERFACE:DISNODE_PORTABLE_KERNEL>)
 endif()
 # ThreadSanitizer instruments the target_clones resolvers of model.cpp and model_lanes.cpp, which
 # the loader runs before TSan is set up (a crash at start); the model has no threads of its own,

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dynamics/model_lanes.hpp"
+
 namespace disnode::dyn {
 
 Fleet::Fleet(FleetOptions options) : options_(options) {}

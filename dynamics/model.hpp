@@ -18,7 +18,6 @@
 
 #include "dynamics/aircraft.hpp"
 #include "dynamics/atmosphere.hpp"
-#include "dynamics/lanes.hpp"
 #include "dynamics/orientation.hpp"
 
 namespace disnode::dyn {
@@ -159,24 +158,6 @@ Evaluation evaluate(const Airframe& airframe, const FrameInputs& inputs, Orienta
 // leaves the state as it was, when the step would make a number of it non-finite.
 bool heun_step(const Airframe& airframe, const FrameInputs& inputs, OrientationMethod method,
                bool renormalise, double dt_s, State& state);
-
-// Up to kLanes aircraft of one airframe, all carried by quaternions, for advance_frame().
-// Only the first count entries of each array are read (and the fleet fills only those, each
-// frame: so they are not cleared).
-struct LaneBatch {
-  int count = 0;                      // aircraft in the batch, 1..kLanes
-  State* states[kLanes];              // advanced in place
-  const FrameInputs* inputs[kLanes];  // each aircraft's air and controls
-  int substeps[kLanes];               // each aircraft's sub-steps this frame
-};
-
-// Advances the aircraft of a batch by one frame of frame_dt_s seconds, each in its own number of
-// Heun steps of frame_dt_s / substeps: the same bits as that many heun_step calls per aircraft
-// (quaternion method), with one instruction doing the work of all kLanes aircraft. An aircraft
-// stops, as heun_step would leave it, at a step that would make its state non-finite; bit i of
-// the result is set when aircraft i stopped so.
-unsigned advance_frame(const Airframe& airframe, const LaneBatch& batch, bool renormalise,
-                       double frame_dt_s);
 
 // Number of aero sub-steps in one frame at an airspeed (Fig. 16): ceil(timestep_factor * Vt),
 // at least 1 and at most kMaxSubsteps.

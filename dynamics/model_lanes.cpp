@@ -1,11 +1,11 @@
 // advance_frame(): the kernel of dynamics/model_kernel.hpp on kLanes aircraft at a time.
 
+#include "dynamics/model_lanes.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <utility>
 
-#include "dynamics/lanes.hpp"
-#include "dynamics/model.hpp"
 #include "dynamics/model_kernel.hpp"
 
 namespace disnode::dyn {

@@ -1,13 +1,15 @@
-# Networking, entity table, frame loop and the command line. The only folder that knows all.
+# The node: networking, the frame loop, the web seat and the offline tools (fly, sweep, plot...)
+# that `disnode` runs; dis/ is its DIS glue, cli/ its command line. The only folder that knows all.
+add_subdirectory(dis)
+
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
 add_library(disnode_node STATIC ${sources})
 add_library(disnode::node ALIAS disnode_node)
-target_include_directories(disnode_node PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(disnode_node PUBLIC disnode::pdu disnode::dynamics disnode::config
-                      disnode::render Boost::system spdlog::spdlog PkgConfig::PCAP PkgConfig::TURBOJPEG CLI11::CLI11
-                      nlohmann_json::nlohmann_json)
+target_include_directories(disnode_node PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(disnode_node PUBLIC disnode::dis disnode::config disnode::render Boost::system
+                      nlohmann_json::nlohmann_json
+                      PRIVATE spdlog::spdlog PkgConfig::PCAP PkgConfig::TURBOJPEG)
 
 # The files the program carries as text, so that it runs from anywhere: the Python scripts it
 # runs (the plots of `disnode plot`, the report of `disnode sweep`) and the web seat's page.
@@ -29,5 +31,4 @@ target_include_directories(disnode_node PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gene
 # Boost.Beast (node/web_server.cpp) with the standard string_view
 target_compile_definitions(disnode_node PRIVATE BOOST_BEAST_USE_STD_STRING_VIEW)
 
-add_executable(disnode main.cpp)
-target_link_libraries(disnode PRIVATE disnode::node)
+add_subdirectory(cli)

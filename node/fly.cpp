@@ -8,11 +8,11 @@
 #include <string>
 
 #include "config/exercise.hpp"
-#include "node/announcer.hpp"
+#include "config/text.hpp"
+#include "dis/announcer.hpp"
+#include "dis/dis_mapping.hpp"
 #include "node/csv_writer.hpp"
-#include "node/dis_mapping.hpp"
 #include "node/local_flight.hpp"
-#include "node/option_checks.hpp"
 #include "node/pcap.hpp"
 #include "node/plot.hpp"
 #include "node/usage_error.hpp"
@@ -54,20 +54,21 @@ class PduRecorder {
             dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kDegToRad,
                           .longitude_rad = exercise.origin.longitude_deg * kDegToRad,
                           .altitude_m = exercise.origin.altitude_m})),
-        announcer_(flight, with_version(exercise.network, dis_version),
-                   pdu::TimeReference::relative),
+        announcer_(make_announcer(flight, with_version(exercise.network, dis_version),
+                                  pdu::TimeReference::relative)),
         writer_(path) {}
 
   void record(std::size_t i, const dyn::Snapshot& aircraft, double t_s) {
     dyn::SendReason reason{};
     const std::span<const std::byte> pdu =
-        announcer_.update(i, ecef_truth(aircraft, plane_, t_s), reason);
+        announcer_.update(i, dis::ecef_truth(aircraft, plane_, t_s), reason);
     if (!pdu.empty()) writer_.write(t_s, kSource, kGroup, pdu);
   }
 
   // the PDU that tells the others aircraft i crashed
   void destroyed(std::size_t i, const dyn::Snapshot& aircraft, double t_s) {
-    writer_.write(t_s, kSource, kGroup, announcer_.destroy(i, ecef_truth(aircraft, plane_, t_s)));
+    writer_.write(t_s, kSource, kGroup,
+                  announcer_.destroy(i, dis::ecef_truth(aircraft, plane_, t_s)));
   }
 
   void flush() { writer_.flush(); }
@@ -83,7 +84,7 @@ class PduRecorder {
   }
 
   dyn::TangentPlane plane_;
-  Announcer announcer_;
+  dis::Announcer announcer_;
   PcapWriter writer_;
 };
 

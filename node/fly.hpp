@@ -11,6 +11,9 @@
 
 namespace disnode::node {
 
+// The most frames `disnode fly` computes (--duration times --rate).
+inline constexpr double kMaxFlyFrames = 1e9;
+
 struct FlyOptions {
   std::filesystem::path input;  // exercise (.toml) or aircraft data file (.dat)
   double duration_s = 60.0;

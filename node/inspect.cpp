@@ -10,8 +10,8 @@
 #include <string>
 #include <unordered_set>
 
+#include "dis/dis_mapping.hpp"
 #include "dynamics/geodesy.hpp"
-#include "node/dis_mapping.hpp"
 #include "node/json_text.hpp"
 #include "node/listen.hpp"
 #include "node/pcap.hpp"
@@ -219,7 +219,7 @@ class Monitor {
     const double stamp_s = pdu::timestamp_seconds(p.header.timestamp);
     const bool absolute =
         pdu::timestamp_reference(p.header.timestamp) == pdu::TimeReference::absolute;
-    const bool deactivated = (p.appearance & kAppearanceDeactivated) != 0;
+    const bool deactivated = (p.appearance & dis::kAppearanceDeactivated) != 0;
     const std::string type = pdu::to_string(p.entity_type);
     if (options_.json) {
       print_json({{"kind", "entity_state"},

@@ -107,4 +107,26 @@ void LocalFlight::set_live_controls(std::size_t i, std::optional<dyn::Controls> 
   live_controls_[i] = controls;
 }
 
+dis::Announcer make_announcer(const LocalFlight& flight, const config::NetworkSettings& network,
+                              pdu::TimeReference time_reference,
+                              std::optional<dyn::DrAlgorithm> algorithm) {
+  std::vector<dis::LocalEntity> entities;
+  for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
+    const config::AircraftSetup& setup = flight.setup(i);
+    // the exercise parser keeps ids inside the entity numbers of DIS
+    entities.push_back({.entity_id = {network.site, network.application,
+                                      static_cast<std::uint16_t>(setup.initial.id)},
+                        .entity_type = setup.entity_type,
+                        .force_id = setup.force_id,
+                        .marking = setup.marking,
+                        .algorithm = algorithm.value_or(setup.dr_algorithm)});
+  }
+  return dis::Announcer(
+      entities, {.protocol_version =
+                     network.dis_version == 6 ? pdu::ProtocolVersion::v6 : pdu::ProtocolVersion::v7,
+                 .exercise_id = network.exercise_id,
+                 .send_policy = network.send_policy,
+                 .time_reference = time_reference});
+}
+
 }  // namespace disnode::node

@@ -10,8 +10,10 @@
 
 #include "config/controls.hpp"
 #include "config/exercise.hpp"
+#include "dis/announcer.hpp"
 #include "dynamics/fleet.hpp"
 #include "node/test_input.hpp"
+#include "pdu/timestamp.hpp"
 
 namespace disnode::node {
 
@@ -76,5 +78,11 @@ class LocalFlight {
   std::vector<bool> contact_reported_;
   std::vector<std::size_t> new_contacts_;
 };
+
+// The announcer of a flight's aircraft, with the [network] table's identity, version and send
+// policy: each aircraft's own DR algorithm unless `algorithm` names one for all.
+dis::Announcer make_announcer(const LocalFlight& flight, const config::NetworkSettings& network,
+                              pdu::TimeReference time_reference,
+                              std::optional<dyn::DrAlgorithm> algorithm = std::nullopt);
 
 }  // namespace disnode::node

@@ -9,8 +9,8 @@
 #include <numbers>
 
 #include "config/text.hpp"
+#include "dis/dis_mapping.hpp"
 #include "dynamics/error.hpp"
-#include "node/dis_mapping.hpp"
 #include "node/json_text.hpp"
 #include "node/snapshot.hpp"
 #include "node/usage_error.hpp"
@@ -51,7 +51,7 @@ dyn::TangentPlane plane_of(const config::GeodeticOrigin& o) {
 }
 
 // the statistics of both sample sets together
-DrErrorStats combined(DrErrorStats a, const DrErrorStats& b) {
+dis::DrErrorStats combined(dis::DrErrorStats a, const dis::DrErrorStats& b) {
   a.samples += b.samples;
   a.sum_sq_position_m2 += b.sum_sq_position_m2;
   a.max_position_m = std::max(a.max_position_m, b.max_position_m);
@@ -68,11 +68,11 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
       frame_step_s_(1.0 / options.rate_hz),
       plane_(plane_of(exercise.origin)),
       flight_(exercise, dyn::OrientationMethod::quaternion),
-      announcer_(flight_, network_, pdu::TimeReference::absolute),
+      announcer_(make_announcer(flight_, network_, pdu::TimeReference::absolute)),
       transport_(io, transport_settings(network_)),
-      table_(EntityTableSettings{.entity_limit = network_.entity_limit,
-                                 .frame_step_s = frame_step_s_,
-                                 .timeout_s = 2.4 * network_.send_policy.heartbeat_s}) {
+      table_(dis::EntityTableSettings{.entity_limit = network_.entity_limit,
+                                      .frame_step_s = frame_step_s_,
+                                      .timeout_s = 2.4 * network_.send_policy.heartbeat_s}) {
   if (network_.send_policy.heartbeat_s <= 0) {
     throw UsageError(
         "network.heartbeat_s: a node needs a heartbeat (peers time entities out "
@@ -110,7 +110,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
 
   // remote entities: dead reckoning to this frame; the silent ones go
   for (std::uint64_t k = 0; k < frames; ++k) {
-    table_.advance(unix_s, [&](const RemoteEntity& e) { note_left(e, unix_s, "timed out"); });
+    table_.advance(unix_s, [&](const dis::RemoteEntity& e) { note_left(e, unix_s, "timed out"); });
   }
   table_unix_s_ = unix_s;
 
@@ -124,7 +124,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
     const dyn::Snapshot s = fleet.snapshot(i);
     dyn::SendReason reason{};
     const std::span<const std::byte> pdu =
-        announcer_.update(i, ecef_truth(s, plane_, unix_s), reason);
+        announcer_.update(i, dis::ecef_truth(s, plane_, unix_s), reason);
     if (!pdu.empty() && !send(i, pdu, unix_s)) announcer_.take_back(i);
     if (const std::string outside = flight_.check_envelope(i, s); !outside.empty()) {
       spdlog::warn("aircraft {} left the model's envelope: {} (further excursions not reported)",
@@ -141,7 +141,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
 
   // remote entities as this node draws them, and the frame's rows off to the log writer
   if (logs_) {
-    for (const RemoteEntity& e : table_.entities()) {
+    for (const dis::RemoteEntity& e : table_.entities()) {
       logs_->remote(unix_s, e.id, e.track.location_world_m(), e.track.orientation());
     }
     logs_->end_frame();
@@ -161,7 +161,7 @@ void Node::note_ground_contacts(double unix_s) {
                  crashed ? "frozen where it hit, announced destroyed" : "stopped there");
     if (logs_) logs_->event(unix_s, crashed ? EventKind::crashed : EventKind::landed, id, 0);
     if (crashed) {
-      send(i, announcer_.destroy(i, ecef_truth(fleet.snapshot(i), plane_, unix_s)), unix_s);
+      send(i, announcer_.destroy(i, dis::ecef_truth(fleet.snapshot(i), plane_, unix_s)), unix_s);
     }
   }
 }
@@ -221,30 +221,30 @@ void Node::receive(const Datagram& datagram, double unix_s) {
   ++counters_.pdus_received;
   counters_.bytes_received += datagram.bytes.size();
   if (logs_) logs_->event(unix_s, EventKind::received, id, datagram.bytes.size());
-  const Arrival arrival = table_.apply(
-      incoming_, unix_s, [&](const RemoteEntity& e) { note_left(e, unix_s, "deactivated"); });
+  const dis::Arrival arrival = table_.apply(
+      incoming_, unix_s, [&](const dis::RemoteEntity& e) { note_left(e, unix_s, "deactivated"); });
   switch (arrival) {
-    case Arrival::joined: {
-      const RemoteEntity& e = table_.entities().back();
+    case dis::Arrival::joined: {
+      const dis::RemoteEntity& e = table_.entities().back();
       record(e, unix_s);
       spdlog::info("joined: {}:{}:{} \"{}\" type {}", id.site, id.application, id.entity,
                    config::printable(e.marking.text()), pdu::to_string(e.entity_type));
       if (logs_) logs_->event(unix_s, EventKind::joined, id, datagram.bytes.size());
       break;
     }
-    case Arrival::updated:
+    case dis::Arrival::updated:
       break;
-    case Arrival::duplicate:
+    case dis::Arrival::duplicate:
       ++counters_.duplicates;
       break;
-    case Arrival::stale:
+    case dis::Arrival::stale:
       ++counters_.stale;
       break;
-    case Arrival::refused:
+    case dis::Arrival::refused:
       ++counters_.refused;
       if (logs_) logs_->event(unix_s, EventKind::refused, id, datagram.bytes.size());
       break;
-    case Arrival::left:
+    case dis::Arrival::left:
       break;
   }
 }
@@ -269,7 +269,7 @@ void Node::deactivate(double unix_s) {
   const dyn::Fleet& fleet = flight_.fleet();
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const std::span<const std::byte> pdu =
-        announcer_.deactivate(i, ecef_truth(fleet.snapshot(i), plane_, unix_s));
+        announcer_.deactivate(i, dis::ecef_truth(fleet.snapshot(i), plane_, unix_s));
     for (int attempt = 1; !send(i, pdu, unix_s) && attempt < kTries; ++attempt) {
       transport_.wait_writable(kWait);
     }
@@ -277,7 +277,7 @@ void Node::deactivate(double unix_s) {
   if (logs_) logs_->end_frame();
 }
 
-RemoteRecord& Node::record(const RemoteEntity& e, double unix_s) {
+RemoteRecord& Node::record(const dis::RemoteEntity& e, double unix_s) {
   // the history is bounded too: past 4 entity limits, a newcomer is summarised in a spare record
   auto found = history_.find(pdu::entity_key(e.id));
   if (found == history_.end() && history_.size() >= 4 * network_.entity_limit) {
@@ -296,7 +296,7 @@ RemoteRecord& Node::record(const RemoteEntity& e, double unix_s) {
   return r;
 }
 
-void Node::note_left(const RemoteEntity& e, double unix_s, const char* state) {
+void Node::note_left(const dis::RemoteEntity& e, double unix_s, const char* state) {
   RemoteRecord& r = record(e, unix_s);
   r.state = state;
   // should it come back, its next stay adds to this one
@@ -310,7 +310,7 @@ void Node::note_left(const RemoteEntity& e, double unix_s, const char* state) {
 void Node::finish(double unix_s) {
   transport_.update_drop_count();
   counters_.dropped = transport_.counters().datagrams_dropped;
-  for (const RemoteEntity& e : table_.entities()) record(e, unix_s);
+  for (const dis::RemoteEntity& e : table_.entities()) record(e, unix_s);
   if (render_) {
     render_->finish();
     spdlog::info("rendered {} frames, skipped {}", render_->frames_written(),

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "config/exercise.hpp"
+#include "dis/announcer.hpp"
+#include "dis/entity_table.hpp"
 #include "dynamics/geodesy.hpp"
 #include "dynamics/send_policy.hpp"
-#include "node/announcer.hpp"
-#include "node/entity_table.hpp"
 #include "node/json_text.hpp"
 #include "node/local_flight.hpp"
 #include "node/render_output.hpp"
@@ -66,10 +66,10 @@ struct RemoteRecord {
   std::uint64_t pdus = 0;
   double first_seen_unix_s = 0, last_seen_unix_s = 0;
   std::string state = "present";  // present, timed out, deactivated
-  DrErrorStats error;
+  dis::DrErrorStats error;
   // what its earlier stays added, when it left and came back (a restarted node)
   std::uint64_t earlier_pdus = 0;
-  DrErrorStats earlier_error;
+  dis::DrErrorStats earlier_error;
 };
 
 class Node {
@@ -106,10 +106,10 @@ class Node {
   Json summary(double unix_s) const;
 
   const NodeCounters& counters() const { return counters_; }
-  const EntityTable& entities() const { return table_; }
+  const dis::EntityTable& entities() const { return table_; }
   const LocalFlight& flight() const { return flight_; }
   LocalFlight& flight() { return flight_; }
-  const Announcer& announcer() const { return announcer_; }
+  const dis::Announcer& announcer() const { return announcer_; }
   const dyn::TangentPlane& plane() const { return plane_; }
   Transport& transport() { return transport_; }
   // Frame period, s.
@@ -121,17 +121,17 @@ class Node {
   void note_ground_contacts(double unix_s);
   // sends aircraft i's PDU; false (counted, logged) when the kernel refused it
   bool send(std::size_t i, std::span<const std::byte> pdu, double unix_s);
-  void note_left(const RemoteEntity& e, double unix_s, const char* state);
-  RemoteRecord& record(const RemoteEntity& e, double unix_s);
+  void note_left(const dis::RemoteEntity& e, double unix_s, const char* state);
+  RemoteRecord& record(const dis::RemoteEntity& e, double unix_s);
   void write_summary(const std::filesystem::path& path, double unix_s) const;
 
   config::NetworkSettings network_;
   double frame_step_s_;
   dyn::TangentPlane plane_;
   LocalFlight flight_;
-  Announcer announcer_;
+  dis::Announcer announcer_;
   Transport transport_;
-  EntityTable table_;
+  dis::EntityTable table_;
   std::unique_ptr<RunLogs> logs_;
   std::unique_ptr<RenderWorker> render_;
   std::optional<WorldView> world_view_;

@@ -200,8 +200,8 @@ void configuration_fields(CsvWriter& csv, const Configuration& c, const char* al
 }
 
 // the columns from `pdus` on
-void load_fields(CsvWriter& csv, std::uint64_t pdus, std::uint64_t bytes, const DrErrorStats& e,
-                 double duration_s) {
+void load_fields(CsvWriter& csv, std::uint64_t pdus, std::uint64_t bytes,
+                 const dis::DrErrorStats& e, double duration_s) {
   csv.field(static_cast<long long>(pdus));
   csv.field(static_cast<double>(pdus) / duration_s);
   csv.field(static_cast<double>(bytes) / duration_s);
@@ -218,7 +218,7 @@ void write_results(const std::filesystem::path& dir, const Scenario& s,
   for (const ConfigurationResult& r : results) {
     // one row per aircraft
     std::uint64_t pdus = 0, bytes = 0;
-    DrErrorStats all;
+    dis::DrErrorStats all;
     for (std::size_t i = 0; i < r.loads.size(); ++i) {
       const AircraftLoad& load = r.loads[i];
       const config::AircraftSetup& setup = s.exercise.aircraft[i];

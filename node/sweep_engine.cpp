@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "node/dis_mapping.hpp"
+#include "dis/dis_mapping.hpp"
 
 namespace disnode::node {
 
@@ -41,7 +41,7 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
     flight_.apply_controls(t_s);
     block.time_s[k] = t_s;
     for (std::size_t i = 0; i < fleet.size(); ++i) {
-      const dyn::EntityTruth truth = ecef_truth(fleet.snapshot(i), plane_, t_s);
+      const dyn::EntityTruth truth = dis::ecef_truth(fleet.snapshot(i), plane_, t_s);
       const std::size_t j = k * fleet.size() + i;
       block.pose[j] = {truth.location_world_m, truth.orientation};
       block.motion[j] = {truth.velocity_world_mps, truth.acceleration_world_mps2,
@@ -64,10 +64,10 @@ ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::Netwo
                                    const Configuration& configuration, std::uint64_t seed)
     : configuration_(configuration),
       frame_step_s_(truth.frame_step_s()),
-      announcer_(truth.flight(), with_policy(network, configuration.policy),
-                 pdu::TimeReference::absolute, configuration.algorithm),
-      receiver_(EntityTableSettings{.entity_limit = truth.flight().fleet().size(),
-                                    .frame_step_s = truth.frame_step_s()}) {
+      announcer_(make_announcer(truth.flight(), with_policy(network, configuration.policy),
+                                pdu::TimeReference::absolute, configuration.algorithm)),
+      receiver_(dis::EntityTableSettings{.entity_limit = truth.flight().fleet().size(),
+                                         .frame_step_s = truth.frame_step_s()}) {
   const LocalFlight& flight = truth.flight();
   for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
     const auto entity = static_cast<std::uint32_t>(flight.setup(i).initial.id);
@@ -90,7 +90,7 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   const double t_s = static_cast<double>(frame_index) * frame_step_s_;
 
   // the receiver's picture moves on to this frame (the clock is simulated time)
-  if (frame_index > 0) receiver_.advance(t_s, [](const RemoteEntity&) {});
+  if (frame_index > 0) receiver_.advance(t_s, [](const dis::RemoteEntity&) {});
 
   // the owners send as the node's send policy says; the rest of the truth, which only a send
   // reads, is fetched while the others are judged
@@ -123,13 +123,13 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
     if (!link_busy_[i]) continue;
     links_[i].deliver_until(t_s, [&](std::span<const std::byte> datagram) {
       if (pdu::decode_entity_state(datagram, incoming_).status != pdu::DecodeStatus::ok) return;
-      receiver_.apply(incoming_, t_s, [](const RemoteEntity&) {});
+      receiver_.apply(incoming_, t_s, [](const dis::RemoteEntity&) {});
     });
     link_busy_[i] = links_[i].idle() ? 0 : 1;
   }
 
   // the error of everything the receiver draws, against the truth of this frame
-  for (const RemoteEntity& e : receiver_.entities()) {
+  for (const dis::RemoteEntity& e : receiver_.entities()) {
     const std::size_t i = aircraft_of_entity_[e.id.entity];
     const TruthPose& truth = poses[i];
     loads_[i].error.add(dyn::position_error_m(e.track.location_world_m(), truth.location_world_m),

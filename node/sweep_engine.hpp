@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "config/exercise.hpp"
+#include "dis/announcer.hpp"
+#include "dis/entity_table.hpp"
 #include "dynamics/send_policy.hpp"
-#include "node/announcer.hpp"
-#include "node/entity_table.hpp"
 #include "node/local_flight.hpp"
 #include "node/simulated_network.hpp"
 #include "node/sweep_grid.hpp"
@@ -79,7 +79,7 @@ class TruthFlight {
 struct AircraftLoad {
   std::uint64_t pdus = 0;         // every PDU the owner sent, the first included
   std::uint64_t frame_bytes = 0;  // their frames on the wire (kFrameOverheadBytes each more)
-  DrErrorStats error;             // the receiver against the truth, every frame it drew it
+  dis::DrErrorStats error;        // the receiver against the truth, every frame it drew it
   dyn::DrAlgorithm algorithm = dyn::DrAlgorithm::rvb;
 };
 
@@ -111,10 +111,10 @@ class ConfigurationRun {
 
   Configuration configuration_;
   double frame_step_s_;
-  Announcer announcer_;
+  dis::Announcer announcer_;
   std::vector<SimulatedLink> links_;
   std::vector<std::uint8_t> link_busy_;  // links_[i] may hold datagrams in flight
-  EntityTable receiver_;
+  dis::EntityTable receiver_;
   std::vector<std::uint32_t> aircraft_of_entity_;  // DIS entity number -> aircraft index
   std::vector<AircraftLoad> loads_;
   std::vector<SendEvent> timeline_;

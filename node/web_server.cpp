@@ -473,7 +473,7 @@ std::optional<std::pair<std::string, std::string_view>> WebServer::get(std::stri
 Json WebServer::entities(double unix_s) const {
   Json list = Json::array();
   const LocalFlight& flight = node_.flight();
-  const Announcer& announcer = node_.announcer();
+  const dis::Announcer& announcer = node_.announcer();
   const dyn::TangentPlane& plane = node_.plane();
   for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
     const dyn::Snapshot s = flight.fleet().snapshot(i);
@@ -498,7 +498,7 @@ Json WebServer::entities(double unix_s) const {
     }
     list.push_back(std::move(e));
   }
-  for (const RemoteEntity& r : node_.entities().entities()) {
+  for (const dis::RemoteEntity& r : node_.entities().entities()) {
     Json e = {{"id", id_json(r.id)},
               {"marking", json_bytes(r.marking.text())},
               {"entity_type", pdu::to_string(r.entity_type)},

@@ -52,7 +52,7 @@ WorldView::WorldView(render::View view, double trail_s, double trail_step_s)
 }
 
 const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight& flight,
-                                               const EntityTable* remote,
+                                               const dis::EntityTable* remote,
                                                const dyn::TangentPlane& plane) {
   world_.time_s = time_s;
   world_.entities.clear();
@@ -88,7 +88,7 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
 
   // remote entities where dead reckoning puts them
   if (remote != nullptr) {
-    for (const RemoteEntity& e : remote->entities()) {
+    for (const dis::RemoteEntity& e : remote->entities()) {
       const std::uint64_t id = pdu::entity_key(e.id);
       add(id,
           {.label = std::string(e.marking.text()),

@@ -7,8 +7,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dis/entity_table.hpp"
 #include "dynamics/geodesy.hpp"
-#include "node/entity_table.hpp"
 #include "node/local_flight.hpp"
 #include "pdu/entity_type.hpp"
 #include "render/snapshot.hpp"
@@ -37,7 +37,8 @@ class WorldView {
   void set_tower_target(std::optional<std::uint64_t> id) { world_.camera.tower_target_id = id; }
 
   const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
-                                      const EntityTable* remote, const dyn::TangentPlane& plane);
+                                      const dis::EntityTable* remote,
+                                      const dyn::TangentPlane& plane);
 
  private:
   void add(std::uint64_t id, const render::EntitySnapshot& entity, double time_s);

@@ -2,4 +2,4 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(disnode_pdu STATIC ${sources})
 add_library(disnode::pdu ALIAS disnode_pdu)
-target_include_directories(disnode_pdu PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(disnode_pdu PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -33,7 +33,7 @@ endfunction()
 
 set(libs pdu dynamics config)
 if(NOT DISNODE_CORE_ONLY)
-  list(APPEND libs render node)
+  list(APPEND libs dis render node)
 endif()
 foreach(lib IN LISTS libs)
   disnode_test(${lib})
@@ -41,6 +41,13 @@ foreach(lib IN LISTS libs)
     disnode_bench(${lib})
   endif()
 endforeach()
+if(NOT DISNODE_CORE_ONLY)
+  # the node's tests capture its log and read its pcaps themselves
+  target_link_libraries(node_test PRIVATE spdlog::spdlog PkgConfig::PCAP)
+  if(DISNODE_BENCHMARKS)
+    target_link_libraries(bench_node PRIVATE spdlog::spdlog)
+  endif()
+endif()
 
 # the stored-hash flights on every CPU variant (tests/dynamics/flight_hashes.txt); not under the
 # sanitizers, which change no bits and would only build the kernel four times more

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <vector>
 
+#include "dynamics/model_lanes.hpp"
 #include "tests/dynamics/a4_spec.hpp"
 #include "tests/dynamics/state_bits.hpp"
 

@@ -1,7 +1,7 @@
 // The NED world of the flight model to the wire and back: a local aircraft's truth, through the
 // send scheduler's report, the encoder and decoder, to a receiver's dead-reckoning inputs.
 
-#include "node/dis_mapping.hpp"
+#include "dis/dis_mapping.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "dynamics/orientation.hpp"
 #include "pdu/timestamp.hpp"
 
-namespace disnode::node {
+namespace disnode::dis {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -91,4 +91,4 @@ TEST(DisMapping, TimestampAgeWrapsAroundTheHour) {
 }
 
 }  // namespace
-}  // namespace disnode::node
+}  // namespace disnode::dis

@@ -13,8 +13,6 @@ namespace disnode::node {
 inline constexpr double kMaxDurationS = 1e7;
 // The longest trail behind an aircraft, s.
 inline constexpr double kMaxTrailS = 3600;
-// The most frames `disnode fly` computes (--duration times --rate).
-inline constexpr double kMaxFlyFrames = 1e9;
 
 // A check that the option's text is a finite number in `range`; the message reads "expected a
 // number in (0, 1e+07] s, got 'nan'".

@@ -1,31 +1,27 @@
-#include "node/announcer.hpp"
+#include "dis/announcer.hpp"
 
 #include <cassert>
 
-#include "node/dis_mapping.hpp"
+#include "dis/dis_mapping.hpp"
 
-namespace disnode::node {
+namespace disnode::dis {
 
-Announcer::Announcer(const LocalFlight& flight, const config::NetworkSettings& network,
-                     pdu::TimeReference time_reference, std::optional<dyn::DrAlgorithm> algorithm)
-    : time_reference_(time_reference) {
-  for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
-    const config::AircraftSetup& setup = flight.setup(i);
-    // the exercise parser keeps ids inside the entity numbers of DIS
-    assert(setup.initial.id >= pdu::kMinIdNumber && setup.initial.id <= pdu::kMaxIdNumber);
-    dyn::SendPolicy policy = network.send_policy;
-    policy.algorithm = algorithm.value_or(setup.dr_algorithm);
+Announcer::Announcer(std::span<const LocalEntity> entities, const AnnouncerSettings& settings)
+    : time_reference_(settings.time_reference) {
+  for (const LocalEntity& entity : entities) {
+    assert(entity.entity_id.entity >= pdu::kMinIdNumber &&
+           entity.entity_id.entity <= pdu::kMaxIdNumber);
+    dyn::SendPolicy policy = settings.send_policy;
+    policy.algorithm = entity.algorithm;
     schedulers_.emplace_back(policy);
 
     pdu::EntityState& pdu = outgoing_.emplace_back();
-    pdu.header.protocol_version =
-        network.dis_version == 6 ? pdu::ProtocolVersion::v6 : pdu::ProtocolVersion::v7;
-    pdu.header.exercise_id = network.exercise_id;
-    pdu.entity_id = {network.site, network.application,
-                     static_cast<std::uint16_t>(setup.initial.id)};
-    pdu.force_id = setup.force_id;
-    pdu.entity_type = setup.entity_type;
-    pdu.marking.assign(setup.marking);
+    pdu.header.protocol_version = settings.protocol_version;
+    pdu.header.exercise_id = settings.exercise_id;
+    pdu.entity_id = entity.entity_id;
+    pdu.force_id = entity.force_id;
+    pdu.entity_type = entity.entity_type;
+    pdu.marking.assign(entity.marking);
   }
   sent_.assign(outgoing_.size(), 0);
   last_reason_.assign(outgoing_.size(), dyn::SendReason::none);
@@ -66,4 +62,4 @@ std::span<const std::byte> Announcer::encode(std::size_t i, const dyn::DrKinemat
   return {buffer_.data(), pdu::encode_entity_state(pdu, buffer_)};
 }
 
-}  // namespace disnode::node
+}  // namespace disnode::dis

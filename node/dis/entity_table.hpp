@@ -11,11 +11,11 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dis/dis_mapping.hpp"
 #include "dynamics/dead_reckoning.hpp"
-#include "node/dis_mapping.hpp"
 #include "pdu/entity_state.hpp"
 
-namespace disnode::node {
+namespace disnode::dis {
 
 // Settings of the entity table; the defaults are the standard's for air platforms.
 struct EntityTableSettings {
@@ -143,4 +143,4 @@ void EntityTable::advance(double frame_unix_s, OnTimeout&& on_timeout) {
   }
 }
 
-}  // namespace disnode::node
+}  // namespace disnode::dis

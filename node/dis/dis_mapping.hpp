@@ -2,6 +2,8 @@
 // Between the flight model's local NED world and what an Entity State PDU carries: ECEF
 // location and velocity, DIS orientation, dead-reckoning parameters, and DIS times.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 
 #include "dynamics/dead_reckoning.hpp"
@@ -10,13 +12,25 @@
 #include "dynamics/send_policy.hpp"
 #include "pdu/entity_state.hpp"
 
-namespace disnode::node {
+namespace disnode::dis {
 
 // Appearance bit 23 (all platform kinds): 1 = deactivated, the entity has left the exercise.
 inline constexpr std::uint32_t kAppearanceDeactivated = std::uint32_t{1} << 23;
 // Appearance bits 3-4 (all platform kinds, SISO-REF-010): damage, 0 none .. 3 destroyed.
 inline constexpr std::uint32_t kAppearanceDamageMask = std::uint32_t{3} << 3;
 inline constexpr std::uint32_t kAppearanceDestroyed = std::uint32_t{3} << 3;
+
+// One entity's motion in the NED axes of a tangent plane, as a flight model carries it.
+struct NedState {
+  Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_ned_mps2 = Eigen::Vector3d::Zero();  // d(velocity_ned)/dt
+  Eigen::Quaterniond body_to_ned = Eigen::Quaterniond::Identity();  // attitude
+  Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();         // P, Q, R
+};
+
+// The truth of an entity at time_s, in the DIS world frame (ECEF axes).
+dyn::EntityTruth ecef_truth(const NedState& state, const dyn::TangentPlane& plane, double time_s);
 
 // The truth of a local aircraft at time_s, in the DIS world frame (ECEF axes).
 dyn::EntityTruth ecef_truth(const dyn::Snapshot& aircraft, const dyn::TangentPlane& plane,
@@ -37,4 +51,4 @@ double timestamp_age_s(std::uint32_t timestamp, double unix_s);
 // Seconds from timestamp a to timestamp b, wrapped into (-1800, 1800].
 double timestamp_difference_s(std::uint32_t a, std::uint32_t b);
 
-}  // namespace disnode::node
+}  // namespace disnode::dis

@@ -1,30 +1,42 @@
 #pragma once
-// What a process tells the others about its own aircraft: per local aircraft one send scheduler
+// What a process tells the others about its own entities: per local entity one send scheduler
 // (the same dead reckoning its receivers run) and one Entity State PDU whose identity fields are
 // filled once. Used by `disnode run` (to the network) and `disnode fly --pdus` (to a pcap).
 
 #include <array>
 #include <cstdint>
-#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
-#include "config/exercise.hpp"
 #include "dynamics/send_policy.hpp"
-#include "node/local_flight.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/timestamp.hpp"
 
-namespace disnode::node {
+namespace disnode::dis {
+
+// Who one local entity is on the network, and how its receivers dead-reckon it.
+struct LocalEntity {
+  pdu::EntityId entity_id;  // entity number in pdu::kMinIdNumber..kMaxIdNumber (1..65533)
+  pdu::EntityType entity_type;
+  std::uint8_t force_id = 1;  // DIS force: 0 other, 1 friendly, 2 opposing, 3 neutral
+  std::string marking;        // call sign, at most 11 ASCII characters (longer is cut)
+  dyn::DrAlgorithm algorithm = dyn::DrAlgorithm::rvb;
+};
+
+// What every PDU of one announcer shares.
+struct AnnouncerSettings {
+  pdu::ProtocolVersion protocol_version = pdu::ProtocolVersion::v7;
+  std::uint8_t exercise_id = 1;
+  dyn::SendPolicy send_policy;  // thresholds, heartbeat; its algorithm is each entity's own
+  // absolute: UNIX time, a clock common to all; relative: each sender's own (simulation) time
+  pdu::TimeReference time_reference = pdu::TimeReference::absolute;
+};
 
 class Announcer {
  public:
-  // One scheduler and PDU per aircraft of the flight, with the [network] table's identity,
-  // version and send policy (each aircraft's own DR algorithm unless `algorithm` names one for
-  // all). Timestamps are absolute (UNIX time, a common clock) or relative (simulation time).
-  Announcer(const LocalFlight& flight, const config::NetworkSettings& network,
-            pdu::TimeReference time_reference,
-            std::optional<dyn::DrAlgorithm> algorithm = std::nullopt);
+  // One scheduler and PDU per entity, in this order (the index of every call below).
+  Announcer(std::span<const LocalEntity> entities, const AnnouncerSettings& settings);
 
   // The encoded PDU to send for aircraft i at this truth, or empty when no rule fires;
   // `reason` says which did. The bytes stay valid until the next call.
@@ -64,4 +76,4 @@ class Announcer {
   std::array<std::byte, pdu::kMaxPduSize> buffer_{};
 };
 
-}  // namespace disnode::node
+}  // namespace disnode::dis

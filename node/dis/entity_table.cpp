@@ -1,10 +1,10 @@
-#include "node/entity_table.hpp"
+#include "dis/entity_table.hpp"
 
 #include <algorithm>
 
 #include "pdu/timestamp.hpp"
 
-namespace disnode::node {
+namespace disnode::dis {
 
 EntityTable::EntityTable(const EntityTableSettings& settings) : settings_(settings) {
   entities_.reserve(settings.entity_limit);
@@ -41,4 +41,4 @@ void EntityTable::remove(std::size_t i) {
   entities_.pop_back();
 }
 
-}  // namespace disnode::node
+}  // namespace disnode::dis

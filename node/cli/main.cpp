@@ -11,10 +11,10 @@
 #include <string>
 #include <tuple>
 
+#include "cli/option_checks.hpp"
 #include "dynamics/error.hpp"
 #include "node/fly.hpp"
 #include "node/inspect.hpp"
-#include "node/option_checks.hpp"
 #include "node/plot.hpp"
 #include "node/record.hpp"
 #include "node/replay.hpp"

@@ -1,4 +1,4 @@
-#include "node/option_checks.hpp"
+#include "cli/option_checks.hpp"
 
 namespace disnode::node {
 

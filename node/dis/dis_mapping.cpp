@@ -1,10 +1,10 @@
-#include "node/dis_mapping.hpp"
+#include "dis/dis_mapping.hpp"
 
 #include <cmath>
 
 #include "pdu/timestamp.hpp"
 
-namespace disnode::node {
+namespace disnode::dis {
 
 namespace {
 
@@ -28,16 +28,24 @@ Eigen::Vector3d to_f64(const pdu::Vec3f& v) {
 
 }  // namespace
 
+dyn::EntityTruth ecef_truth(const NedState& state, const dyn::TangentPlane& plane, double time_s) {
+  return {.time_s = time_s,
+          .location_world_m = plane.ecef_from_ned(state.position_ned_m),
+          .velocity_world_mps = plane.ecef_vector_from_ned(state.velocity_ned_mps),
+          .acceleration_world_mps2 = plane.ecef_vector_from_ned(state.acceleration_ned_mps2),
+          .orientation = plane.ecef_attitude_from_ned(state.body_to_ned),
+          .body_rates_rps = state.body_rates_rps};
+}
+
 dyn::EntityTruth ecef_truth(const dyn::Snapshot& aircraft, const dyn::TangentPlane& plane,
                             double time_s) {
   const dyn::Quaternion& q = aircraft.attitude;
-  const Eigen::Quaterniond body_to_ned(q[0], q[1], q[2], q[3]);
-  return {.time_s = time_s,
-          .location_world_m = plane.ecef_from_ned(aircraft.position_ned_m),
-          .velocity_world_mps = plane.ecef_vector_from_ned(aircraft.velocity_ned_mps),
-          .acceleration_world_mps2 = plane.ecef_vector_from_ned(aircraft.acceleration_ned_mps2),
-          .orientation = plane.ecef_attitude_from_ned(body_to_ned),
-          .body_rates_rps = aircraft.body_rates_rps};
+  return ecef_truth(NedState{.position_ned_m = aircraft.position_ned_m,
+                             .velocity_ned_mps = aircraft.velocity_ned_mps,
+                             .acceleration_ned_mps2 = aircraft.acceleration_ned_mps2,
+                             .body_to_ned = Eigen::Quaterniond(q[0], q[1], q[2], q[3]),
+                             .body_rates_rps = aircraft.body_rates_rps},
+                    plane, time_s);
 }
 
 void write_kinematics(const dyn::DrKinematics& report, pdu::EntityState& pdu) {
@@ -81,4 +89,4 @@ double timestamp_difference_s(std::uint32_t a, std::uint32_t b) {
   return wrap_half_hour(pdu::timestamp_seconds(b) - pdu::timestamp_seconds(a));
 }
 
-}  // namespace disnode::node
+}  // namespace disnode::dis

@@ -1,17 +1,17 @@
 // The entity table: joins, updates, duplicates, stale and deactivated reports, the limit, the
 // timeout, and dead reckoning placed at the frame; checked against dyn::dead_reckon directly.
 
-#include "node/entity_table.hpp"
+#include "dis/entity_table.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <vector>
 
-#include "node/dis_mapping.hpp"
+#include "dis/dis_mapping.hpp"
 #include "pdu/timestamp.hpp"
 
-namespace disnode::node {
+namespace disnode::dis {
 namespace {
 
 constexpr double kT0 = 1.8e9 + 12.0;  // a UNIX time
@@ -164,4 +164,4 @@ TEST(EntityTable, MeasuresDeadReckoningErrorAgainstTheNextReport) {
 }
 
 }  // namespace
-}  // namespace disnode::node
+}  // namespace disnode::dis

@@ -1,0 +1,4 @@
+# The command line: the disnode program's subcommands and their options.
+add_executable(disnode main.cpp option_checks.cpp)
+target_include_directories(disnode PRIVATE ${PROJECT_SOURCE_DIR}/node)
+target_link_libraries(disnode PRIVATE disnode::node CLI11::CLI11)
