@@ -39,6 +39,33 @@ endif()
 # their tests, as scripts/test-arm cross-builds them; no program, renderer or benchmarks
 option(DISNODE_CORE_ONLY "Only the pdu, dynamics and config libraries and their tests" OFF)
 
+# Installation (`cmake --install build --prefix P`): each library as disnode::<name> in the CMake
+# package disnode (P/lib/cmake/disnode, a component per library) and as disnode-<name>.pc, its
+# public headers under P/include/disnode/<name>/. The source tree includes every header as
+# "<name>/<file>.hpp" and the installed tree mirrors it: an installed header's own includes
+# resolve with P/include/disnode on the path, and users write <disnode/pdu/...> against P/include.
+include(GNUInstallDirs)
+set(DISNODE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/disnode)
+
+# Installs library disnode_<name> (export set disnode-<name>-targets) and the headers of the
+# calling folder, all but the INTERNAL ones, which no installed header includes.
+function(disnode_install name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "INTERNAL")
+  set_target_properties(disnode_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(disnode_${name} INTERFACE
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/disnode>)
+  install(TARGETS disnode_${name} EXPORT disnode-${name}-targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT disnode-${name}-targets NAMESPACE disnode:: DESTINATION ${DISNODE_CMAKE_DIR})
+  file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+  if(arg_INTERNAL)
+    list(REMOVE_ITEM headers ${arg_INTERNAL})
+  endif()
+  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/disnode/${name})
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 add_subdirectory(pdu)
@@ -64,3 +91,119 @@ if(DISNODE_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# what the build installed beside the libraries: the shipped aircraft, exercises and scenarios
+# (exercises name their aircraft files relative to themselves, as in the source tree)
+install(DIRECTORY config/aircraft config/exercises config/scenarios
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/disnode)
+
+# the CMake package: find_package(disnode CONFIG [COMPONENTS ...]) loads the components asked
+# for (all installed without COMPONENTS), what they build on, and the packages they link
+include(CMakePackageConfigHelpers)
+file(WRITE ${CMAKE_BINARY_DIR}/package/disnodeConfig.cmake.in [=[
+@PACKAGE_INIT@
+# disnode's libraries as imported targets disnode::<name>, one component each, e.g.
+#   find_package(disnode 0.1 CONFIG REQUIRED COMPONENTS dis)   # the DIS glue, pdu and dynamics
+# The libraries are static: a component looks for the packages its implementation links too.
+include(CMakeFindDependencyMacro)
+
+# every library in the order they build on each other, and what each builds on
+set(_disnode_libraries pdu dynamics config dis render node)
+set(_disnode_uses_config pdu dynamics)
+set(_disnode_uses_dis pdu dynamics)
+set(_disnode_uses_render dynamics)
+set(_disnode_uses_node pdu dynamics config dis render)
+
+# a pkg-config module as PkgConfig::<prefix>, or disnode not found
+macro(_disnode_pkg_config prefix module)
+  find_dependency(PkgConfig)
+  pkg_check_modules(${prefix} QUIET IMPORTED_TARGET ${module})
+  if(NOT ${prefix}_FOUND)
+    set(disnode_FOUND FALSE)
+    set(disnode_NOT_FOUND_MESSAGE "disnode needs the pkg-config module ${module}")
+    return()
+  endif()
+endmacro()
+
+set(_disnode_wanted ${disnode_FIND_COMPONENTS})
+if(NOT _disnode_wanted)
+  foreach(_disnode_c IN LISTS _disnode_libraries)
+    if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/disnode-${_disnode_c}-targets.cmake)
+      list(APPEND _disnode_wanted ${_disnode_c})
+    endif()
+  endforeach()
+endif()
+set(_disnode_load)
+foreach(_disnode_c IN LISTS _disnode_wanted)
+  list(APPEND _disnode_load ${_disnode_c} ${_disnode_uses_${_disnode_c}})
+endforeach()
+
+foreach(_disnode_c IN LISTS _disnode_libraries)
+  if(NOT _disnode_c IN_LIST _disnode_load OR TARGET disnode::${_disnode_c}
+     OR NOT EXISTS ${CMAKE_CURRENT_LIST_DIR}/disnode-${_disnode_c}-targets.cmake)
+    continue()
+  endif()
+  if(_disnode_c STREQUAL "dynamics")
+    find_dependency(Eigen3 3.4 NO_MODULE)
+  elseif(_disnode_c STREQUAL "config")
+    find_dependency(tomlplusplus)
+  elseif(_disnode_c STREQUAL "render")
+    find_dependency(PNG)
+    find_dependency(Freetype)
+    _disnode_pkg_config(OSMESA osmesa)
+  elseif(_disnode_c STREQUAL "node")
+    find_dependency(Boost 1.74 COMPONENTS system)
+    find_dependency(nlohmann_json 3)
+    find_dependency(spdlog)
+    _disnode_pkg_config(PCAP libpcap)
+    _disnode_pkg_config(TURBOJPEG libturbojpeg)
+  endif()
+  include(${CMAKE_CURRENT_LIST_DIR}/disnode-${_disnode_c}-targets.cmake)
+  set(disnode_${_disnode_c}_FOUND TRUE)
+endforeach()
+check_required_components(disnode)
+]=])
+configure_package_config_file(${CMAKE_BINARY_DIR}/package/disnodeConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/package/disnodeConfig.cmake INSTALL_DESTINATION ${DISNODE_CMAKE_DIR})
+# 0.x: a minor version may change the interface
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/package/disnodeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/package/disnodeConfig.cmake
+              ${CMAKE_BINARY_DIR}/package/disnodeConfigVersion.cmake
+        DESTINATION ${DISNODE_CMAKE_DIR})
+
+# disnode-<name>.pc for every library installed, relocatable (paths from its own folder); the
+# libraries are static, so Requires names what their implementation links too
+function(disnode_pkg_config name description requires)
+  if(NOT TARGET disnode_${name})
+    return()
+  endif()
+  file(RELATIVE_PATH to_prefix /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+  string(REGEX REPLACE "/$" "" to_prefix ${to_prefix})
+  file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/package/disnode-${name}.pc @ONLY CONTENT
+"prefix=\${pcfiledir}/${to_prefix}
+includedir=\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}
+libdir=\${prefix}/${CMAKE_INSTALL_LIBDIR}
+
+Name: disnode-${name}
+Description: ${description}
+Version: ${PROJECT_VERSION}
+Requires: ${requires}
+Cflags: -I\${includedir} -I\${includedir}/disnode
+Libs: -L\${libdir} -ldisnode_${name} ${ARGN}
+")
+  install(FILES ${CMAKE_BINARY_DIR}/package/disnode-${name}.pc
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endfunction()
+disnode_pkg_config(pdu "disnode: DIS Entity State PDUs, encode and decode" "")
+disnode_pkg_config(dynamics "disnode: flight model, geodesy, dead reckoning, send policy" "eigen3")
+disnode_pkg_config(config "disnode: aircraft data and exercise files"
+                   "disnode-pdu disnode-dynamics tomlplusplus")
+disnode_pkg_config(dis "disnode: from entity state to ESPDUs and back to dead-reckoned entities"
+                   "disnode-pdu disnode-dynamics")
+disnode_pkg_config(render "disnode: offscreen rendering of a world snapshot"
+                   "disnode-dynamics osmesa libpng freetype2")
+disnode_pkg_config(node "disnode: the networked node (transport, frame loop, web seat, tools)"
+                   "disnode-dis disnode-config disnode-render libpcap libturbojpeg spdlog nlohmann_json"
+                   -lboost_system)
+

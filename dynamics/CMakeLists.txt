@@ -39,3 +39,5 @@ if(DISNODE_SANITIZE STREQUAL "thread")
   set_property(SOURCE model.cpp model_lanes.cpp APPEND PROPERTY COMPILE_OPTIONS
                -fno-sanitize=thread)
 endif()
+# the vector kernel and what carries its types stay out of the installed headers
+disnode_install(dynamics INTERNAL lanes.hpp engine.hpp model_kernel.hpp model_lanes.hpp)

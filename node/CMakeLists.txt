@@ -30,5 +30,6 @@ embed_text(web_page/style.css kWebStyleCss)
 target_include_directories(disnode_node PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Boost.Beast (node/web_server.cpp) with the standard string_view
 target_compile_definitions(disnode_node PRIVATE BOOST_BEAST_USE_STD_STRING_VIEW)
+disnode_install(node)
 
 add_subdirectory(cli)

@@ -67,3 +67,13 @@ set_tests_properties(scripts.setup PROPERTIES TIMEOUT 60)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+
+# an installed disnode used by a project of its own through find_package and pkg-config
+# (tests/consumer/); not under the sanitizers, whose libraries a plain consumer does not link
+if(NOT DISNODE_SANITIZE)
+  add_test(NAME package.consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+           -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DCXX=${CMAKE_CXX_COMPILER}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(package.consumer PROPERTIES TIMEOUT 900)
+endif()
+

@@ -2,3 +2,4 @@
 add_executable(disnode main.cpp option_checks.cpp)
 target_include_directories(disnode PRIVATE ${PROJECT_SOURCE_DIR}/node)
 target_link_libraries(disnode PRIVATE disnode::node CLI11::CLI11)
+install(TARGETS disnode RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,3 +6,4 @@ add_library(disnode::dis ALIAS disnode_dis)
 # included as "dis/announcer.hpp", as every library's headers are "<lib>/<file>.hpp"
 target_include_directories(disnode_dis PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/node>)
 target_link_libraries(disnode_dis PUBLIC disnode::pdu disnode::dynamics)
+disnode_install(dis)
