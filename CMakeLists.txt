@@ -207,3 +207,19 @@ disnode_pkg_config(node "disnode: the networked node (transport, frame loop, web
                    "disnode-dis disnode-config disnode-render libpcap libturbojpeg spdlog nlohmann_json"
                    -lboost_system)
 
+# `cpack -G DEB` in the build folder: disnode_<version>_<arch>.deb of everything installed, its
+# Depends: from the shared libraries the program links (dpkg-shlibdeps)
+set(CPACK_PACKAGE_NAME disnode)
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Networked flight-simulation node speaking DIS (IEEE 1278.1)")
+set(CPACK_PACKAGE_CONTACT "disnode developers <disnode@localhost>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# what building against the libraries needs (their headers and static links), and what two of
+# the program's commands run: plot (matplotlib) and run --render's video (ffmpeg)
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev (>= 3.4), libtomlplusplus-dev, \
+libboost-system-dev, nlohmann-json3-dev, libspdlog-dev, libpcap-dev, libturbojpeg0-dev, \
+libosmesa6-dev, libpng-dev, libfreetype-dev, python3-matplotlib, ffmpeg")
+set(CPACK_GENERATOR DEB)
+include(CPack)

@@ -77,3 +77,7 @@ if(NOT DISNODE_SANITIZE)
   set_tests_properties(package.consumer PROPERTIES TIMEOUT 900)
 endif()
 
+# the Debian package: made by cpack, unpacked with dpkg -x, its program run from there
+add_test(NAME package.deb COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/consumer/deb_test.py
+         --build ${CMAKE_BINARY_DIR} --disnode $<TARGET_FILE:disnode>)
+set_tests_properties(package.deb PROPERTIES TIMEOUT 600)

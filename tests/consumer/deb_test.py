@@ -1,0 +1,84 @@
+"""The Debian package as a workstation gets it: `cpack -G DEB` from the build folder, the .deb
+unpacked with `dpkg -x` into a scratch root, and `disnode fly` of a shipped aircraft run from
+there. The unpacked program must print the same CSV as the build's own, and the package must
+name the shared libraries it links in Depends:.
+
+Usage: deb_test.py --build BUILD_DIR --disnode BUILD_DIR/bin/disnode [--keep]
+"""
+
+import argparse
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+
+def run(*args, **kwargs):
+    return subprocess.run([str(a) for a in args], check=True, capture_output=True, text=True,
+                          **kwargs)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--build", required=True, type=Path)
+    parser.add_argument("--disnode", required=True, type=Path)
+    parser.add_argument("--keep", action="store_true")
+    args = parser.parse_args()
+    scratch = Path(tempfile.mkdtemp(prefix="disnode-deb-"))
+    try:
+        # the package, made into the scratch folder
+        run("cpack", "-G", "DEB", "--config", args.build / "CPackConfig.cmake", "-B", scratch)
+        debs = list(scratch.glob("disnode_*.deb"))
+        assert len(debs) == 1, f"one disnode_<version>_<arch>.deb, got {debs}"
+        deb = debs[0]
+        arch = run("dpkg", "--print-architecture").stdout.strip()
+        assert re.fullmatch(rf"disnode_\d+\.\d+\.\d+_{arch}\.deb", deb.name), deb.name
+        print(f"{deb.name}: {deb.stat().st_size} bytes")
+
+        # Depends: from dpkg-shlibdeps, naming the libraries the program links
+        depends = run("dpkg-deb", "--field", deb, "Depends").stdout
+        for library in ("libc6", "libstdc++6", "libpcap", "libosmesa6", "libpng16", "libfreetype",
+                        "libturbojpeg"):
+            assert library in depends, f"Depends: lacks {library}: {depends}"
+
+        # the program, its libraries, headers, CMake package and data, unpacked
+        root = scratch / "root"
+        run("dpkg", "-x", deb, root)
+        usr = root / "usr"
+        for path in ("bin/disnode", "include/disnode/pdu/entity_state.hpp",
+                     "include/disnode/dis/dis.hpp", "share/disnode/aircraft/a4.dat",
+                     "share/disnode/exercises/mixed.toml"):
+            assert (usr / path).exists(), f"the package lacks usr/{path}"
+        assert list(usr.glob("lib/**/cmake/disnode/disnodeConfig.cmake")), "no CMake package"
+        assert list(usr.glob("lib/**/libdisnode_dis.a")), "no libdisnode_dis.a"
+        assert not list(usr.glob("include/disnode/dynamics/lanes.hpp")), "an internal header"
+        missing = [line for line in run("ldd", usr / "bin/disnode").stdout.splitlines()
+                   if "not found" in line]
+        assert not missing, f"libraries not found: {missing}"
+
+        # the unpacked program flies the unpacked A-4 as the build's program flies the source's
+        fly = ["fly", "--duration", "10"]
+        unpacked = run(usr / "bin/disnode", *fly, usr / "share/disnode/aircraft/a4.dat").stdout
+        built = run(args.disnode, *fly, Path(__file__).resolve().parents[2] /
+                    "config/aircraft/a4.dat").stdout
+        rows = unpacked.splitlines()
+        assert rows[0].startswith("t,id,x_n,"), rows[0]
+        assert len(rows) == 1 + 601, f"{len(rows)} lines for 10 s at 60 Hz"
+        assert unpacked == built, "the unpacked program flies other numbers than the built one"
+        print("ok: the unpacked disnode flew a4.dat as the built one does")
+        return 0
+    except (AssertionError, subprocess.CalledProcessError) as e:
+        detail = e.stderr if isinstance(e, subprocess.CalledProcessError) else ""
+        print(f"FAILED: {e}\n{detail}", file=sys.stderr)
+        return 1
+    finally:
+        if args.keep:
+            print(f"kept {scratch}")
+        else:
+            shutil.rmtree(scratch, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
