@@ -3,15 +3,17 @@
 // policy and dead-reckons it in a receiver's table, checking each step. Exit status 0 when every
 // check holds. Usage: consumer SHARE_DIR (the installed share/disnode).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <disnode/config/exercise.hpp>
-#include <disnode/dis/dis.hpp>
-#include <disnode/dynamics/fleet.hpp>
 #include <filesystem>
 #include <numbers>
 #include <span>
 #include <vector>
+
+#include <disnode/config/exercise.hpp>
+#include <disnode/dis/dis.hpp>
+#include <disnode/dynamics/fleet.hpp>
 
 namespace {
 
@@ -51,8 +53,8 @@ void check_codec() {
             received.force_id == sent.force_id && received.marking.text() == "CONSUMER" &&
             received.location_ecef_m == sent.location_ecef_m &&
             received.linear_velocity_ecef_mps == sent.linear_velocity_ecef_mps &&
-            received.orientation_rad == sent.orientation_rad &&
-            received.header.exercise_id == 4 && received.dead_reckoning.algorithm == 4,
+            received.orientation_rad == sent.orientation_rad && received.header.exercise_id == 4 &&
+            received.dead_reckoning.algorithm == 4,
         "decoded equals encoded");
   check(pdu::encode_entity_state(received, again) == size &&
             std::equal(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(size),
@@ -106,8 +108,10 @@ void check_flight(const std::filesystem::path& share) {
     if (!bytes.empty()) max_error_at_report_m = std::max(max_error_at_report_m, error_m);
   }
   const double flown_m = (fleet.snapshot(0).position_ned_m - start_m).norm();
-  std::printf("A-4: %.1f m in 10 s, %d reports, dead reckoning off by %.2g m at most (%.2g m at a "
-              "report)\n", flown_m, reports, max_error_m, max_error_at_report_m);
+  std::printf(
+      "A-4: %.1f m in 10 s, %d reports, dead reckoning off by %.2g m at most (%.2g m at a "
+      "report)\n",
+      flown_m, reports, max_error_m, max_error_at_report_m);
   check(std::abs(flown_m - 10 * setup.initial.velocity_body_mps.norm()) < 0.05 * flown_m,
         "the trimmed A-4 flies at its initial airspeed");
   check(reports >= 2, "the send policy sent the initial report and a heartbeat");

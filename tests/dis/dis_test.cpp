@@ -18,7 +18,8 @@ constexpr double kT0 = 1.8e9 + 12.0;  // a UNIX time
 constexpr double kStep = 1.0 / 60;
 constexpr int kFrames = 12 * 60;
 // platform, air, USA, attack/strike, A-4 (SISO-REF-010)
-constexpr pdu::EntityType kA4{.kind = 1, .domain = 2, .country = 225, .category = 2, .subcategory = 1};
+constexpr pdu::EntityType kA4{
+    .kind = 1, .domain = 2, .country = 225, .category = 2, .subcategory = 1};
 // beyond the send policy's threshold, what the wire's float velocity and rates and the
 // receiver's frame-by-frame track may add over 5 s
 constexpr double kWireTolM = 0.05;
