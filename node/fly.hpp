@@ -17,6 +17,13 @@
 
 namespace disnode::node {
 
+// The longest --duration of any command and the latest snapshot --at, s (about 116 days), and
+// the durations every --duration takes (the command line's checks and the Python module's).
+inline constexpr double kMaxDurationS = 1e7;
+inline constexpr config::Range kDurationRangeS{.low = 0, .high = kMaxDurationS, .low_open = true};
+// The most frames `disnode fly` computes (--duration times --rate).
+inline constexpr double kMaxFlyFrames = 1e9;
+
 struct FlyOptions {
   std::filesystem::path input;  // exercise (.toml) or aircraft data file (.dat)
   double duration_s = 60.0;

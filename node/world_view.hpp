@@ -7,8 +7,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dis/entity_table.hpp"
 #include "dynamics/geodesy.hpp"
-#include "node/entity_table.hpp"
 #include "node/local_flight.hpp"
 #include "pdu/entity_type.hpp"
 #include "render/snapshot.hpp"
@@ -31,7 +31,8 @@ class WorldView {
   // The world now: every local aircraft (the first piloted one is the camera's) and every
   // remote entity, if a table is given, converted into the plane's NED frame.
   const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
-                                      const EntityTable* remote, const dyn::TangentPlane& plane);
+                                      const dis::EntityTable* remote,
+                                      const dyn::TangentPlane& plane);
 
  private:
   void add(std::uint64_t id, const render::EntitySnapshot& entity, double time_s);

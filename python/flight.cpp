@@ -20,7 +20,6 @@
 #include "dynamics/fleet.hpp"
 #include "node/fly.hpp"
 #include "node/local_flight.hpp"
-#include "node/option_checks.hpp"
 #include "node/test_input.hpp"
 #include "node/workbench.hpp"
 #include "python/bindings.hpp"

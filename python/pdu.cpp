@@ -14,7 +14,7 @@
 
 #include "dynamics/dead_reckoning.hpp"
 #include "dynamics/geodesy.hpp"
-#include "node/dis_mapping.hpp"
+#include "dis/dis_mapping.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/entity_type.hpp"
 #include "pdu/timestamp.hpp"
@@ -254,7 +254,7 @@ void add_dead_reckoning(py::module_& m) {
   m.def(
       "dead_reckon",
       [](const pdu::EntityState& pdu, double dt_s) {
-        return dyn::dead_reckon(node::read_kinematics(pdu), dt_s);
+        return dyn::dead_reckon(dis::read_kinematics(pdu), dt_s);
       },
       "pdu"_a, "dt_s"_a,
       "Where the PDU's entity is dt_s seconds after the PDU's time by its dead-reckoning "

@@ -33,7 +33,7 @@ endfunction()
 
 set(libs pdu dynamics config)
 if(NOT DISNODE_CORE_ONLY)
-  list(APPEND libs render node)
+  list(APPEND libs dis render node)
 endif()
 foreach(lib IN LISTS libs)
   disnode_test(${lib})
@@ -41,6 +41,13 @@ foreach(lib IN LISTS libs)
     disnode_bench(${lib})
   endif()
 endforeach()
+if(NOT DISNODE_CORE_ONLY)
+  # the node's tests capture its log and read its pcaps themselves
+  target_link_libraries(node_test PRIVATE spdlog::spdlog PkgConfig::PCAP)
+  if(DISNODE_BENCHMARKS)
+    target_link_libraries(bench_node PRIVATE spdlog::spdlog)
+  endif()
+endif()
 
 # the stored-hash flights on every CPU variant (tests/dynamics/flight_hashes.txt); not under the
 # sanitizers, which change no bits and would only build the kernel four times more
@@ -65,3 +72,17 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+
+# an installed disnode used by a project of its own through find_package and pkg-config
+# (tests/consumer/); not under the sanitizers, whose libraries a plain consumer does not link
+if(NOT DISNODE_SANITIZE)
+  add_test(NAME package.consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+           -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DCXX=${CMAKE_CXX_COMPILER}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(package.consumer PROPERTIES TIMEOUT 900)
+endif()
+
+# the Debian package: made by cpack, unpacked with dpkg -x, its program run from there
+add_test(NAME package.deb COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/consumer/deb_test.py
+         --build ${CMAKE_BINARY_DIR} --disnode $<TARGET_FILE:disnode>)
+set_tests_properties(package.deb PROPERTIES TIMEOUT 600)

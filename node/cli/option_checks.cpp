@@ -1,4 +1,6 @@
-#include "node/option_checks.hpp"
+#include "cli/option_checks.hpp"
+
+#include "node/fly.hpp"
 
 namespace disnode::node {
 

@@ -9,14 +9,8 @@
 
 namespace disnode::node {
 
-// The longest --duration of any command and the latest snapshot --at, s (about 116 days).
-inline constexpr double kMaxDurationS = 1e7;
 // The longest trail behind an aircraft, s.
 inline constexpr double kMaxTrailS = 3600;
-// The durations every --duration takes, s.
-inline constexpr config::Range kDurationRangeS{.low = 0, .high = kMaxDurationS, .low_open = true};
-// The most frames `disnode fly` computes (--duration times --rate).
-inline constexpr double kMaxFlyFrames = 1e9;
 
 // A check that the option's text is a finite number in `range`; the message reads "expected a
 // number in (0, 1e+07] s, got 'nan'".
