@@ -138,11 +138,6 @@ Eigen::Vector3d body_displacement(const Eigen::Vector3d& w, double w_norm, doubl
   return r1_from(k, w, t) * v_b + r2_from(k, w, t) * a_b;
 }
 
-// world displacement of the W algorithms: V t + A t^2 / 2
-Eigen::Vector3d world_displacement(const Eigen::Vector3d& v, const Eigen::Vector3d& a, double t) {
-  return t * v + (0.5 * t * t) * a;
-}
-
 Eigen::Vector3d reported_acceleration(const DrKinematics& sent) {
   return uses_acceleration(sent.algorithm) ? sent.acceleration_mps2 : Eigen::Vector3d::Zero();
 }
@@ -241,6 +236,7 @@ Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& body_rates_rps, dou
 
 DrReckoner::DrReckoner(const DrKinematics& sent)
     : algorithm_(sent.algorithm),
+      fixed_world_(sent.algorithm == DrAlgorithm::fpw || sent.algorithm == DrAlgorithm::fvw),
       location_world_m_(sent.location_world_m),
       velocity_mps_(sent.velocity_mps),
       acceleration_mps2_(reported_acceleration(sent)),
@@ -248,7 +244,7 @@ DrReckoner::DrReckoner(const DrKinematics& sent)
       rate_rps_(sent.body_rates_rps.norm()),
       orientation_(sent.orientation.normalized()) {}
 
-DrPose DrReckoner::pose(double dt_s) const {
+DrPose DrReckoner::pose_of_any(double dt_s) const {
   const Eigen::Quaterniond& q0 = orientation_;
   const Eigen::Vector3d& w = body_rates_rps_;
 
@@ -285,9 +281,9 @@ void DrTrack::reset(const DrKinematics& sent, double frame_step_s, double first_
   rotating_ = rotates(sent.algorithm);
 
   // the rotating frame: what the orientation of R algorithms and the path of B algorithms follow
-  const bool turns = rotating_ || uses_body_axes(sent.algorithm);
-  step_rotation_ = turns ? rotation_increment(w, h) : Eigen::Quaterniond::Identity();
-  path_orientation_ = turns ? q0 * rotation_increment(w, t0) : q0;
+  turns_ = rotating_ || uses_body_axes(sent.algorithm);
+  step_rotation_ = turns_ ? rotation_increment(w, h) : Eigen::Quaterniond::Identity();
+  path_orientation_ = turns_ ? q0 * rotation_increment(w, t0) : q0;
 
   // static: nothing moves
   if (sent.algorithm == DrAlgorithm::static_) {

@@ -79,6 +79,12 @@ Eigen::Matrix3d r2_matrix(const Eigen::Vector3d& body_rates_rps, double dt_s);
 // The body-frame rotation over dt at constant body rates: (cos(beta/2), omega_hat sin(beta/2)).
 Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& body_rates_rps, double dt_s);
 
+// The displacement of the W algorithms t_s after the report: V t + A t^2 / 2.
+inline Eigen::Vector3d world_displacement(const Eigen::Vector3d& velocity_mps,
+                                          const Eigen::Vector3d& acceleration_mps2, double t_s) {
+  return t_s * velocity_mps + (0.5 * t_s * t_s) * acceleration_mps2;
+}
+
 // The exact dead-reckoned pose dt_s after the report (any dt, negative included).
 DrPose dead_reckon(const DrKinematics& sent, double dt_s);
 
@@ -90,10 +96,21 @@ class DrReckoner {
   DrReckoner() = default;
   explicit DrReckoner(const DrKinematics& sent);
 
-  DrPose pose(double dt_s) const;
+  DrPose pose(double dt_s) const {
+    // FPW and FVW, which the send rules evaluate most, here; the others out of line
+    if (fixed_world_) {
+      return {location_world_m_ + world_displacement(velocity_mps_, acceleration_mps2_, dt_s),
+              orientation_};
+    }
+    return pose_of_any(dt_s);
+  }
 
  private:
+  // pose() of any algorithm
+  DrPose pose_of_any(double dt_s) const;
+
   DrAlgorithm algorithm_ = DrAlgorithm::static_;
+  bool fixed_world_ = false;  // FPW or FVW
   Eigen::Vector3d location_world_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_mps_ = Eigen::Vector3d::Zero();
   // zero unless the algorithm uses it
@@ -137,8 +154,9 @@ class DrTrack {
       displacement_world_m_ += path_orientation_ * step;
     }
 
-    // orientation: q <- q * dq, dq = identity for the fixed algorithms
-    path_orientation_ *= step_rotation_;
+    // orientation: q <- q * dq in the rotating frame (R algorithms, B paths); nothing reads it
+    // for the others
+    if (turns_) path_orientation_ *= step_rotation_;
     elapsed_s_ += frame_step_s_;
   }
 
@@ -170,6 +188,7 @@ class DrTrack {
   double frame_step_s_ = 0;
   Path path_ = Path::none;
   bool rotating_ = false;
+  bool turns_ = false;  // path_orientation_ moves
   Eigen::Vector3d sent_location_world_m_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond sent_orientation_ = Eigen::Quaterniond::Identity();
 };
