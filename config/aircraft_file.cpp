@@ -3,22 +3,20 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
 #include <optional>
 #include <utility>
 
 #include "config/text.hpp"
+#include "dynamics/units.hpp"
 #include "pdu/entity_state.hpp"
 
 namespace disnode::config {
 namespace {
 
 // US customary to SI, exact by definition
-constexpr double kMetresPerFoot = 0.3048;
 constexpr double kNewtonsPerPound = 4.4482216152605;                     // lbf
 constexpr double kKilogramsPerSlug = kNewtonsPerPound / kMetresPerFoot;  // lbf s^2 / ft
 constexpr double kWattsPerHorsepower = 550.0 * kNewtonsPerPound * kMetresPerFoot;
-constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 
 constexpr int kMaxType = std::numeric_limits<int>::max();
 constexpr double kMaxDeflectionRad = 1.5708;  // about pi/2: a larger limit is a unit mistake
@@ -185,8 +183,8 @@ void Parser::parse_flight(int header_line) {
   s.position_ned_m = {0.0 - posz_m, posx_m, 0.0 - altitude_m};
 
   // attitude and turn, angles in degrees
-  s.heading_rad = next("heading").converted(0, {}, kRadiansPerDegree);
-  s.bank_rad = next("bank").number(0, strictly_within(-90, 90)) * kRadiansPerDegree;
+  s.heading_rad = next("heading").converted(0, {}, kRadPerDeg);
+  s.bank_rad = next("bank").number(0, strictly_within(-90, 90)) * kRadPerDeg;
   s.roll_rad = s.bank_rad;
   s.load_factor = next("gforce").number(0, at_least(1));
 

@@ -4,18 +4,17 @@
 #include <array>
 #include <cassert>
 #include <limits>
-#include <numbers>
 #include <utility>
 
 #include <toml++/toml.h>
 
 #include "config/text.hpp"
+#include "dynamics/units.hpp"
 #include "pdu/entity_state.hpp"
 
 namespace disnode::config {
 namespace {
 
-constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 constexpr long long kMinId = pdu::kMinIdNumber;
 constexpr long long kMaxId = pdu::kMaxIdNumber;
 constexpr std::size_t kMaxMarkingChars = 11;
@@ -452,17 +451,17 @@ void read_aircraft(TableReader& table, Context& context) {
 
   // attitude: heading, pitch, roll (3-2-1) in degrees; body rates in deg/s
   if (const auto attitude = table.vector3("attitude_deg", {Range{}, within(-90, 90), Range{}})) {
-    s.heading_rad = (*attitude)[0] * kRadiansPerDegree;
-    s.pitch_rad = (*attitude)[1] * kRadiansPerDegree;
-    s.roll_rad = (*attitude)[2] * kRadiansPerDegree;
+    s.heading_rad = (*attitude)[0] * kRadPerDeg;
+    s.pitch_rad = (*attitude)[1] * kRadPerDeg;
+    s.roll_rad = (*attitude)[2] * kRadPerDeg;
   }
   if (const auto rates = table.vector3("body_rates_dps")) {
-    s.body_rates_rps = *rates * kRadiansPerDegree;
+    s.body_rates_rps = *rates * kRadPerDeg;
   }
 
   // autonomous turns; the bank is also the initial roll unless attitude_deg gives one
   if (const auto bank = table.number("bank_deg", strictly_within(-90, 90))) {
-    s.bank_rad = *bank * kRadiansPerDegree;
+    s.bank_rad = *bank * kRadPerDeg;
     if (!table.has("attitude_deg")) s.roll_rad = s.bank_rad;
   }
   s.load_factor = table.number("load_factor", at_least(1)).value_or(s.load_factor);

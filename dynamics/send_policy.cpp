@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "dynamics/units.hpp"
 
 namespace disnode::dyn {
 
 namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // frame times are sums of frame steps: a due time counts as met within this
 constexpr double kTimeTolS = 1e-9;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "config/exercise.hpp"
+#include "dynamics/units.hpp"
 #include "node/announcer.hpp"
 #include "node/csv_writer.hpp"
 #include "node/dis_mapping.hpp"
@@ -89,14 +90,13 @@ class PduRecorder {
 
 // One line on stderr for an aircraft that reached the ground.
 void report_ground_contact(int id, const dyn::GroundContact& g) {
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
   const bool crashed = g.touchdown == dyn::Touchdown::crashed;
   std::fprintf(stderr,
                "aircraft %d %s at t = %.3f s, x_n %.1f m y_e %.1f m: descent %.2f m/s, pitch "
                "%.1f deg, bank %.1f deg; %s\n",
                id, crashed ? "crashed into the ground" : "landed", g.time_s, g.position_ned_m.x(),
-               g.position_ned_m.y(), g.descent_rate_mps, g.attitude.theta_rad * kDeg,
-               g.attitude.phi_rad * kDeg, crashed ? "frozen where it hit" : "stopped there");
+               g.position_ned_m.y(), g.descent_rate_mps, g.attitude.theta_rad * kDegPerRad,
+               g.attitude.phi_rad * kDegPerRad, crashed ? "frozen where it hit" : "stopped there");
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 #include "node/snapshot.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include "config/exercise.hpp"
+#include "dynamics/units.hpp"
 #include "node/local_flight.hpp"
 #include "node/usage_error.hpp"
 #include "node/world_view.hpp"
@@ -35,10 +35,10 @@ int snapshot(const SnapshotOptions& options) {
   }
   render::Renderer renderer({.width = options.width, .height = options.height});
 
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  const dyn::TangentPlane plane(dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kDeg,
-                                              .longitude_rad = exercise.origin.longitude_deg * kDeg,
-                                              .altitude_m = exercise.origin.altitude_m});
+  const dyn::TangentPlane plane(
+      dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
+                    .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
+                    .altitude_m = exercise.origin.altitude_m});
   WorldView view(options.view, options.trail_s);
 
   // fly up to the frame's time, keeping the trails

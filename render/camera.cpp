@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <string>
 
+#include "dynamics/units.hpp"
 #include "render/error.hpp"
 #include "render/mesh.hpp"
 #include "render/scene.hpp"
@@ -15,8 +15,6 @@ namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 const EntitySnapshot* find_entity(const WorldSnapshot& world, std::uint64_t id) {
   for (const EntitySnapshot& e : world.entities) {
@@ -61,7 +59,7 @@ CameraPose cockpit(const WorldSnapshot& world, const CameraSettings& settings) {
   pose.subject = static_cast<std::size_t>(&own - world.entities.data());
   pose.position_ned_m = own.position_ned_m + body_to_ned * shape_dimensions(own.shape).eye_body_m;
   pose.camera_to_ned = body_to_ned;
-  pose.vfov_rad = settings.cockpit_vfov_deg * kDeg;
+  pose.vfov_rad = settings.cockpit_vfov_deg * kRadPerDeg;
   return pose;
 }
 
@@ -78,7 +76,7 @@ CameraPose chase(const WorldSnapshot& world, const CameraSettings& settings) {
       settings.chase_distance_lengths * length_m * level_forward(target->attitude_body_to_ned) -
       settings.chase_height_lengths * length_m * Vector3d::UnitZ();
   pose.camera_to_ned = look_at(pose.position_ned_m, target->position_ned_m);
-  pose.vfov_rad = settings.chase_vfov_deg * kDeg;
+  pose.vfov_rad = settings.chase_vfov_deg * kRadPerDeg;
   return pose;
 }
 
@@ -96,7 +94,7 @@ CameraPose tower(const WorldSnapshot& world, const CameraSettings& settings) {
     pose.subject = static_cast<std::size_t>(target - world.entities.data());
   }
   pose.camera_to_ned = look_at(pose.position_ned_m, aim);
-  pose.vfov_rad = settings.tower_vfov_deg * kDeg;
+  pose.vfov_rad = settings.tower_vfov_deg * kRadPerDeg;
   pose.near_m = 1.0;
   pose.far_m = 40000.0;
   return pose;

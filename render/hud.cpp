@@ -4,16 +4,15 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <string>
+
+#include "dynamics/units.hpp"
 
 namespace disnode::render {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kMpsPerKt = 1852.0 / 3600.0;
-constexpr double kMPerFt = 0.3048;
 
 // the central field the pitch ladder is clipped to, HUD units from the centre
 constexpr double kLadderHalfWidth = 175, kLadderHalfHeight = 165;
@@ -86,10 +85,11 @@ void add_pitch_ladder(Pen& p, const HudValues& hud) {
   }
 
   // rungs whose elevation is within the field of view (plus a margin)
-  const double visible_deg = std::atan(p.scale.height / (2.0 * p.scale.focal_px)) / kDeg + 10.0;
+  const double visible_deg =
+      std::atan(p.scale.height / (2.0 * p.scale.focal_px)) / kRadPerDeg + 10.0;
   for (int e = -85; e <= 85; e += 5) {
-    if (e == 0 || std::abs(e - hud.pitch_rad / kDeg) > visible_deg) continue;
-    const float y = static_cast<float>(p.scale.ladder_offset_px(hud.pitch_rad, e * kDeg));
+    if (e == 0 || std::abs(e - hud.pitch_rad / kRadPerDeg) > visible_deg) continue;
+    const float y = static_cast<float>(p.scale.ladder_offset_px(hud.pitch_rad, e * kRadPerDeg));
     const bool major = e % 10 == 0;
     const float inner = p.px(kRungGap);
     const float outer = inner + p.px(major ? kRungLength10 : kRungLength5);
@@ -126,7 +126,7 @@ void add_waterline(Pen& p) {
 // the heading tape at the top: ticks every 5 deg, labels every 10 deg, pointer and readout
 void add_heading_tape(Pen& p, const HudValues& hud) {
   const Canvas screen = Canvas::screen();
-  const double heading_deg = wrap_deg(hud.heading_rad / kDeg);
+  const double heading_deg = wrap_deg(hud.heading_rad / kRadPerDeg);
   const double half_span_deg = kHeadingHalfSpan / kHeadingPxPerDeg;
   const float label_row = static_cast<float>(p.scale.heading_label_baseline_px);
   const float label_half = 0.5f * static_cast<float>(p.batch.atlas().text_width("000"));
@@ -135,7 +135,7 @@ void add_heading_tape(Pen& p, const HudValues& hud) {
     const double d = delta_deg(tick, heading_deg);
     if (std::abs(d) > half_span_deg) continue;
     const float x =
-        p.cx + static_cast<float>(p.scale.heading_offset_px(hud.heading_rad, tick * kDeg));
+        p.cx + static_cast<float>(p.scale.heading_offset_px(hud.heading_rad, tick * kRadPerDeg));
     const bool major = tick % 10 == 0;
     p.batch.line(screen, {x, p.px(major ? kHeadingTickTop : kHeadingMinorTickTop)},
                  {x, p.px(kHeadingTickBottom)}, p.line, p.colour);
@@ -200,7 +200,7 @@ double HudScale::ladder_offset_px(double pitch_rad, double elevation_rad) const 
 }
 
 double HudScale::heading_offset_px(double heading_rad, double tick_rad) const {
-  return delta_deg(tick_rad / kDeg, heading_rad / kDeg) * kHeadingPxPerDeg * unit_px;
+  return delta_deg(tick_rad / kRadPerDeg, heading_rad / kRadPerDeg) * kHeadingPxPerDeg * unit_px;
 }
 
 HudScale hud_scale(int width, int height, double vfov_deg) {
@@ -209,7 +209,7 @@ HudScale hud_scale(int width, int height, double vfov_deg) {
   scale.width = width;
   scale.height = height;
   scale.unit_px = height / 480.0;
-  scale.focal_px = 0.5 * height / std::tan(0.5 * vfov_deg * kDeg);
+  scale.focal_px = 0.5 * height / std::tan(0.5 * vfov_deg * kRadPerDeg);
   scale.font_px =
       std::max(kHudMinFontPx, static_cast<int>(std::lround(kHudFontPxAt480 * scale.unit_px)));
   scale.heading_label_baseline_px = std::round(kHeadingLabelRow * scale.unit_px);
@@ -235,7 +235,7 @@ void build_hud(const HudValues& values, const HudScale& scale, OverlayBatch& bat
                       finite(values.pitch_rad, kMaxAngle_rad),
                       finite(values.roll_rad, kMaxAngle_rad),
                       finite(values.airspeed_mps, kMaxTape * kMpsPerKt),
-                      finite(values.altitude_m, kMaxTape * kMPerFt),
+                      finite(values.altitude_m, kMaxTape * kMetresPerFoot),
                       finite(values.load_factor_g, kMaxTape)};
   const float u = static_cast<float>(scale.unit_px);
   Pen pen{batch,
@@ -252,7 +252,7 @@ void build_hud(const HudValues& values, const HudScale& scale, OverlayBatch& bat
 
   // airspeed left in knots, altitude right in feet
   const double airspeed_kt = hud.airspeed_mps / kMpsPerKt;
-  const double altitude_ft = hud.altitude_m / kMPerFt;
+  const double altitude_ft = hud.altitude_m / kMetresPerFoot;
   add_tape(pen, airspeed_kt, kAirspeedPxPerKt, 10, 20, -1.0f,
            format_int("%ld", std::lround(airspeed_kt)), "KT");
   add_tape(pen, altitude_ft, kAltitudePxPerFt, 100, 200, 1.0f,

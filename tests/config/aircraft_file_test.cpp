@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 
+#include "dynamics/units.hpp"
 #include "test_files.hpp"
 
 namespace disnode::config {
@@ -19,7 +20,6 @@ using testing::parse_error_of;
 using testing::replace_line;
 
 // unit factors written out here from their definitions, not taken from the parser
-constexpr double kFoot = 0.3048;             // m
 constexpr double kSlug = 14.59390294;        // kg, to 10 digits
 constexpr double kSlugFoot2 = 1.355817948;   // kg m^2, to 10 digits
 constexpr double kPound = 4.448221615;       // N, to 10 digits
@@ -99,9 +99,9 @@ TEST_F(AircraftFileTest, PaperFigureSpecificationInSi) {
   EXPECT_EQ(a.propulsion, dyn::Propulsion::jet);
 
   // geometry, mass, inertia
-  expect_rel(a.span_m, 27.5 * kFoot);
-  expect_rel(a.area_m2, 260.0 * kFoot * kFoot);
-  expect_rel(a.chord_m, 10.8 * kFoot);
+  expect_rel(a.span_m, 27.5 * kMetresPerFoot);
+  expect_rel(a.area_m2, 260.0 * kMetresPerFoot * kMetresPerFoot);
+  expect_rel(a.chord_m, 10.8 * kMetresPerFoot);
   expect_rel(a.mass_kg, 546.0 * kSlug);
   expect_rel(a.ixx_kgm2, 8090.0 * kSlugFoot2);
   expect_rel(a.iyy_kgm2, 25900.0 * kSlugFoot2);
@@ -165,9 +165,9 @@ TEST_F(AircraftFileTest, PaperFigureFlightRecordInNed) {
 
   // SGI (x east, y up, z south) to NED: posx -950 ft east, altitude 300 ft up, posz 0
   EXPECT_NEAR(s.position_ned_m.x(), 0.0, kExact);
-  expect_rel(s.position_ned_m.y(), -950.0 * kFoot);
-  expect_rel(s.position_ned_m.z(), -300.0 * kFoot);
-  expect_rel(s.velocity_body_mps.x(), 200.0 * kFoot);
+  expect_rel(s.position_ned_m.y(), -950.0 * kMetresPerFoot);
+  expect_rel(s.position_ned_m.z(), -300.0 * kMetresPerFoot);
+  expect_rel(s.velocity_body_mps.x(), 200.0 * kMetresPerFoot);
   EXPECT_EQ(s.velocity_body_mps.y(), 0.0);
   EXPECT_EQ(s.velocity_body_mps.z(), 0.0);
   EXPECT_EQ(s.heading_rad, 0.0);
@@ -183,7 +183,7 @@ TEST_F(AircraftFileTest, NorthAndAnglesFromSgiAxes) {
   text = replace_line(text, 8, "90 /heading/");
   text = replace_line(text, 9, "-30 /bank/");
   const dyn::InitialState s = parse_aircraft_file(text, "a.dat").flights[0].initial;
-  expect_rel(s.position_ned_m.x(), 1000.0 * kFoot);
+  expect_rel(s.position_ned_m.x(), 1000.0 * kMetresPerFoot);
   expect_rel(s.heading_rad, std::numbers::pi / 2);
   expect_rel(s.bank_rad, -std::numbers::pi / 6);
   EXPECT_EQ(s.roll_rad, s.bank_rad);
@@ -293,8 +293,9 @@ TEST_F(AircraftFileTest, ExtensionLinesCommentsAndBlankLines) {
   EXPECT_EQ(s.spec.spool_rate_per_s, 0.5);
   EXPECT_EQ(s.spec.max_rpm, 12000.0);
   EXPECT_EQ(s.spec.propeller_efficiency, 0.85);
-  expect_rel(s.spec.propeller_diameter_m, 7.5 * kFoot);
-  expect_rel(s.spec.timestep_factor, 0.01 / kFoot);  // per ft/s in the file, per m/s inside
+  expect_rel(s.spec.propeller_diameter_m, 7.5 * kMetresPerFoot);
+  // per ft/s in the file, per m/s inside
+  expect_rel(s.spec.timestep_factor, 0.01 / kMetresPerFoot);
   EXPECT_EQ(s.spec.aero.cd_elevator, 0.1);
 }
 

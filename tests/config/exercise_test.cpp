@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <numbers>
 #include <string>
 
 #include "config/controls.hpp"
+#include "dynamics/units.hpp"
 #include "test_files.hpp"
 
 namespace disnode::config {
@@ -15,9 +15,7 @@ namespace {
 using testing::expect_error;
 using testing::parse_error_of;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kTol = 1e-12;
-constexpr double kFoot = 0.3048;
 
 // an aircraft file with one A-4 specification (type 4) and one flight record (id 1, type 4, a
 // level turn at 200 ft/s, posx -950 ft, 300 ft up, heading 10 deg, bank 20 deg, 3 g)
@@ -106,11 +104,11 @@ controls = "maneuver.csv"
   EXPECT_EQ(s.status, dyn::FlightStatus::piloted);
   EXPECT_EQ(s.position_ned_m, Eigen::Vector3d(100, -200, -1000));
   EXPECT_EQ(s.velocity_body_mps, Eigen::Vector3d(150, 0, 0));
-  EXPECT_NEAR(s.heading_rad, 30 * kDeg, kTol);
-  EXPECT_NEAR(s.pitch_rad, 5 * kDeg, kTol);
-  EXPECT_NEAR(s.roll_rad, -10 * kDeg, kTol);  // attitude_deg wins over bank_deg for the roll
-  EXPECT_NEAR((s.body_rates_rps - Eigen::Vector3d(1, -2, 3) * kDeg).norm(), 0, kTol);
-  EXPECT_NEAR(s.bank_rad, 30 * kDeg, kTol);
+  EXPECT_NEAR(s.heading_rad, 30 * kRadPerDeg, kTol);
+  EXPECT_NEAR(s.pitch_rad, 5 * kRadPerDeg, kTol);
+  EXPECT_NEAR(s.roll_rad, -10 * kRadPerDeg, kTol);  // attitude_deg wins over bank_deg for the roll
+  EXPECT_NEAR((s.body_rates_rps - Eigen::Vector3d(1, -2, 3) * kRadPerDeg).norm(), 0, kTol);
+  EXPECT_NEAR(s.bank_rad, 30 * kRadPerDeg, kTol);
   EXPECT_EQ(s.load_factor, 1.2);
   EXPECT_FALSE(s.trim);
   EXPECT_EQ(a.controls_path, (dir_ / "maneuver.csv").lexically_normal());
@@ -149,10 +147,10 @@ TEST_F(ExerciseTest, DefaultsWithoutTables) {
   ASSERT_EQ(e.aircraft.size(), 1u);
   const dyn::InitialState& s = e.aircraft[0].initial;
   EXPECT_EQ(s.status, dyn::FlightStatus::level_turn);
-  EXPECT_NEAR(s.velocity_body_mps.x(), 200 * kFoot, kTol);
-  EXPECT_NEAR(s.position_ned_m.y(), -950 * kFoot, kTol);
-  EXPECT_NEAR(s.heading_rad, 10 * kDeg, kTol);
-  EXPECT_NEAR(s.roll_rad, 20 * kDeg, kTol);
+  EXPECT_NEAR(s.velocity_body_mps.x(), 200 * kMetresPerFoot, kTol);
+  EXPECT_NEAR(s.position_ned_m.y(), -950 * kMetresPerFoot, kTol);
+  EXPECT_NEAR(s.heading_rad, 10 * kRadPerDeg, kTol);
+  EXPECT_NEAR(s.roll_rad, 20 * kRadPerDeg, kTol);
 }
 
 TEST_F(ExerciseTest, NetworkTable) {
@@ -215,9 +213,9 @@ dr_algorithm = "rPb"
 )"));
   ASSERT_EQ(e.aircraft.size(), 1u);
   const AircraftSetup& a = e.aircraft[0];
-  EXPECT_NEAR(a.initial.bank_rad, -40 * kDeg, kTol);
-  EXPECT_NEAR(a.initial.roll_rad, -40 * kDeg, kTol);    // bank is the roll when no attitude
-  EXPECT_NEAR(a.initial.heading_rad, 10 * kDeg, kTol);  // from the record
+  EXPECT_NEAR(a.initial.bank_rad, -40 * kRadPerDeg, kTol);
+  EXPECT_NEAR(a.initial.roll_rad, -40 * kRadPerDeg, kTol);    // bank is the roll when no attitude
+  EXPECT_NEAR(a.initial.heading_rad, 10 * kRadPerDeg, kTol);  // from the record
   EXPECT_EQ(a.initial.load_factor, 3.0);                // from the record
   EXPECT_EQ(a.initial.status, dyn::FlightStatus::level_turn);
   EXPECT_EQ(a.entity_type, (pdu::EntityType{1, 2, 225, 2, 1, 3, 0}));

@@ -3,22 +3,22 @@
 // benchmarks of dynamics/ need neither the config library nor config/aircraft/a4.dat.
 
 #include "dynamics/aircraft.hpp"
+#include "dynamics/units.hpp"
 
 namespace disnode::dyn::test {
 
-inline constexpr double kFtM = 0.3048;
 inline constexpr double kSlugKg = 14.59390294;
 inline constexpr double kLbfN = 4.4482216152605;
-inline constexpr double kSlugFt2Kgm2 = kSlugKg * kFtM * kFtM;
+inline constexpr double kSlugFt2Kgm2 = kSlugKg * kMetresPerFoot * kMetresPerFoot;
 
 // The specification record of Fig. 14 in SI.
 inline AircraftSpec a4_spec() {
   AircraftSpec s;
   s.type = 4;
   s.propulsion = Propulsion::jet;
-  s.span_m = 27.5 * kFtM;
-  s.area_m2 = 260.0 * kFtM * kFtM;
-  s.chord_m = 10.8 * kFtM;
+  s.span_m = 27.5 * kMetresPerFoot;
+  s.area_m2 = 260.0 * kMetresPerFoot * kMetresPerFoot;
+  s.chord_m = 10.8 * kMetresPerFoot;
   s.mass_kg = 546.0 * kSlugKg;
   s.ixx_kgm2 = 8090.0 * kSlugFt2Kgm2;
   s.iyy_kgm2 = 25900.0 * kSlugFt2Kgm2;

@@ -5,13 +5,13 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <vector>
+
+#include "dynamics/units.hpp"
 
 namespace disnode::dyn {
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kGravityMps2 = 9.80665;
 
 // an exact algorithm against an analytic path, in a world frame near the origin

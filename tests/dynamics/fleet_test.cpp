@@ -20,7 +20,6 @@ using test::bit_identical;
 using test::is_finite;
 using test::numbers_of;
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kFrameS = 1.0 / 60;
 
 // a fleet of one A-4 at 150 m/s, 1000 m, trimmed
@@ -49,8 +48,8 @@ TEST(Fleet, TrimmedA4HoldsAltitudeAndAirspeedFor60s) {
   const Snapshot end = fleet.snapshot(0);
   const Eigen::Vector3d travelled = end.position_ned_m - start.position_ned_m;
   constexpr double kTrackTolM = 0.1;
-  EXPECT_NEAR(travelled.x(), 9000 * std::cos(kPi / 6), kTrackTolM);
-  EXPECT_NEAR(travelled.y(), 9000 * std::sin(kPi / 6), kTrackTolM);
+  EXPECT_NEAR(travelled.x(), 9000 * std::cos(std::numbers::pi / 6), kTrackTolM);
+  EXPECT_NEAR(travelled.y(), 9000 * std::sin(std::numbers::pi / 6), kTrackTolM);
   EXPECT_NEAR(fleet.time_s(), 60, 1e-9);
 }
 
@@ -100,7 +99,7 @@ TEST(Fleet, ElevatorPulseExcitesADampedShortPeriod) {
   const double m_alpha_dot = spec.aero.cm_alpha_dot * (c / (2 * u0)) * qbar_s * c / iyy;
   const double omega_n = std::sqrt(z_alpha * m_q / u0 - m_alpha);
   const double zeta = -(m_q + m_alpha_dot + z_alpha / u0) / (2 * omega_n);
-  const double approx_period_s = 2 * kPi / (omega_n * std::sqrt(1 - zeta * zeta));
+  const double approx_period_s = 2 * std::numbers::pi / (omega_n * std::sqrt(1 - zeta * zeta));
   constexpr double kPeriodRelTol = 0.1;  // the approximation neglects CL-alpha-dot and speed
   EXPECT_NEAR(period_s, approx_period_s, kPeriodRelTol * approx_period_s);
 }
@@ -210,24 +209,25 @@ TEST(Fleet, LoopByBothMethodsAgreesAwayFromTheVertical) {
     fleet.advance(kFrameS);
     const Snapshot q = fleet.snapshot(0), e = fleet.snapshot(1);
     max_theta = std::max(max_theta, q.euler.theta_rad);
-    if (std::abs(q.euler.phi_rad) > kPi / 2) inverted = true;  // over the top
+    if (std::abs(q.euler.phi_rad) > std::numbers::pi / 2) inverted = true;  // over the top
     const double gap =
         rotation_angle_between(dcm_from_quaternion(q.attitude), dcm_from_quaternion(e.attitude));
     max_gap = std::max(max_gap, gap);
     // the Euler method's own pitch never sits inside the band around 90 deg
     const double euler_theta = fleet.state(1).euler.theta_rad;
-    EXPECT_GE(std::abs(euler_theta - kPi / 2), kGimbalBandRad * (1 - 1e-9));
-    if (euler_theta > kPi / 2) crossed = true;
+    EXPECT_GE(std::abs(euler_theta - std::numbers::pi / 2), kGimbalBandRad * (1 - 1e-9));
+    if (euler_theta > std::numbers::pi / 2) crossed = true;
     if (!crossed) max_gap_before = std::max(max_gap_before, gap);
   }
   EXPECT_TRUE(inverted);
   EXPECT_TRUE(crossed);
-  constexpr double kVerticalTolRad = 0.5 * kPi / 180;  // frames are 0.6 deg of pitch apart
-  EXPECT_NEAR(max_theta, kPi / 2, kVerticalTolRad);    // the quaternion method reached vertical
+  // the quaternion method reached vertical; frames are 0.6 deg of pitch apart
+  constexpr double kVerticalTolRad = 0.5 * std::numbers::pi / 180;
+  EXPECT_NEAR(max_theta, std::numbers::pi / 2, kVerticalTolRad);
 
   // before the vertical the two differ by the quaternion's integration error only; over the
   // whole loop by at most the skip (0.02 deg) and that error, grown a little by the dynamics
-  constexpr double kAgreeTolRad = 1e-5, kLoopTolRad = 0.05 * kPi / 180;
+  constexpr double kAgreeTolRad = 1e-5, kLoopTolRad = 0.05 * std::numbers::pi / 180;
   EXPECT_LT(max_gap_before, kAgreeTolRad);
   EXPECT_LT(max_gap, kLoopTolRad);
   EXPECT_TRUE(is_finite(fleet.state(0)));
@@ -237,12 +237,12 @@ TEST(Fleet, LoopByBothMethodsAgreesAwayFromTheVertical) {
 TEST(Fleet, LevelTurnClosesItsCircle) {
   InitialState init = test::a4_cruise();
   init.status = FlightStatus::level_turn;
-  init.bank_rad = 30 * kPi / 180;
+  init.bank_rad = 30 * std::numbers::pi / 180;
   init.velocity_body_mps = {100, 0, 0};
   Fleet fleet;
   fleet.add(test::a4_spec(), init);
   const double omega = kGravityMps2 * std::tan(init.bank_rad) / 100;
-  const double period_s = 2 * kPi / omega;
+  const double period_s = 2 * std::numbers::pi / omega;
   const int frames = static_cast<int>(std::lround(period_s / kFrameS));
   double furthest_m = 0, worst_altitude_m = 0;
   for (int k = 0; k < frames; ++k) {
@@ -258,13 +258,13 @@ TEST(Fleet, LevelTurnClosesItsCircle) {
   EXPECT_LT((end.position_ned_m - init.position_ned_m).norm(), kCircleTolM);
   EXPECT_LT(worst_altitude_m, kAltitudeTolM);
   EXPECT_NEAR(end.euler.phi_rad, init.bank_rad, 1e-6);
-  EXPECT_NEAR(std::remainder(end.euler.psi_rad - init.heading_rad, 2 * kPi), 0, 1e-5);
+  EXPECT_NEAR(std::remainder(end.euler.psi_rad - init.heading_rad, 2 * std::numbers::pi), 0, 1e-5);
 }
 
 TEST(Fleet, ClimbingTurnClimbsAtItsLoadFactor) {
   InitialState init = test::a4_cruise();
   init.status = FlightStatus::g_turn;
-  init.bank_rad = 60 * kPi / 180;
+  init.bank_rad = 60 * std::numbers::pi / 180;
   init.load_factor = 1.5;
   init.velocity_body_mps = {120, 0, 0};
   Fleet fleet;
@@ -464,10 +464,10 @@ TEST(Ground, AHardDropOrABankedOneCrashes) {
 
   // gently, but banked 30 deg
   Fleet banked;
-  banked.add(test::a4_spec(), at_rest_above_ground(0.3, kPi / 6));
+  banked.add(test::a4_spec(), at_rest_above_ground(0.3, std::numbers::pi / 6));
   for (int k = 0; k < free_fall_contact(0.3).first; ++k) banked.advance(kFrameS);
   EXPECT_EQ(banked.ground_contact(0).touchdown, Touchdown::crashed);
-  EXPECT_NEAR(banked.ground_contact(0).attitude.phi_rad, kPi / 6, 1e-3);
+  EXPECT_NEAR(banked.ground_contact(0).attitude.phi_rad, std::numbers::pi / 6, 1e-3);
 }
 
 TEST(Ground, ADiveCrashesWhereTheFlightWithoutGroundCrossesIt) {

@@ -7,10 +7,10 @@
 #include <random>
 #include <vector>
 
+#include "dynamics/units.hpp"
+
 namespace disnode::dyn {
 namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // dis.md gives its check point to the millimetre and its angles to 1e-3 deg
 constexpr double kCheckPointTolM = 1e-3;

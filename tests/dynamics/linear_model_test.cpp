@@ -18,7 +18,6 @@
 namespace disnode::dyn {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 const Eigen::Vector3d kAt1000m{0, 0, -1000};
 
 // a test system with an analytic Jacobian: f(x, u) for x in R^3, u in R^2
@@ -71,16 +70,17 @@ struct A4 {
 
 TEST(LinearModel, TrimIsAnEquilibriumOfTheDeviationRates) {
   for (const double gamma_deg : {0.0, 5.0, -3.0}) {
-    const A4 a4(gamma_deg * kPi / 180);
+    const A4 a4(gamma_deg * std::numbers::pi / 180);
     const StateVector rate =
         deviation_rates(a4.af, a4.trim, StateVector::Zero(), InputVector::Zero());
     // every rate is zero to the trim's tolerance but the altitude's, which is V sin(gamma)
     constexpr double kRateTol = 1e-9;
     for (int i = 0; i < kLinearStates; ++i) {
-      const double expected = i == kLaltitude ? 150 * std::sin(gamma_deg * kPi / 180) : 0;
+      const double expected =
+          i == kLaltitude ? 150 * std::sin(gamma_deg * std::numbers::pi / 180) : 0;
       EXPECT_NEAR(rate[i], expected, kRateTol) << "state " << i << ", gamma " << gamma_deg;
     }
-    EXPECT_NEAR(a4.trim.pitch_rad - a4.trim.alpha_rad, gamma_deg * kPi / 180, 1e-15);
+    EXPECT_NEAR(a4.trim.pitch_rad - a4.trim.alpha_rad, gamma_deg * std::numbers::pi / 180, 1e-15);
   }
 }
 
@@ -151,7 +151,8 @@ std::vector<Extremum> extrema(const std::vector<double>& x, double dt_s, double 
 // damped frequency and decay rate (1/s) from successive extrema k and k + 1 of a response
 std::complex<double> eigenvalue_from(const std::vector<Extremum>& e, std::size_t k) {
   const double half_period_s = e[k + 1].t_s - e[k].t_s;
-  return {std::log(std::abs(e[k + 1].value / e[k].value)) / half_period_s, kPi / half_period_s};
+  return {std::log(std::abs(e[k + 1].value / e[k].value)) / half_period_s,
+          std::numbers::pi / half_period_s};
 }
 
 // flies the A-4 from trim with heun_step (quaternion method) for t_s seconds, the input
@@ -225,7 +226,7 @@ TEST(LinearModel, ModeFiguresOfKnownEigenvalues) {
   const ModeFigures pair = mode_figures({-1, 2});
   EXPECT_DOUBLE_EQ(*pair.omega_n_radps, std::sqrt(5.0));
   EXPECT_DOUBLE_EQ(*pair.zeta, 1 / std::sqrt(5.0));
-  EXPECT_DOUBLE_EQ(*pair.period_s, kPi);
+  EXPECT_DOUBLE_EQ(*pair.period_s, std::numbers::pi);
   EXPECT_DOUBLE_EQ(*pair.time_constant_s, 1);
   EXPECT_DOUBLE_EQ(*pair.time_to_half_s, std::log(2.0));
   EXPECT_FALSE(pair.time_to_double_s);

@@ -20,8 +20,6 @@ using test::bit_identical;
 using test::is_finite;
 using test::numbers_of;
 
-constexpr double kPi = std::numbers::pi;
-
 // an A-4 with some of everything going on: sideslip, rates, controls, pitched and banked
 State busy_state() {
   State s;
@@ -288,7 +286,7 @@ TEST(Model, KinematicLoopQuaternionPassesTheVerticalEulerSkipsTheBand) {
   // step 300 lands on theta = 90 deg: inside the band the Euler method jumps out of
   const Airframe af = rigid_body(1000, 2000, 3000, 0);
   const FrameInputs in = frame_inputs(af, Controls{}, 0);
-  const double rate = 0.5, dt = 0.3 * kPi / 180 / rate;
+  const double rate = 0.5, dt = 0.3 * std::numbers::pi / 180 / rate;
   State q, e;
   q.body_rates_rps = e.body_rates_rps = {0, rate, 0};
   Eigen::Matrix3d q_prev = Eigen::Matrix3d::Identity(), e_prev = q_prev;
@@ -309,7 +307,8 @@ TEST(Model, KinematicLoopQuaternionPassesTheVerticalEulerSkipsTheBand) {
       ++skips;
       skip_rad = euler_step;
     }
-    if (std::abs(std::abs(e.euler.theta_rad) - kPi / 2) > 1 * kPi / 180 && skips == 0) {
+    if (std::abs(std::abs(e.euler.theta_rad) - std::numbers::pi / 2) > 1 * std::numbers::pi / 180 &&
+        skips == 0) {
       worst_gap_away_rad = std::max(worst_gap_away_rad, rotation_angle_between(qc, ec));
     }
     max_theta = std::max(max_theta, euler_from_dcm(qc).theta_rad);
@@ -321,7 +320,8 @@ TEST(Model, KinematicLoopQuaternionPassesTheVerticalEulerSkipsTheBand) {
   constexpr double kSmoothTolRad = 1e-12, kAgreeTolRad = 1e-5;
   EXPECT_LT(largest_turn_rad - smallest_turn_rad, kSmoothTolRad);
   EXPECT_NEAR(smallest_turn_rad, rate * dt, 2e-8);
-  EXPECT_NEAR(max_theta, kPi / 2, kAgreeTolRad);  // the quaternion passed through the vertical
+  // the quaternion passed through the vertical
+  EXPECT_NEAR(max_theta, std::numbers::pi / 2, kAgreeTolRad);
   EXPECT_EQ(skips, 1);                            // the Euler method skipped once...
   EXPECT_GT(skip_rad, 0);                         // ...forward, by at most the band's width
   EXPECT_LE(skip_rad, 2 * kGimbalBandRad + 1e-12);

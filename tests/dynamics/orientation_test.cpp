@@ -2,6 +2,7 @@
 // solution, the two direction cosine matrices, the two Euler extractions, the gimbal band.
 
 #include "dynamics/orientation.hpp"
+#include "dynamics/units.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,15 +14,13 @@
 namespace disnode::dyn {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180;
 constexpr double kMatrixTol = 1e-14;    // entries of two rotation matrices that must agree
 constexpr double kAngleTol = 1e-12;     // Euler angles (rad) from two well-conditioned forms
 constexpr double kAcosAngleTol = 1e-7;  // acos form near its worst (cos argument near +-1)
 
 // angle difference wrapped into (-pi, pi]
 double angle_diff(double a, double b) {
-  return std::remainder(a - b, 2 * kPi);
+  return std::remainder(a - b, 2 * std::numbers::pi);
 }
 
 // one Heun step (3.29) of the quaternion kinematics alone
@@ -33,7 +32,8 @@ Quaternion heun(const Quaternion& q, const Eigen::Vector3d& w, double dt, bool l
 
 // random Euler angles away from the gimbal (|theta| < 80 deg)
 EulerAngles random_euler(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> yaw(-kPi, kPi), pitch(-80 * kDeg, 80 * kDeg);
+  std::uniform_real_distribution<double> yaw(-std::numbers::pi, std::numbers::pi),
+      pitch(-80 * kRadPerDeg, 80 * kRadPerDeg);
   return {yaw(rng), pitch(rng), yaw(rng)};
 }
 
@@ -99,7 +99,7 @@ TEST(Orientation, DcmAgreesWithEigenAngleAxisAndRotatesBodyToNed) {
   EXPECT_LT((dcm_from_quaternion(q) - eq.toRotationMatrix()).cwiseAbs().maxCoeff(), kMatrixTol);
 
   // a nose pitched up 30 deg points north and up (negative down)
-  const Eigen::Vector3d nose = dcm_from_euler({0, 30 * kDeg, 0}) * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d nose = dcm_from_euler({0, 30 * kRadPerDeg, 0}) * Eigen::Vector3d::UnitX();
   EXPECT_NEAR(nose.z(), -0.5, kMatrixTol);
 }
 
@@ -121,17 +121,17 @@ TEST(Orientation, EulerExtractionRoundTripsAndBothFormsAgree) {
 
 TEST(Orientation, ExtractionAtTheVerticalKeepsTheAttitude) {
   // at theta = 90 deg only psi - phi is defined; the extracted angles give the same matrix
-  const Eigen::Matrix3d c = dcm_from_euler({0.4, kPi / 2, 0.1});
+  const Eigen::Matrix3d c = dcm_from_euler({0.4, std::numbers::pi / 2, 0.1});
   const EulerAngles e = euler_from_dcm(c);
-  EXPECT_NEAR(e.theta_rad, kPi / 2, 1e-7);
+  EXPECT_NEAR(e.theta_rad, std::numbers::pi / 2, 1e-7);
   EXPECT_LT((dcm_from_euler(e) - c).cwiseAbs().maxCoeff(), 1e-7);
 }
 
 TEST(Orientation, CanonicalFoldsPitchPastTheVertical) {
-  const EulerAngles past{0.2, 100 * kDeg, -0.3};
+  const EulerAngles past{0.2, 100 * kRadPerDeg, -0.3};
   const EulerAngles folded = canonical(past);
-  EXPECT_LE(std::abs(folded.theta_rad), kPi / 2);
-  EXPECT_NEAR(folded.theta_rad, 80 * kDeg, kAngleTol);
+  EXPECT_LE(std::abs(folded.theta_rad), std::numbers::pi / 2);
+  EXPECT_NEAR(folded.theta_rad, 80 * kRadPerDeg, kAngleTol);
   EXPECT_LT((dcm_from_euler(folded) - dcm_from_euler(past)).cwiseAbs().maxCoeff(), kMatrixTol);
 }
 
@@ -154,11 +154,15 @@ TEST(Orientation, EulerRatesMatchTheQuaternionPath) {
 
 TEST(Orientation, GimbalBandIsSkippedInTheDirectionOfTravel) {
   const double band = kGimbalBandRad;
-  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(89.9 * kDeg, 89.995 * kDeg), kPi / 2 + band);
-  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(90.1 * kDeg, 90.005 * kDeg), kPi / 2 - band);
-  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(-89.9 * kDeg, -89.995 * kDeg), -kPi / 2 - band);
-  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(260 * kDeg, 269.999 * kDeg), 1.5 * kPi + band);
-  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(0.0, 89.98 * kDeg), 89.98 * kDeg);
+  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(89.9 * kRadPerDeg, 89.995 * kRadPerDeg),
+                   std::numbers::pi / 2 + band);
+  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(90.1 * kRadPerDeg, 90.005 * kRadPerDeg),
+                   std::numbers::pi / 2 - band);
+  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(-89.9 * kRadPerDeg, -89.995 * kRadPerDeg),
+                   -std::numbers::pi / 2 - band);
+  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(260 * kRadPerDeg, 269.999 * kRadPerDeg),
+                   1.5 * std::numbers::pi + band);
+  EXPECT_DOUBLE_EQ(pitch_past_gimbal_band(0.0, 89.98 * kRadPerDeg), 89.98 * kRadPerDeg);
 }
 
 TEST(Orientation, RotationAngleBetweenMatrices) {

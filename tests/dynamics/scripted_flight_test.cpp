@@ -13,7 +13,6 @@
 namespace disnode::dyn {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kTol = 1e-12;
 
 InitialState record(FlightStatus status, double speed, double bank_deg, double n = 1) {
@@ -22,7 +21,7 @@ InitialState record(FlightStatus status, double speed, double bank_deg, double n
   i.status = status;
   i.velocity_body_mps = {speed, 0, 0};
   i.heading_rad = 1.0;
-  i.bank_rad = bank_deg * kPi / 180;
+  i.bank_rad = bank_deg * std::numbers::pi / 180;
   i.load_factor = n;
   return i;
 }

@@ -5,18 +5,17 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <numbers>
 #include <random>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "dynamics/geodesy.hpp"
+#include "dynamics/units.hpp"
 
 namespace disnode::dyn {
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kGravityMps2 = 9.80665;
 constexpr double kFrameStepS = 1.0 / 60.0;
 constexpr double kSpeedMps = 200.0;

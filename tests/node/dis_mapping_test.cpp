@@ -9,19 +9,19 @@
 #include <cmath>
 
 #include "dynamics/orientation.hpp"
+#include "dynamics/units.hpp"
 #include "pdu/timestamp.hpp"
 
 namespace disnode::node {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kF32Rel = 2e-7;  // relative rounding of an f32
 
 dyn::Snapshot turning_aircraft() {
   dyn::Snapshot s;
   s.position_ned_m = {1200.0, -350.0, -1500.0};
   s.attitude = dyn::quaternion_from_euler(
-      {.psi_rad = 20 * kDeg, .theta_rad = 10 * kDeg, .phi_rad = 30 * kDeg});
+      {.psi_rad = 20 * kRadPerDeg, .theta_rad = 10 * kRadPerDeg, .phi_rad = 30 * kRadPerDeg});
   s.velocity_body_mps = {150.0, 2.0, 5.0};
   s.body_rates_rps = {0.01, 0.05, 0.1};
   s.velocity_ned_mps = dyn::dcm_from_quaternion(s.attitude) * s.velocity_body_mps;
@@ -30,7 +30,7 @@ dyn::Snapshot turning_aircraft() {
 }
 
 const dyn::TangentPlane kPlane(dyn::Geodetic{
-    .latitude_rad = 36.597 * kDeg, .longitude_rad = -121.874 * kDeg, .altitude_m = 0});
+    .latitude_rad = 36.597 * kRadPerDeg, .longitude_rad = -121.874 * kRadPerDeg, .altitude_m = 0});
 
 class DisMappingRoundTrip : public testing::TestWithParam<dyn::DrAlgorithm> {};
 

@@ -32,7 +32,6 @@ using namespace disnode::node;
 constexpr double kSpeedMps = 200.0;
 constexpr double kRateHz = 60.0;
 constexpr double kFrameS = 1.0 / kRateHz;
-constexpr double kPi = 3.14159265358979323846;
 
 using disnode::testing::read_file;
 
@@ -56,7 +55,8 @@ class Sweep : public disnode::testing::ScratchDirectoryTest {
 
 // The bank of a level turn of radius r at 200 m/s: tan(phi) = V^2 / (g r).
 double bank_deg_for_radius(double radius_m) {
-  return std::atan(kSpeedMps * kSpeedMps / (disnode::dyn::kGravityMps2 * radius_m)) * 180.0 / kPi;
+  return std::atan(kSpeedMps * kSpeedMps / (disnode::dyn::kGravityMps2 * radius_m)) * 180.0 /
+         std::numbers::pi;
 }
 
 // The first configuration of the scenario's grid, run whole.

@@ -11,14 +11,13 @@
 #include <cmath>
 #include <cstdint>
 #include <ctime>
-#include <numbers>
 
+#include "dynamics/units.hpp"
 #include "render/renderer.hpp"
 
 namespace disnode::render {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr int kTrailPoints = 8;
 
 // a repeatable spread of aircraft 300 m to 3 km ahead of a piloted jet flying north
@@ -43,10 +42,10 @@ WorldSnapshot crowded_world(int count) {
     const double ahead_m = 300 + 2700 * uniform();
     e.position_ned_m = own.position_ned_m + Eigen::Vector3d(ahead_m, (uniform() - 0.5) * ahead_m,
                                                             (uniform() - 0.5) * 0.6 * ahead_m);
-    const double heading_rad = 360 * kDeg * uniform();
+    const double heading_rad = 360 * kRadPerDeg * uniform();
     e.attitude_body_to_ned =
         Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ()) *
-        Eigen::AngleAxisd((uniform() - 0.5) * 60 * kDeg, Eigen::Vector3d::UnitX());
+        Eigen::AngleAxisd((uniform() - 0.5) * 60 * kRadPerDeg, Eigen::Vector3d::UnitX());
     const Eigen::Vector3d velocity_mps(100 * std::cos(heading_rad), 100 * std::sin(heading_rad), 0);
     for (int i = kTrailPoints; i >= 1; --i)
       e.trail_ned_m.push_back(e.position_ned_m - i * velocity_mps);
