@@ -29,13 +29,13 @@ dyn::Snapshot turning_aircraft() {
   return s;
 }
 
-const dyn::TangentPlane kPlane(dyn::Geodetic{
+const dyn::TangentPlane kNpsPlane(dyn::Geodetic{
     .latitude_rad = 36.597 * kRadPerDeg, .longitude_rad = -121.874 * kRadPerDeg, .altitude_m = 0});
 
 class DisMappingRoundTrip : public testing::TestWithParam<dyn::DrAlgorithm> {};
 
 TEST_P(DisMappingRoundTrip, ReceiverReadsWhatTheSenderReported) {
-  const dyn::EntityTruth truth = ecef_truth(turning_aircraft(), kPlane, 100.0);
+  const dyn::EntityTruth truth = ecef_truth(turning_aircraft(), kNpsPlane, 100.0);
   const dyn::DrKinematics sent = dyn::kinematics_for_pdu(truth, GetParam());
 
   pdu::EntityState pdu;
@@ -61,11 +61,11 @@ INSTANTIATE_TEST_SUITE_P(AllAlgorithms, DisMappingRoundTrip,
 
 TEST(DisMapping, TruthLandsAtTheLocalPositionAndAttitude) {
   const dyn::Snapshot s = turning_aircraft();
-  const dyn::EntityTruth truth = ecef_truth(s, kPlane, 0.0);
-  EXPECT_LT((kPlane.ned_from_ecef(truth.location_world_m) - s.position_ned_m).norm(), 1e-6);
-  EXPECT_LT((kPlane.ned_vector_from_ecef(truth.velocity_world_mps) - s.velocity_ned_mps).norm(),
+  const dyn::EntityTruth truth = ecef_truth(s, kNpsPlane, 0.0);
+  EXPECT_LT((kNpsPlane.ned_from_ecef(truth.location_world_m) - s.position_ned_m).norm(), 1e-6);
+  EXPECT_LT((kNpsPlane.ned_vector_from_ecef(truth.velocity_world_mps) - s.velocity_ned_mps).norm(),
             1e-9);
-  const Eigen::Quaterniond back = kPlane.ned_attitude_from_ecef(truth.orientation);
+  const Eigen::Quaterniond back = kNpsPlane.ned_attitude_from_ecef(truth.orientation);
   const Eigen::Quaterniond local(s.attitude[0], s.attitude[1], s.attitude[2], s.attitude[3]);
   EXPECT_LT(dyn::orientation_error_rad(back, local), 1e-12);
 }

@@ -22,7 +22,7 @@
 namespace disnode::node {
 namespace {
 
-constexpr double kT0 = 1.8e9;
+constexpr double kFirstFrameUnixS = 1.8e9;
 constexpr auto kWait = std::chrono::milliseconds(500);
 
 TEST(NodeSummary, IsStrictJsonWhenAPeerReportsAbsurdLocations) {
@@ -44,21 +44,21 @@ TEST(NodeSummary, IsStrictJsonWhenAPeerReportsAbsurdLocations) {
   Transport sender(settings);
 
   // two reports of one entity, 1e308 m one way and then the other: the error overflows
-  node.frame(kT0);
+  node.frame(kFirstFrameUnixS);
   for (const double x : {1e308, -1e308}) {
     pdu::EntityState pdu;
     pdu.entity_id = {2, 1, 7};
     pdu.location_ecef_m = {x, 0.0, 0.0};
     pdu.marking.assign("\x1b[2JBAD");
     pdu.header.timestamp =
-        pdu::encode_timestamp(kT0 + (x > 0 ? 0.0 : 1.0), pdu::TimeReference::absolute);
+        pdu::encode_timestamp(kFirstFrameUnixS + (x > 0 ? 0.0 : 1.0), pdu::TimeReference::absolute);
     std::vector<std::byte> bytes(pdu::kEntityStateSize);
     pdu::encode_entity_state(pdu, bytes);
     ASSERT_FALSE(sender.send(bytes));
     ASSERT_TRUE(node.transport().wait_readable(kWait));
-    node.frame(kT0 + (x > 0 ? 0.5 : 1.0));
+    node.frame(kFirstFrameUnixS + (x > 0 ? 0.5 : 1.0));
   }
-  node.finish(kT0 + 1.0);
+  node.finish(kFirstFrameUnixS + 1.0);
 
   // nlohmann's parser takes no NaN, Infinity or bare control characters
   std::ifstream in(dir / "summary.json");
@@ -94,21 +94,21 @@ TEST(NodeReceive, RefusesAndCountsIdsThatAreNoSingleEntityAndEscapesMarkingsInIt
   const auto previous = spdlog::default_logger();
   spdlog::set_default_logger(logger);
 
-  node.frame(kT0);
+  node.frame(kFirstFrameUnixS);
   const std::vector<pdu::EntityId> ids = {
       {0, 0, 0}, {65535, 65535, 65535}, {901, 1, 0}, {901, 1, 65535}, {901, 1, 7}};
   for (const pdu::EntityId& id : ids) {
     pdu::EntityState pdu;
     pdu.entity_id = id;
     pdu.marking.assign("\x1b[2J\x1b[31mX");
-    pdu.header.timestamp = pdu::encode_timestamp(kT0, pdu::TimeReference::absolute);
+    pdu.header.timestamp = pdu::encode_timestamp(kFirstFrameUnixS, pdu::TimeReference::absolute);
     std::vector<std::byte> bytes(pdu::kEntityStateSize);
     pdu::encode_entity_state(pdu, bytes);
     ASSERT_FALSE(sender.send(bytes));
   }
   for (int k = 1; k <= 20 && node.entities().size() + node.counters().bad_entity_ids < 5; ++k) {
     node.transport().wait_readable(kWait);
-    node.frame(kT0 + k / 60.0);
+    node.frame(kFirstFrameUnixS + k / 60.0);
   }
   spdlog::set_default_logger(previous);
 

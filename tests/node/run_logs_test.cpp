@@ -21,8 +21,8 @@
 namespace disnode::node {
 namespace {
 
-constexpr double kT0 = 1.8e9;
-constexpr auto kLocal = static_cast<std::size_t>(LogFile::local);
+constexpr double kLogStartUnixS = 1.8e9;
+constexpr auto kLocalLog = static_cast<std::size_t>(LogFile::local);
 constexpr auto kRemote = static_cast<std::size_t>(LogFile::remote);
 constexpr auto kEvents = static_cast<std::size_t>(LogFile::events);
 
@@ -42,7 +42,7 @@ class RunLogsTest : public ::testing::Test {
   // frames of one local aircraft, 10 remote entities and one event each
   static void write_frames(RunLogs& logs, int frames) {
     for (int k = 0; k < frames; ++k) {
-      const double t = kT0 + k / 60.0;
+      const double t = kLogStartUnixS + k / 60.0;
       dyn::Snapshot aircraft;
       aircraft.id = 1;
       aircraft.position_ned_m = {1.0 * k, 2.0, -1000.0};
@@ -76,7 +76,7 @@ TEST_F(RunLogsTest, EveryRowHandedOverIsInItsFile) {
   write_frames(logs, kFrames);
   logs.close();
   const LogCounts c = logs.counts();
-  EXPECT_EQ(c.written[kLocal], kRows);
+  EXPECT_EQ(c.written[kLocalLog], kRows);
   EXPECT_EQ(c.written[kRemote], 10 * kRows);
   EXPECT_EQ(c.written[kEvents], kRows);
   EXPECT_EQ(rows_in("local.csv"), kRows);
@@ -95,7 +95,7 @@ TEST_F(RunLogsTest, EveryRowHandedOverIsInItsFile) {
                                &entity, &x_n, &y_e, &z_d);
   std::fclose(remote);
   ASSERT_EQ(read, 7);
-  EXPECT_EQ(t, kT0);
+  EXPECT_EQ(t, kLogStartUnixS);
   EXPECT_EQ(site * 10000 + application * 100 + entity, 20101);
   EXPECT_NEAR(x_n, 10.0, 1e-6);
   EXPECT_NEAR(y_e, 0.0, 1e-6);
@@ -133,7 +133,7 @@ TEST_F(RunLogsTest, AWriterThatFallsBehindDropsWholeFramesAndCountsThem) {
   constexpr int kManyFrames = 3 * static_cast<int>(kLogQueueFrames);
   for (int k = 0; k < kManyFrames; ++k) {
     dyn::Snapshot aircraft;
-    for (int i = 0; i < 20; ++i) logs.local(kT0 + k, aircraft);
+    for (int i = 0; i < 20; ++i) logs.local(kLogStartUnixS + k, aircraft);
     logs.end_frame();
   }
 
@@ -149,10 +149,10 @@ TEST_F(RunLogsTest, AWriterThatFallsBehindDropsWholeFramesAndCountsThem) {
   drain.join();
   ::close(reader);
   const LogCounts c = logs.counts();
-  EXPECT_GT(c.dropped_queue_full[kLocal], 0u);
-  EXPECT_EQ(c.dropped_queue_full[kLocal] % 20, 0u);  // whole frames
-  EXPECT_EQ(c.written[kLocal] + c.dropped_queue_full[kLocal], 20u * kManyFrames);
-  EXPECT_EQ(lines, c.written[kLocal] + 1);  // and the header
+  EXPECT_GT(c.dropped_queue_full[kLocalLog], 0u);
+  EXPECT_EQ(c.dropped_queue_full[kLocalLog] % 20, 0u);  // whole frames
+  EXPECT_EQ(c.written[kLocalLog] + c.dropped_queue_full[kLocalLog], 20u * kManyFrames);
+  EXPECT_EQ(lines, c.written[kLocalLog] + 1);  // and the header
 }
 
 TEST_F(RunLogsTest, AWriteThatFailsIsARunErrorNamingTheFile) {

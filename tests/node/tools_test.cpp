@@ -43,10 +43,10 @@ constexpr double kClockTolS = 0.050;     // record: kernel stamp vs the sender's
 constexpr double kLatLonTolDeg = 1e-8;   // inspect prints 9 decimals
 constexpr double kAltitudeTolM = 1e-3;   // inspect prints 4 decimals
 constexpr double kSpeedTolMps = 1e-3;    // inspect prints 4 decimals
-constexpr double kTimestampTolS = 2e-6;  // one DIS timestamp unit, 1.676 us, plus printing
+constexpr double kPrintedTimestampTolS = 2e-6;  // one DIS timestamp unit, 1.676 us, plus printing
 constexpr auto kReceiveWait = 500ms;     // longest wait for a datagram that should come
-constexpr auto kQuiet = 50ms;            // silence after which nothing more is expected
-constexpr std::size_t kDrainCap = 10'000;
+constexpr auto kToolQuiet = 50ms;        // silence after which nothing more is expected
+constexpr std::size_t kToolDrainCap = 10'000;
 
 const std::string kDisnode = std::string(DISNODE_BIN_DIR) + "/disnode";
 
@@ -167,7 +167,7 @@ bool have_command(const std::string& name) {
   return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
 }
 
-std::vector<std::string> split(const std::string& text, char separator) {
+std::vector<std::string> split_at(const std::string& text, char separator) {
   std::vector<std::string> parts;
   std::string part;
   std::istringstream in(text);
@@ -186,7 +186,7 @@ std::string to_hex(std::span<const std::byte> bytes) {
 }
 
 // Datagram k: its size and contents differ from every other's.
-std::vector<std::byte> numbered(std::size_t k) {
+std::vector<std::byte> numbered_payload(std::size_t k) {
   std::vector<std::byte> bytes(1 + 37 * k % 1400);
   for (std::size_t i = 0; i < bytes.size(); ++i) {
     bytes[i] = static_cast<std::byte>((k * 31 + i * 7) & 0xFF);
@@ -195,17 +195,17 @@ std::vector<std::byte> numbered(std::size_t k) {
 }
 
 // The payloads a transport receives, with their kernel receive times, until `expected` came (and
-// nothing more within kQuiet) or nothing came for kReceiveWait.
+// nothing more within kToolQuiet) or nothing came for kReceiveWait.
 std::vector<std::pair<std::vector<std::byte>, double>> receive_all(Transport& transport,
                                                                    std::size_t expected) {
   std::vector<std::pair<std::vector<std::byte>, double>> received;
-  while (transport.wait_readable(received.size() < expected ? kReceiveWait : kQuiet)) {
+  while (transport.wait_readable(received.size() < expected ? kReceiveWait : kToolQuiet)) {
     transport.receive_all(
         [&](const Datagram& d) {
           received.emplace_back(std::vector<std::byte>(d.bytes.begin(), d.bytes.end()),
                                 unix_s_of(d.received_at));
         },
-        kDrainCap);
+        kToolDrainCap);
   }
   return received;
 }
@@ -228,7 +228,7 @@ TEST(Record, CapturesEveryDatagramByteForByte) {
   std::vector<std::vector<std::byte>> sent;
   const double before_s = unix_now_s();
   for (std::size_t k = 0; k < kCount; ++k) {
-    sent.push_back(numbered(k));
+    sent.push_back(numbered_payload(k));
     ASSERT_FALSE(sender.send(sent.back()));
   }
   const double after_s = unix_now_s();
@@ -263,10 +263,10 @@ TEST(Record, CapturesEveryDatagramByteForByte) {
       shell_output("tshark -r " + out.string() +
                    " -T fields -E separator=, -e ip.src -e udp.srcport -e ip.dst -e udp.dstport "
                    "-e udp.payload 2>/dev/null");
-  const std::vector<std::string> rows = split(fields, '\n');
+  const std::vector<std::string> rows = split_at(fields, '\n');
   ASSERT_EQ(rows.size(), kCount) << fields;
   for (std::size_t k = 0; k < kCount; ++k) {
-    const std::vector<std::string> row = split(rows[k], ',');
+    const std::vector<std::string> row = split_at(rows[k], ',');
     ASSERT_EQ(row.size(), 5u) << rows[k];
     EXPECT_EQ(row[0], "127.0.0.1");
     EXPECT_EQ(row[1], std::to_string(port));
@@ -294,7 +294,7 @@ TEST(Record, SigintWritesEverythingReceived) {
   ASSERT_EQ(::waitpid(record.pid(), &stop_status, WUNTRACED), record.pid());
   ASSERT_TRUE(WIFSTOPPED(stop_status));
   std::vector<std::vector<std::byte>> storage;
-  for (std::size_t k = 0; k < kCount; ++k) storage.push_back(numbered(k));
+  for (std::size_t k = 0; k < kCount; ++k) storage.push_back(numbered_payload(k));
   const std::vector<std::span<const std::byte>> views(storage.begin(), storage.end());
   ASSERT_FALSE(sender.send_batch(views));
   ASSERT_EQ(::kill(record.pid(), SIGINT), 0);
@@ -328,7 +328,7 @@ std::vector<std::vector<std::byte>> write_spaced(const std::filesystem::path& pa
   PcapWriter writer(path);
   std::vector<std::vector<std::byte>> payloads;
   for (std::size_t k = 0; k < count; ++k) {
-    payloads.push_back(numbered(k + 1));
+    payloads.push_back(numbered_payload(k + 1));
     writer.write(kFirstRecordS + spacing_s * static_cast<double>(k), source, destination,
                  payloads.back());
   }
@@ -459,12 +459,12 @@ TEST(Inspect, JsonLinesReportEveryPdu) {
       ".speed_mps, .dr_algorithm, .timestamp_s, .timestamp_absolute, .deactivated, .size, "
       ".source, .t] | map(tostring) | join(\"\\t\")' " +
       lines.string());
-  const std::vector<std::string> rows = split(pdu_rows, '\n');
+  const std::vector<std::string> rows = split_at(pdu_rows, '\n');
   ASSERT_EQ(rows.size(), entities.size()) << inspect.text();
   for (std::size_t i = 0; i < entities.size(); ++i) {
     const SentEntity& e = entities[i];
     const pdu::EntityState& p = e.pdu;
-    const std::vector<std::string> f = split(rows[i], '\t');
+    const std::vector<std::string> f = split_at(rows[i], '\t');
     ASSERT_EQ(f.size(), 18u) << rows[i];
     EXPECT_EQ(f[0], std::to_string(p.entity_id.site));
     EXPECT_EQ(f[1], std::to_string(p.entity_id.application));
@@ -478,7 +478,7 @@ TEST(Inspect, JsonLinesReportEveryPdu) {
     EXPECT_NEAR(std::stod(f[9]), e.altitude_m, kAltitudeTolM);
     EXPECT_NEAR(std::stod(f[10]), e.speed_mps, kSpeedTolMps);
     EXPECT_EQ(f[11], std::to_string(p.dead_reckoning.algorithm));
-    EXPECT_NEAR(std::stod(f[12]), e.timestamp_s, kTimestampTolS);
+    EXPECT_NEAR(std::stod(f[12]), e.timestamp_s, kPrintedTimestampTolS);
     EXPECT_EQ(f[13], i % 2 == 0 ? "true" : "false");  // entities 1 and 3 absolute
     EXPECT_EQ(f[14], i == 2 ? "true" : "false");      // entity 3 deactivated
     EXPECT_EQ(f[15], std::to_string(pdu::kEntityStateSize + i * pdu::kParameterRecordSize));

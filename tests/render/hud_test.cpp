@@ -19,8 +19,8 @@ namespace {
 
 using test::kDeg;
 
-constexpr int kWidth = 640, kHeight = 480;
-constexpr double kCx = 320, kCy = 240;  // the screen centre, pixels
+constexpr int kScreenWidth = 640, kScreenHeight = 480;
+constexpr double kScreenCx = 320, kScreenCy = 240;  // the screen centre, pixels
 constexpr double kLineTol_px = 0.75;    // a line's measured centre vs prediction
 constexpr double kHorizonTol_px = 1.0;  // the scene's sky/ground boundary vs prediction
 constexpr double kHudCoverage = 0.5;    // a pixel is HUD where it is this far to HUD green
@@ -157,11 +157,11 @@ Match find_text(const HudCoverage& c, const TextMask& t, int x0, int x1, int bas
 
 class Hud : public ::testing::Test {
  protected:
-  Renderer& with_hud = test::shared_renderer(kWidth, kHeight, true);
-  Renderer& without_hud = test::shared_renderer(kWidth, kHeight, false);
+  Renderer& with_hud = test::shared_renderer(kScreenWidth, kScreenHeight, true);
+  Renderer& without_hud = test::shared_renderer(kScreenWidth, kScreenHeight, false);
   const HudScale& scale = with_hud.hud_scale();
   // the pinhole camera's focal length from the field of view alone
-  double focal_px = 0.5 * kHeight / std::tan(0.5 * 60 * kDeg);
+  double focal_px = 0.5 * kScreenHeight / std::tan(0.5 * 60 * kDeg);
 
   // the HUD's coverage and the HUD-less frame for a snapshot
   std::pair<HudCoverage, Image> render(const WorldSnapshot& world) {
@@ -188,13 +188,13 @@ TEST_F(Hud, LevelFlightPutsTheHorizonOnTheCentreRowAndOnTheScenesHorizon) {
   for (const int x : {170, 470}) {
     const std::optional<double> row = line_centre(hud, true, x, 80, 400);
     ASSERT_TRUE(row) << "no single horizon line in column " << x;  // the whole ladder field
-    EXPECT_NEAR(*row, kCy, kLineTol_px);
-    EXPECT_NEAR(scene_horizon_row(plain, x), kCy, kHorizonTol_px);
+    EXPECT_NEAR(*row, kScreenCy, kLineTol_px);
+    EXPECT_NEAR(scene_horizon_row(plain, x), kScreenCy, kHorizonTol_px);
   }
 }
 
 TEST_F(Hud, PitchUpTenDegreesMovesTheHorizonDownByTheStatedPixels) {
-  const double expected = kCy + focal_px * std::tan(10 * kDeg);  // 73.3 px down
+  const double expected = kScreenCy + focal_px * std::tan(10 * kDeg);  // 73.3 px down
   const auto [up, plain_up] = render(test::piloted_snapshot(0, 10 * kDeg, 0, kAltitude_m));
   const auto [down, plain_down] = render(test::piloted_snapshot(0, -10 * kDeg, 0, kAltitude_m));
   for (const int x : {170, 470}) {
@@ -202,16 +202,16 @@ TEST_F(Hud, PitchUpTenDegreesMovesTheHorizonDownByTheStatedPixels) {
     const std::optional<double> row_down = line_centre(down, true, x, 80, 400);
     ASSERT_TRUE(row_up && row_down);
     EXPECT_NEAR(*row_up, expected, kLineTol_px);
-    EXPECT_NEAR(*row_down, 2 * kCy - expected, kLineTol_px);
+    EXPECT_NEAR(*row_down, 2 * kScreenCy - expected, kLineTol_px);
     // conformal: the HUD horizon lies on the scene's horizon
     EXPECT_NEAR(scene_horizon_row(plain_up, x), expected, kHorizonTol_px);
-    EXPECT_NEAR(scene_horizon_row(plain_down, x), 2 * kCy - expected, kHorizonTol_px);
+    EXPECT_NEAR(scene_horizon_row(plain_down, x), 2 * kScreenCy - expected, kHorizonTol_px);
   }
 }
 
 TEST_F(Hud, PitchScaleIsConformalNotLinear) {
   // at 20 deg the tangent and a linear scale differ by 6 px
-  const double expected = kCy + focal_px * std::tan(20 * kDeg);
+  const double expected = kScreenCy + focal_px * std::tan(20 * kDeg);
   const auto [hud, plain] = render(test::piloted_snapshot(0, 20 * kDeg, 0, kAltitude_m));
   const std::optional<double> row =
       line_centre(hud, true, 170, static_cast<int>(expected) - kWindow_px, 404);
@@ -225,11 +225,11 @@ TEST_F(Hud, RollNinetyStandsTheHorizonVertical) {
   for (const int y : {90, 95, 385, 390}) {
     const std::optional<double> column = line_centre(hud, false, y, 170, 470);
     ASSERT_TRUE(column) << "no single horizon line in row " << y;
-    EXPECT_NEAR(*column, kCx, kLineTol_px) << "row " << y;
+    EXPECT_NEAR(*column, kScreenCx, kLineTol_px) << "row " << y;
   }
   // nothing horizontal left where the level horizon was
   int level = 0;
-  for (int x = 170; x <= 470; ++x) level += std::abs(x - kCx) > 110 && hud.hud(x, 240);
+  for (int x = 170; x <= 470; ++x) level += std::abs(x - kScreenCx) > 110 && hud.hud(x, 240);
   EXPECT_EQ(level, 0);
 }
 
@@ -237,16 +237,16 @@ TEST_F(Hud, RollRightLiftsTheHorizonsRightEndAsTheSceneDoes) {
   const auto [hud, plain] = render(test::piloted_snapshot(0, 0, 30 * kDeg, kAltitude_m));
   const double rise = 150 * std::tan(30 * kDeg);
   // near the predicted rows: further along the columns the rolled ladder labels cross them
-  const int up = static_cast<int>(kCy - rise), down = static_cast<int>(kCy + rise);
+  const int up = static_cast<int>(kScreenCy - rise), down = static_cast<int>(kScreenCy + rise);
   const std::optional<double> right = line_centre(hud, true, 470, up - kWindow_px, up + kWindow_px);
   const std::optional<double> left =
       line_centre(hud, true, 170, down - kWindow_px, down + kWindow_px);
   ASSERT_TRUE(right && left);
   // measured along a column, a line of slope 30 deg is 2/sqrt(3) thicker, same centre
-  EXPECT_NEAR(*right, kCy - rise, kLineTol_px);
-  EXPECT_NEAR(*left, kCy + rise, kLineTol_px);
-  EXPECT_NEAR(scene_horizon_row(plain, 470), kCy - rise, kHorizonTol_px + 0.5);
-  EXPECT_NEAR(scene_horizon_row(plain, 170), kCy + rise, kHorizonTol_px + 0.5);
+  EXPECT_NEAR(*right, kScreenCy - rise, kLineTol_px);
+  EXPECT_NEAR(*left, kScreenCy + rise, kLineTol_px);
+  EXPECT_NEAR(scene_horizon_row(plain, 470), kScreenCy - rise, kHorizonTol_px + 0.5);
+  EXPECT_NEAR(scene_horizon_row(plain, 170), kScreenCy + rise, kHorizonTol_px + 0.5);
 }
 
 TEST_F(Hud, Heading355Puts000RightOfThePointer) {
@@ -262,14 +262,15 @@ TEST_F(Hud, Heading355Puts000RightOfThePointer) {
     const Match m = find_text(hud, zeros, 100, 500, baseline - 1, baseline + 1);
     const double centre = m.pen_x + 0.5 * label_width;
     EXPECT_LT(m.mismatch, kGoodMatch) << "heading " << heading_deg;
-    EXPECT_NEAR(centre, kCx + offset_deg * kHeadingPxPerDeg, 1.0) << "heading " << heading_deg;
+    EXPECT_NEAR(centre, kScreenCx + offset_deg * kHeadingPxPerDeg, 1.0)
+        << "heading " << heading_deg;
     EXPECT_EQ(m.baseline, baseline);
   }
 
   // and at 355 the label left of the pointer is not 000 (it is 350)
   const auto [hud, plain] = render(test::piloted_snapshot(355 * kDeg, 0, 0));
   const int left_pen =
-      static_cast<int>(std::lround(kCx - 5 * kHeadingPxPerDeg - 0.5 * label_width));
+      static_cast<int>(std::lround(kScreenCx - 5 * kHeadingPxPerDeg - 0.5 * label_width));
   EXPECT_GT(find_text(hud, zeros, left_pen - 1, left_pen + 1, baseline, baseline).mismatch, 0.3);
   EXPECT_LT(find_text(hud, TextMask(font, "350"), left_pen - 1, left_pen + 1, baseline, baseline)
                 .mismatch,
@@ -293,7 +294,7 @@ TEST_F(Hud, BoxedReadoutsShowKnotsFeetAndG) {
   world.hud.load_factor_g = 2.46;
   const auto [hud, plain] = render(world);
   const GlyphAtlas font(kHudFont, scale.font_px);
-  const int mid = static_cast<int>(kCy) + font.digit_height() / 2;
+  const int mid = static_cast<int>(kScreenCy) + font.digit_height() / 2;
   // airspeed left of the left tape, altitude right of the right tape, both on the centre row
   EXPECT_LT(find_text(hud, TextMask(font, "250"), 40, 110, mid - 2, mid + 2).mismatch, kGoodMatch);
   EXPECT_LT(find_text(hud, TextMask(font, "3281"), 530, 600, mid - 2, mid + 2).mismatch,

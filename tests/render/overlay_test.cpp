@@ -11,7 +11,7 @@
 namespace disnode::render {
 namespace {
 
-constexpr float kTol = 1e-5f;
+constexpr float kPixelTol = 1e-5f;
 
 class Batch : public ::testing::Test {
  protected:
@@ -30,21 +30,21 @@ TEST(Canvas, RotatedCounterclockwiseAsSeenOnAYDownScreen) {
   // a quarter turn counterclockwise takes the right-hand direction to straight up (-y)
   const Canvas c = Canvas::rotated({100, 50}, 0.5f * std::numbers::pi_v<float>);
   const Eigen::Vector3f right = c.at(10, 0);
-  EXPECT_NEAR(right.x(), 100, kTol);
-  EXPECT_NEAR(right.y(), 40, kTol);
+  EXPECT_NEAR(right.x(), 100, kPixelTol);
+  EXPECT_NEAR(right.y(), 40, kPixelTol);
   const Eigen::Vector3f down = c.at(0, 10);
-  EXPECT_NEAR(down.x(), 110, kTol);
-  EXPECT_NEAR(down.y(), 50, kTol);
+  EXPECT_NEAR(down.x(), 110, kPixelTol);
+  EXPECT_NEAR(down.y(), 50, kPixelTol);
 }
 
 TEST_F(Batch, HorizontalLineCoversItsWidthAndSquareEnds) {
   batch.line(Canvas::screen(), {10, 20}, {30, 20}, 2, white);
   EXPECT_EQ(batch.vertices().size(), 6u);
   const Eigen::AlignedBox2f box = extent();
-  EXPECT_NEAR(box.min().x(), 9, kTol);
-  EXPECT_NEAR(box.max().x(), 31, kTol);
-  EXPECT_NEAR(box.min().y(), 19, kTol);
-  EXPECT_NEAR(box.max().y(), 21, kTol);
+  EXPECT_NEAR(box.min().x(), 9, kPixelTol);
+  EXPECT_NEAR(box.max().x(), 31, kPixelTol);
+  EXPECT_NEAR(box.min().y(), 19, kPixelTol);
+  EXPECT_NEAR(box.max().y(), 21, kPixelTol);
 }
 
 TEST_F(Batch, CentredTextStraddlesThePenOnWholePixels) {

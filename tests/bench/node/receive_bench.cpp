@@ -14,7 +14,7 @@ namespace disnode::node {
 namespace {
 
 constexpr std::size_t kEspduBytes = 144;  // an Entity State PDU without articulation
-constexpr auto kStallTimeout = std::chrono::milliseconds(200);
+constexpr auto kReceiveStallTimeout = std::chrono::milliseconds(200);
 
 // Each iteration: the sender sends range(0) datagrams of 144 bytes with sendmmsg (not timed),
 // then the receiver drains them with recvmmsg (timed). Stops with an error if any is lost.
@@ -51,7 +51,7 @@ void BM_BareReceiveLoop(benchmark::State& state) {
       const std::size_t read = receiver.receive_all(
           [&](const Datagram& datagram) { bytes += datagram.bytes.size(); }, burst - received);
       received += read;
-      if (read == 0 && !receiver.wait_readable(kStallTimeout)) break;
+      if (read == 0 && !receiver.wait_readable(kReceiveStallTimeout)) break;
     }
     const auto done = std::chrono::steady_clock::now();
     state.SetIterationTime(std::chrono::duration<double>(done - draining).count());
