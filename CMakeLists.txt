@@ -26,6 +26,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # g++ 12 reports -Wrestrict false positives inside libstdc++'s std::string at -O3 (GCC bug 105329)
   add_compile_options(-Wno-restrict)
 endif()
+if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # a unity build #includes each .cpp into a batch file, so g++ warns of a class whose members'
+  # types come from that .cpp's anonymous namespace (render/renderer.cpp's Renderer::Gpu) as it
+  # would of one in a header; each .cpp is still in one translation unit only
+  add_compile_options(-Wno-subobject-linkage)
+endif()
 if(DISNODE_SANITIZE STREQUAL "thread")
   # -Wno-tsan: Asio's atomic_thread_fence, which TSan does not model, is not ours to change
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
