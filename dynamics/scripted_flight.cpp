@@ -5,11 +5,10 @@
 #include <sstream>
 
 #include "dynamics/atmosphere.hpp"
+#include "dynamics/units.hpp"
 
 namespace disnode::dyn {
 namespace {
-
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 // the error for aircraft `initial` with a reason
 ScriptError script_error(const InitialState& initial, const std::string& reason) {

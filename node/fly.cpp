@@ -52,8 +52,8 @@ class PduRecorder {
   PduRecorder(const config::Exercise& exercise, const LocalFlight& flight,
               const std::filesystem::path& path, std::optional<int> dis_version)
       : plane_(dyn::TangentPlane(
-            dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kDegToRad,
-                          .longitude_rad = exercise.origin.longitude_deg * kDegToRad,
+            dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
+                          .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
                           .altitude_m = exercise.origin.altitude_m})),
         announcer_(flight, with_version(exercise.network, dis_version),
                    pdu::TimeReference::relative),
@@ -74,7 +74,6 @@ class PduRecorder {
   void flush() { writer_.flush(); }
 
  private:
-  static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   static constexpr Ipv4Endpoint kSource{{127, 0, 0, 1}, 3000};
   static constexpr Ipv4Endpoint kGroup{{239, 1, 2, 3}, 3000};
 

@@ -6,11 +6,11 @@
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
-#include <numbers>
 #include <string>
 #include <unordered_set>
 
 #include "dynamics/geodesy.hpp"
+#include "dynamics/units.hpp"
 #include "node/dis_mapping.hpp"
 #include "node/json_text.hpp"
 #include "node/listen.hpp"
@@ -22,8 +22,6 @@
 namespace disnode::node {
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 double unix_s_of(std::chrono::system_clock::time_point time) {
   return std::chrono::duration<double>(time.time_since_epoch()).count();
@@ -214,8 +212,8 @@ class Monitor {
         Eigen::Vector3d(p.linear_velocity_ecef_mps[0], p.linear_velocity_ecef_mps[1],
                         p.linear_velocity_ecef_mps[2])
             .norm();
-    const double latitude_deg = where.latitude_rad * kRadToDeg;
-    const double longitude_deg = where.longitude_rad * kRadToDeg;
+    const double latitude_deg = where.latitude_rad * kDegPerRad;
+    const double longitude_deg = where.longitude_rad * kDegPerRad;
     const double stamp_s = pdu::timestamp_seconds(p.header.timestamp);
     const bool absolute =
         pdu::timestamp_reference(p.header.timestamp) == pdu::TimeReference::absolute;

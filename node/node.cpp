@@ -6,10 +6,10 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <numbers>
 
 #include "config/text.hpp"
 #include "dynamics/error.hpp"
+#include "dynamics/units.hpp"
 #include "node/dis_mapping.hpp"
 #include "node/json_text.hpp"
 #include "node/snapshot.hpp"
@@ -19,8 +19,6 @@
 namespace disnode::node {
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 TransportSettings transport_settings(const config::NetworkSettings& n) {
   TransportSettings t;
@@ -45,8 +43,8 @@ config::NetworkSettings with_overrides(config::NetworkSettings n, const NodeOpti
 }
 
 dyn::TangentPlane plane_of(const config::GeodeticOrigin& o) {
-  return dyn::TangentPlane(dyn::Geodetic{.latitude_rad = o.latitude_deg / kRadToDeg,
-                                         .longitude_rad = o.longitude_deg / kRadToDeg,
+  return dyn::TangentPlane(dyn::Geodetic{.latitude_rad = o.latitude_deg / kDegPerRad,
+                                         .longitude_rad = o.longitude_deg / kDegPerRad,
                                          .altitude_m = o.altitude_m});
 }
 
@@ -415,8 +413,8 @@ Json Node::summary(double unix_s) const {
                        {{"samples", r.error.samples},
                         {"position_rms_m", r.error.rms_position_m()},
                         {"position_max_m", r.error.max_position_m},
-                        {"orientation_rms_deg", r.error.rms_orientation_rad() * kRadToDeg},
-                        {"orientation_max_deg", r.error.max_orientation_rad * kRadToDeg}}}});
+                        {"orientation_rms_deg", r.error.rms_orientation_rad() * kDegPerRad},
+                        {"orientation_max_deg", r.error.max_orientation_rad * kDegPerRad}}}});
   }
 
   return summary;

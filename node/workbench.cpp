@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <string_view>
 
 #include "config/aircraft_file.hpp"
 #include "config/exercise.hpp"
+#include "dynamics/units.hpp"
 #include "node/usage_error.hpp"
 
 namespace disnode::node {
@@ -16,7 +16,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-constexpr double kDegPerRad = 180 / std::numbers::pi;
 constexpr double kDefaultAirspeedMps = 150, kDefaultAltitudeM = 1000;
 // a coupling (relative eigenvalue change) below this lets the two sets be solved apart
 constexpr double kNegligibleCoupling = 1e-6;

@@ -19,13 +19,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "command.hpp"
 #include "dynamics/geodesy.hpp"
+#include "dynamics/units.hpp"
 #include "node/pcap.hpp"
 #include "node/transport.hpp"
 #include "pdu/entity_state.hpp"
@@ -37,7 +37,6 @@ namespace {
 using namespace std::chrono_literals;
 using disnode::testing::run_disnode;
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kSpacingTolS = 0.030;   // replay: arrival spacing vs recorded spacing
 constexpr double kClockTolS = 0.050;     // record: kernel stamp vs the sender's clock
 constexpr double kLatLonTolDeg = 1e-8;   // inspect prints 9 decimals
@@ -388,7 +387,7 @@ SentEntity entity(std::uint16_t number, pdu::ProtocolVersion version, std::size_
   e.altitude_m = 1000.0 + 250.0 * number;
   e.timestamp_s = 100.0 * number + 0.5;
   const Eigen::Vector3d location = dyn::geodetic_to_ecef(
-      {e.latitude_deg * kDegToRad, e.longitude_deg * kDegToRad, e.altitude_m});
+      {e.latitude_deg * kRadPerDeg, e.longitude_deg * kRadPerDeg, e.altitude_m});
   pdu::EntityState& p = e.pdu;
   p.header.protocol_version = version;
   p.header.exercise_id = 1;
