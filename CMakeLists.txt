@@ -28,8 +28,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # a unity build #includes each .cpp into a batch file, so g++ warns of a class whose members'
-  # types come from that .cpp's anonymous namespace (render/renderer.cpp's Renderer::Gpu) as it
-  # would of one in a header; each .cpp is still in one translation unit only
+  # types come from that .cpp's anonymous namespace (Renderer::Gpu, RunLogs::Batch,
+  # Transport::Addresses) as it would of one in a header; each .cpp is still in one translation
+  # unit only
   add_compile_options(-Wno-subobject-linkage)
 endif()
 if(DISNODE_SANITIZE STREQUAL "thread")
