@@ -11,6 +11,7 @@
 #include "config/text.hpp"
 #include "dis/announcer.hpp"
 #include "dis/dis_mapping.hpp"
+#include "dynamics/units.hpp"
 #include "node/csv_writer.hpp"
 #include "node/local_flight.hpp"
 #include "node/pcap.hpp"
@@ -51,8 +52,8 @@ class PduRecorder {
   PduRecorder(const config::Exercise& exercise, const LocalFlight& flight,
               const std::filesystem::path& path, std::optional<int> dis_version)
       : plane_(dyn::TangentPlane(
-            dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kDegToRad,
-                          .longitude_rad = exercise.origin.longitude_deg * kDegToRad,
+            dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
+                          .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
                           .altitude_m = exercise.origin.altitude_m})),
         announcer_(make_announcer(flight, with_version(exercise.network, dis_version),
                                   pdu::TimeReference::relative)),
@@ -74,7 +75,6 @@ class PduRecorder {
   void flush() { writer_.flush(); }
 
  private:
-  static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   static constexpr Ipv4Endpoint kSource{{127, 0, 0, 1}, 3000};
   static constexpr Ipv4Endpoint kGroup{{239, 1, 2, 3}, 3000};
 
@@ -90,14 +90,13 @@ class PduRecorder {
 
 // One line on stderr for an aircraft that reached the ground.
 void report_ground_contact(int id, const dyn::GroundContact& g) {
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
   const bool crashed = g.touchdown == dyn::Touchdown::crashed;
   std::fprintf(stderr,
                "aircraft %d %s at t = %.3f s, x_n %.1f m y_e %.1f m: descent %.2f m/s, pitch "
                "%.1f deg, bank %.1f deg; %s\n",
                id, crashed ? "crashed into the ground" : "landed", g.time_s, g.position_ned_m.x(),
-               g.position_ned_m.y(), g.descent_rate_mps, g.attitude.theta_rad * kDeg,
-               g.attitude.phi_rad * kDeg, crashed ? "frozen where it hit" : "stopped there");
+               g.position_ned_m.y(), g.descent_rate_mps, g.attitude.theta_rad * kDegPerRad,
+               g.attitude.phi_rad * kDegPerRad, crashed ? "frozen where it hit" : "stopped there");
 }
 
 // the exercise's warnings on stderr, and the exercise

@@ -17,6 +17,7 @@
 #include "config/exercise.hpp"
 #include "config/text.hpp"
 #include "dynamics/error.hpp"
+#include "dynamics/units.hpp"
 #include "node/child_process.hpp"
 #include "node/csv_writer.hpp"
 #include "node/sweep_engine.hpp"
@@ -36,7 +37,6 @@ constexpr std::string_view kResultsHeader =
     "rms_position_error_m,max_position_error_m,rms_orientation_error_deg,"
     "max_orientation_error_deg";
 constexpr std::string_view kTimelineHeader = "config,t,entity,reason";
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr std::size_t kTruthBudgetBytes = std::size_t{256} << 20;  // truth held at once
 
 // What a finished configuration keeps for the outputs.
@@ -207,8 +207,8 @@ void load_fields(CsvWriter& csv, std::uint64_t pdus, std::uint64_t bytes,
   csv.field(static_cast<double>(bytes) / duration_s);
   csv.field(e.rms_position_m());
   csv.field(e.max_position_m);
-  csv.field(e.rms_orientation_rad() * kRadToDeg);
-  csv.field(e.max_orientation_rad * kRadToDeg);
+  csv.field(e.rms_orientation_rad() * kDegPerRad);
+  csv.field(e.max_orientation_rad * kDegPerRad);
 }
 
 void write_results(const std::filesystem::path& dir, const Scenario& s,

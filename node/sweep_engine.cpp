@@ -3,12 +3,11 @@
 #include <cmath>
 
 #include "dis/dis_mapping.hpp"
+#include "dynamics/units.hpp"
 
 namespace disnode::node {
 
 namespace {
-
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 config::NetworkSettings with_policy(config::NetworkSettings network, const dyn::SendPolicy& p) {
   const dyn::DrAlgorithm default_algorithm = network.send_policy.algorithm;
@@ -21,8 +20,8 @@ config::NetworkSettings with_policy(config::NetworkSettings network, const dyn::
 
 TruthFlight::TruthFlight(const config::Exercise& exercise, double rate_hz)
     : flight_(exercise, dyn::OrientationMethod::quaternion),
-      plane_(dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kDegToRad,
-                           .longitude_rad = exercise.origin.longitude_deg * kDegToRad,
+      plane_(dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
+                           .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
                            .altitude_m = exercise.origin.altitude_m}),
       frame_step_s_(1.0 / rate_hz) {}
 

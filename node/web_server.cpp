@@ -12,11 +12,11 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
-#include <numbers>
 
 #include "config/text.hpp"
 #include "dynamics/geodesy.hpp"
 #include "dynamics/orientation.hpp"
+#include "dynamics/units.hpp"
 #include "node/node.hpp"
 #include "node/snapshot.hpp"
 #include "node/usage_error.hpp"
@@ -37,7 +37,6 @@ namespace http = beast::http;
 namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr auto kUpdatePeriod = std::chrono::milliseconds(100);  // entities to the pages, 10 Hz
 constexpr auto kHttpTimeout = std::chrono::seconds(10);         // a request must come within
 constexpr std::uint32_t kMaxRequestBytes = 8192;                // head and body together
@@ -108,12 +107,12 @@ void add_pose(Json& e, const dyn::TangentPlane& plane, const Eigen::Vector3d& ne
   const dyn::Geodetic g = dyn::ecef_to_geodetic(plane.ecef_from_ned(ned_m));
   const dyn::EulerAngles a = dyn::euler_from_dcm(body_to_ned.toRotationMatrix());
   e["position_ned_m"] = {ned_m.x(), ned_m.y(), ned_m.z()};
-  e["latitude_deg"] = g.latitude_rad * kRadToDeg;
-  e["longitude_deg"] = g.longitude_rad * kRadToDeg;
+  e["latitude_deg"] = g.latitude_rad * kDegPerRad;
+  e["longitude_deg"] = g.longitude_rad * kDegPerRad;
   e["height_m"] = g.altitude_m;
-  e["heading_deg"] = a.psi_rad * kRadToDeg;
-  e["pitch_deg"] = a.theta_rad * kRadToDeg;
-  e["roll_deg"] = a.phi_rad * kRadToDeg;
+  e["heading_deg"] = a.psi_rad * kDegPerRad;
+  e["pitch_deg"] = a.theta_rad * kDegPerRad;
+  e["roll_deg"] = a.phi_rad * kDegPerRad;
 }
 
 // a number in [low, high] at key, or nothing (missing, not a number, out of range)

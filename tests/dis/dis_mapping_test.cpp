@@ -9,19 +9,19 @@
 #include <cmath>
 
 #include "dynamics/orientation.hpp"
+#include "dynamics/units.hpp"
 #include "pdu/timestamp.hpp"
 
 namespace disnode::dis {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kF32Rel = 2e-7;  // relative rounding of an f32
 
 dyn::Snapshot turning_aircraft() {
   dyn::Snapshot s;
   s.position_ned_m = {1200.0, -350.0, -1500.0};
   s.attitude = dyn::quaternion_from_euler(
-      {.psi_rad = 20 * kDeg, .theta_rad = 10 * kDeg, .phi_rad = 30 * kDeg});
+      {.psi_rad = 20 * kRadPerDeg, .theta_rad = 10 * kRadPerDeg, .phi_rad = 30 * kRadPerDeg});
   s.velocity_body_mps = {150.0, 2.0, 5.0};
   s.body_rates_rps = {0.01, 0.05, 0.1};
   s.velocity_ned_mps = dyn::dcm_from_quaternion(s.attitude) * s.velocity_body_mps;
@@ -29,13 +29,13 @@ dyn::Snapshot turning_aircraft() {
   return s;
 }
 
-const dyn::TangentPlane kPlane(dyn::Geodetic{
-    .latitude_rad = 36.597 * kDeg, .longitude_rad = -121.874 * kDeg, .altitude_m = 0});
+const dyn::TangentPlane kNpsPlane(dyn::Geodetic{
+    .latitude_rad = 36.597 * kRadPerDeg, .longitude_rad = -121.874 * kRadPerDeg, .altitude_m = 0});
 
 class DisMappingRoundTrip : public testing::TestWithParam<dyn::DrAlgorithm> {};
 
 TEST_P(DisMappingRoundTrip, ReceiverReadsWhatTheSenderReported) {
-  const dyn::EntityTruth truth = ecef_truth(turning_aircraft(), kPlane, 100.0);
+  const dyn::EntityTruth truth = ecef_truth(turning_aircraft(), kNpsPlane, 100.0);
   const dyn::DrKinematics sent = dyn::kinematics_for_pdu(truth, GetParam());
 
   pdu::EntityState pdu;
@@ -61,11 +61,11 @@ INSTANTIATE_TEST_SUITE_P(AllAlgorithms, DisMappingRoundTrip,
 
 TEST(DisMapping, TruthLandsAtTheLocalPositionAndAttitude) {
   const dyn::Snapshot s = turning_aircraft();
-  const dyn::EntityTruth truth = ecef_truth(s, kPlane, 0.0);
-  EXPECT_LT((kPlane.ned_from_ecef(truth.location_world_m) - s.position_ned_m).norm(), 1e-6);
-  EXPECT_LT((kPlane.ned_vector_from_ecef(truth.velocity_world_mps) - s.velocity_ned_mps).norm(),
+  const dyn::EntityTruth truth = ecef_truth(s, kNpsPlane, 0.0);
+  EXPECT_LT((kNpsPlane.ned_from_ecef(truth.location_world_m) - s.position_ned_m).norm(), 1e-6);
+  EXPECT_LT((kNpsPlane.ned_vector_from_ecef(truth.velocity_world_mps) - s.velocity_ned_mps).norm(),
             1e-9);
-  const Eigen::Quaterniond back = kPlane.ned_attitude_from_ecef(truth.orientation);
+  const Eigen::Quaterniond back = kNpsPlane.ned_attitude_from_ecef(truth.orientation);
   const Eigen::Quaterniond local(s.attitude[0], s.attitude[1], s.attitude[2], s.attitude[3]);
   EXPECT_LT(dyn::orientation_error_rad(back, local), 1e-12);
 }
