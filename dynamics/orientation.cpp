@@ -43,9 +43,11 @@ Quaternion quaternion_from_euler(const EulerAngles& e) {
 EulerAngles euler_from_dcm(const Eigen::Matrix3d& c) {
   // (8.14) as theta = atan2(-a3, |(a1, a2)|), which is asin(-a3) for an orthonormal C and stays
   // exact for a scaled one (a quaternion a little off unit length); at theta = +-90 deg
-  // a1 = a2 = b3 = c3 = 0 and the yaw is read from b1, b2
+  // a1 = a2 = b3 = c3 = 0 and the yaw is read from b1, b2. |(a1, a2)| by sqrt, not std::hypot:
+  // direction cosines cannot overflow, and sqrt is correctly rounded on every CPU, while glibc's
+  // hypot gives other last bits on aarch64 than on x86-64
   EulerAngles e;
-  e.theta_rad = std::atan2(-c(2, 0), std::hypot(c(0, 0), c(1, 0)));
+  e.theta_rad = std::atan2(-c(2, 0), std::sqrt(c(0, 0) * c(0, 0) + c(1, 0) * c(1, 0)));
   if (std::hypot(c(2, 1), c(2, 2)) > 0) {
     e.psi_rad = std::atan2(c(1, 0), c(0, 0));
     e.phi_rad = std::atan2(c(2, 1), c(2, 2));

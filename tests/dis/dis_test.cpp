@@ -14,8 +14,8 @@
 namespace disnode::dis {
 namespace {
 
-constexpr double kT0 = 1.8e9 + 12.0;  // a UNIX time
-constexpr double kStep = 1.0 / 60;
+constexpr double kFirstFrameUnixS = 1.8e9 + 12.0;  // a UNIX time
+constexpr double kFrameStepS = 1.0 / 60;
 constexpr int kFrames = 12 * 60;
 // platform, air, USA, attack/strike, A-4 (SISO-REF-010)
 constexpr pdu::EntityType kA4{
@@ -60,14 +60,14 @@ Exchange exchange(double speed_mps, double yaw_rate_rps,
                        .marking = "MINE",
                        .algorithm = algorithm};
   Announcer announcer(std::span(&me, 1), {.exercise_id = 9, .send_policy = dyn::SendPolicy{}});
-  EntityTable table({.frame_step_s = kStep});
+  EntityTable table({.frame_step_s = kFrameStepS});
   Exchange out;
   const auto no_exit = [](const RemoteEntity&) { ADD_FAILURE() << "the entity left"; };
   for (int frame = 0; frame < kFrames; ++frame) {
-    const double unix_s = kT0 + frame * kStep;
+    const double unix_s = kFirstFrameUnixS + frame * kFrameStepS;
     table.advance(unix_s, no_exit);
     const dyn::EntityTruth truth =
-        ecef_truth(turning(frame * kStep, speed_mps, yaw_rate_rps), kPlane, unix_s);
+        ecef_truth(turning(frame * kFrameStepS, speed_mps, yaw_rate_rps), kPlane, unix_s);
     dyn::SendReason reason{};
     const std::span<const std::byte> bytes = announcer.update(0, truth, reason);
     if (!bytes.empty()) {
@@ -124,8 +124,8 @@ TEST(Dis, NedStateAndSnapshotGiveOneTruth) {
   s.acceleration_ned_mps2 = n.acceleration_ned_mps2;
   s.attitude = {n.body_to_ned.w(), n.body_to_ned.x(), n.body_to_ned.y(), n.body_to_ned.z()};
   s.body_rates_rps = n.body_rates_rps;
-  const dyn::EntityTruth a = ecef_truth(n, kPlane, kT0);
-  const dyn::EntityTruth b = ecef_truth(s, kPlane, kT0);
+  const dyn::EntityTruth a = ecef_truth(n, kPlane, kFirstFrameUnixS);
+  const dyn::EntityTruth b = ecef_truth(s, kPlane, kFirstFrameUnixS);
   EXPECT_EQ(a.location_world_m, b.location_world_m);
   EXPECT_EQ(a.velocity_world_mps, b.velocity_world_mps);
   EXPECT_EQ(a.orientation.coeffs(), b.orientation.coeffs());

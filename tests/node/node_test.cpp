@@ -23,7 +23,7 @@ namespace disnode::node {
 namespace {
 
 constexpr double kFirstFrameUnixS = 1.8e9;
-constexpr auto kWait = std::chrono::milliseconds(500);
+constexpr auto kReadableWait = std::chrono::milliseconds(500);
 
 TEST(NodeSummary, IsStrictJsonWhenAPeerReportsAbsurdLocations) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
@@ -55,7 +55,7 @@ TEST(NodeSummary, IsStrictJsonWhenAPeerReportsAbsurdLocations) {
     std::vector<std::byte> bytes(pdu::kEntityStateSize);
     pdu::encode_entity_state(pdu, bytes);
     ASSERT_FALSE(sender.send(bytes));
-    ASSERT_TRUE(node.transport().wait_readable(kWait));
+    ASSERT_TRUE(node.transport().wait_readable(kReadableWait));
     node.frame(kFirstFrameUnixS + (x > 0 ? 0.5 : 1.0));
   }
   node.finish(kFirstFrameUnixS + 1.0);
@@ -107,7 +107,7 @@ TEST(NodeReceive, RefusesAndCountsIdsThatAreNoSingleEntityAndEscapesMarkingsInIt
     ASSERT_FALSE(sender.send(bytes));
   }
   for (int k = 1; k <= 20 && node.entities().size() + node.counters().bad_entity_ids < 5; ++k) {
-    node.transport().wait_readable(kWait);
+    node.transport().wait_readable(kReadableWait);
     node.frame(kFirstFrameUnixS + k / 60.0);
   }
   spdlog::set_default_logger(previous);
