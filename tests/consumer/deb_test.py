@@ -7,6 +7,7 @@ Usage: deb_test.py --build BUILD_DIR --disnode BUILD_DIR/bin/disnode [--keep]
 """
 
 import argparse
+import os
 import re
 import shutil
 import subprocess
@@ -68,6 +69,20 @@ def main():
         assert len(rows) == 1 + 601, f"{len(rows)} lines for 10 s at 60 Hz"
         assert unpacked == built, "the unpacked program flies other numbers than the built one"
         print("ok: the unpacked disnode flew a4.dat as the built one does")
+
+        # the unpacked Python module flies it to the same numbers (where the build made one)
+        if list(args.build.glob("python/disnode/_disnode*.so")):
+            modules = usr / "lib/python3/dist-packages"
+            assert (modules / "disnode/__init__.py").exists(), "the package lacks the module"
+            script = ("import sys, disnode; c = disnode.fly(sys.argv[1], duration=10.0); "
+                      "print(len(c['t']), repr(float(c['x_n'][-1])))")
+            env = {**os.environ, "PYTHONPATH": str(modules)}
+            printed = subprocess.run(["/usr/bin/python3", "-c", script,
+                                      usr / "share/disnode/aircraft/a4.dat"], env=env,
+                                     capture_output=True, text=True, check=True).stdout.split()
+            assert printed[0] == "601", printed
+            assert float(printed[1]) == float(rows[-1].split(",")[2]), (printed, rows[-1])
+            print("ok: the unpacked Python module flew a4.dat to the program's last x_n")
         return 0
     except (AssertionError, subprocess.CalledProcessError) as e:
         detail = e.stderr if isinstance(e, subprocess.CalledProcessError) else ""
