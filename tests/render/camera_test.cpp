@@ -16,7 +16,6 @@ namespace disnode::render {
 namespace {
 
 using Eigen::Vector3d;
-using test::kDeg;
 
 constexpr double kTol = 1e-9;
 constexpr double kAspect = 4.0 / 3.0;
@@ -40,7 +39,8 @@ EntitySnapshot entity(std::uint64_t id, const Vector3d& position, double heading
 }
 
 TEST(CameraPose, CockpitSitsAtTheEyePointLookingAlongTheNose) {
-  const WorldSnapshot world = test::piloted_snapshot(30 * kDeg, 10 * kDeg, -20 * kDeg, 500);
+  const WorldSnapshot world =
+      test::piloted_snapshot(30 * kRadPerDeg, 10 * kRadPerDeg, -20 * kRadPerDeg, 500);
   const CameraPose pose = camera_pose(world, kAspect, {});
   const Eigen::Matrix3d c = world.entities[0].attitude_body_to_ned.toRotationMatrix();
   const Vector3d eye =
@@ -48,7 +48,7 @@ TEST(CameraPose, CockpitSitsAtTheEyePointLookingAlongTheNose) {
   EXPECT_LT((pose.position_ned_m - eye).norm(), kTol);
   EXPECT_LT((pose.camera_to_ned - c).norm(), kTol);
   EXPECT_FALSE(pose.orthographic);
-  EXPECT_NEAR(pose.vfov_rad, 60 * kDeg, kTol);
+  EXPECT_NEAR(pose.vfov_rad, 60 * kRadPerDeg, kTol);
 }
 
 TEST(CameraPose, CockpitWithoutAPilotedAircraftIsAnError) {
@@ -61,7 +61,8 @@ TEST(CameraPose, CockpitWithoutAPilotedAircraftIsAnError) {
 }
 
 TEST(CameraPose, ChaseIsBehindAndAboveLookingAtTheAircraft) {
-  WorldSnapshot world = test::piloted_snapshot(90 * kDeg, 5 * kDeg, 30 * kDeg, 400);
+  WorldSnapshot world =
+      test::piloted_snapshot(90 * kRadPerDeg, 5 * kRadPerDeg, 30 * kRadPerDeg, 400);
   world.camera.view = View::chase;
   const CameraPose pose = camera_pose(world, kAspect, {});
   const Vector3d target = world.entities[0].position_ned_m;
@@ -86,7 +87,7 @@ TEST(CameraPose, ChaseFollowsTheFirstEntityWithoutAPilotAndFailsWithNone) {
 }
 
 TEST(CameraPose, ChaseOfAVerticalClimbStaysFinite) {
-  WorldSnapshot world = test::piloted_snapshot(0, 90 * kDeg, 0, 400);
+  WorldSnapshot world = test::piloted_snapshot(0, 90 * kRadPerDeg, 0, 400);
   world.camera.view = View::chase;
   const CameraPose pose = camera_pose(world, kAspect, {});
   EXPECT_TRUE(pose.position_ned_m.allFinite());
@@ -105,7 +106,7 @@ TEST(CameraPose, TowerStaysPutLookingAtTheRunwayWhateverTheAircraftDo) {
   const Vector3d threshold(-0.5 * kRunwayLength_m, 0, 0);
   EXPECT_LT((pose.camera_to_ned.col(0) - (threshold - pose.position_ned_m).normalized()).norm(),
             kTol);
-  EXPECT_NEAR(pose.vfov_rad, settings.tower_vfov_deg * kDeg, kTol);
+  EXPECT_NEAR(pose.vfov_rad, settings.tower_vfov_deg * kRadPerDeg, kTol);
 
   // the aircraft moves, the tower does not; a tower position from the snapshot moves it
   world.entities[0].position_ned_m = Vector3d(10, 21, -60);
@@ -188,7 +189,8 @@ TEST(CameraPose, MapIgnoresNonFinitePositions) {
 
 TEST(ViewRotation, MapsCameraAxesToOpenGlEyeAxes) {
   CameraPose pose;
-  pose.camera_to_ned = test::euler_attitude(40 * kDeg, -15 * kDeg, 70 * kDeg).toRotationMatrix();
+  pose.camera_to_ned =
+      test::euler_attitude(40 * kRadPerDeg, -15 * kRadPerDeg, 70 * kRadPerDeg).toRotationMatrix();
   const Eigen::Matrix3f r = view_rotation(pose);
   const auto eye = [&](int axis) -> Eigen::Vector3f {
     return r * pose.camera_to_ned.col(axis).cast<float>();
@@ -200,11 +202,11 @@ TEST(ViewRotation, MapsCameraAxesToOpenGlEyeAxes) {
 
 TEST(Projection, PerspectivePutsTheFieldOfViewEdgeOnTheFrameEdge) {
   CameraPose pose;
-  pose.vfov_rad = 60 * kDeg;
+  pose.vfov_rad = 60 * kRadPerDeg;
   const Eigen::Matrix4f p = projection(pose, kAspect);
   // a point 100 m ahead, 30 deg up: top edge; near and far planes at depth -1 and 1
   const Eigen::Vector4f top =
-      p * Eigen::Vector4d(0, 100 * std::tan(30 * kDeg), -100, 1).cast<float>();
+      p * Eigen::Vector4d(0, 100 * std::tan(30 * kRadPerDeg), -100, 1).cast<float>();
   EXPECT_NEAR(top.y() / top.w(), 1.0f, 1e-5f);
   const Eigen::Vector4f near = p * Eigen::Vector4d(0, 0, -pose.near_m, 1).cast<float>();
   const Eigen::Vector4f far = p * Eigen::Vector4d(0, 0, -pose.far_m, 1).cast<float>();
@@ -214,8 +216,8 @@ TEST(Projection, PerspectivePutsTheFieldOfViewEdgeOnTheFrameEdge) {
 
 TEST(SphereVisible, InsideTheFrustumOrTouchingItOnly) {
   CameraPose pose;  // at the origin looking north, 60 deg high, 80 deg wide at 4:3
-  pose.vfov_rad = 60 * kDeg;
-  const double tan_h = std::tan(30 * kDeg) * kAspect;
+  pose.vfov_rad = 60 * kRadPerDeg;
+  const double tan_h = std::tan(30 * kRadPerDeg) * kAspect;
   EXPECT_TRUE(sphere_visible(pose, kAspect, {100, 0, 0}, 1));
   EXPECT_FALSE(sphere_visible(pose, kAspect, {-100, 0, 0}, 1));  // behind
   EXPECT_TRUE(sphere_visible(pose, kAspect, {-0.4, 0, 0}, 1));   // straddles the near plane
@@ -223,7 +225,7 @@ TEST(SphereVisible, InsideTheFrustumOrTouchingItOnly) {
   const Vector3d beyond(100, 100 * tan_h + 5, 0);
   EXPECT_FALSE(sphere_visible(pose, kAspect, beyond, 1));
   EXPECT_TRUE(sphere_visible(pose, kAspect, beyond, 5));
-  EXPECT_FALSE(sphere_visible(pose, kAspect, {100, 0, 100 * std::tan(30 * kDeg) + 5}, 1));
+  EXPECT_FALSE(sphere_visible(pose, kAspect, {100, 0, 100 * std::tan(30 * kRadPerDeg) + 5}, 1));
   EXPECT_FALSE(sphere_visible(pose, kAspect, {pose.far_m + 10, 0, 0}, 1));
   // orthographic: a box
   pose.orthographic = true;

@@ -10,18 +10,16 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <numbers>
 #include <string>
 #include <tuple>
 
+#include "dynamics/units.hpp"
 #include "render/error.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "render/snapshot.hpp"
 
 namespace disnode::render::test {
-
-inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 // the message of the Error that f throws, or "" when it throws none
 template <typename F>

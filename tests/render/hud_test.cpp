@@ -17,16 +17,14 @@
 namespace disnode::render {
 namespace {
 
-using test::kDeg;
-
 constexpr int kScreenWidth = 640, kScreenHeight = 480;
 constexpr double kScreenCx = 320, kScreenCy = 240;  // the screen centre, pixels
-constexpr double kLineTol_px = 0.75;    // a line's measured centre vs prediction
-constexpr double kHorizonTol_px = 1.0;  // the scene's sky/ground boundary vs prediction
-constexpr double kHudCoverage = 0.5;    // a pixel is HUD where it is this far to HUD green
-constexpr double kGoodMatch = 0.10;     // text found: mismatched pixels per inked pixel
-constexpr double kAltitude_m = 100;     // low: the ground's far edge is 0.1 deg down
-constexpr int kWindow_px = 40;          // lines are searched this far from the prediction
+constexpr double kLineTol_px = 0.75;                // a line's measured centre vs prediction
+constexpr double kHorizonTol_px = 1.0;              // the scene's sky/ground boundary vs prediction
+constexpr double kHudCoverage = 0.5;  // a pixel is HUD where it is this far to HUD green
+constexpr double kGoodMatch = 0.10;   // text found: mismatched pixels per inked pixel
+constexpr double kAltitude_m = 100;   // low: the ground's far edge is 0.1 deg down
+constexpr int kWindow_px = 40;        // lines are searched this far from the prediction
 
 // how much of each pixel of a HUD frame is HUD green (0..1), given the HUD-less frame: the
 // pixel is modelled as HUD green over the background, or over the background darkened by the
@@ -161,7 +159,7 @@ class Hud : public ::testing::Test {
   Renderer& without_hud = test::shared_renderer(kScreenWidth, kScreenHeight, false);
   const HudScale& scale = with_hud.hud_scale();
   // the pinhole camera's focal length from the field of view alone
-  double focal_px = 0.5 * kScreenHeight / std::tan(0.5 * 60 * kDeg);
+  double focal_px = 0.5 * kScreenHeight / std::tan(0.5 * 60 * kRadPerDeg);
 
   // the HUD's coverage and the HUD-less frame for a snapshot
   std::pair<HudCoverage, Image> render(const WorldSnapshot& world) {
@@ -173,10 +171,11 @@ class Hud : public ::testing::Test {
 TEST_F(Hud, ScaleIsTheStatedOne) {
   EXPECT_DOUBLE_EQ(scale.unit_px, 1.0);
   EXPECT_NEAR(scale.focal_px, focal_px, 1e-9);
-  EXPECT_NEAR(scale.ladder_offset_px(10 * kDeg, 0), 73.30, 0.01);  // the header's figure
-  EXPECT_NEAR(scale.focal_px * kDeg, 7.255, 0.001);
-  EXPECT_NEAR(scale.heading_offset_px(355 * kDeg, 0), 5 * kHeadingPxPerDeg, 1e-9);
-  EXPECT_NEAR(scale.heading_offset_px(5 * kDeg, 350 * kDeg), -15 * kHeadingPxPerDeg, 1e-9);
+  EXPECT_NEAR(scale.ladder_offset_px(10 * kRadPerDeg, 0), 73.30, 0.01);  // the header's figure
+  EXPECT_NEAR(scale.focal_px * kRadPerDeg, 7.255, 0.001);
+  EXPECT_NEAR(scale.heading_offset_px(355 * kRadPerDeg, 0), 5 * kHeadingPxPerDeg, 1e-9);
+  EXPECT_NEAR(scale.heading_offset_px(5 * kRadPerDeg, 350 * kRadPerDeg), -15 * kHeadingPxPerDeg,
+              1e-9);
   // every length scales with the frame height
   EXPECT_DOUBLE_EQ(hud_scale(128, 96, 60).unit_px, 0.2);
   EXPECT_EQ(hud_scale(128, 96, 60).font_px, kHudMinFontPx);
@@ -194,9 +193,10 @@ TEST_F(Hud, LevelFlightPutsTheHorizonOnTheCentreRowAndOnTheScenesHorizon) {
 }
 
 TEST_F(Hud, PitchUpTenDegreesMovesTheHorizonDownByTheStatedPixels) {
-  const double expected = kScreenCy + focal_px * std::tan(10 * kDeg);  // 73.3 px down
-  const auto [up, plain_up] = render(test::piloted_snapshot(0, 10 * kDeg, 0, kAltitude_m));
-  const auto [down, plain_down] = render(test::piloted_snapshot(0, -10 * kDeg, 0, kAltitude_m));
+  const double expected = kScreenCy + focal_px * std::tan(10 * kRadPerDeg);  // 73.3 px down
+  const auto [up, plain_up] = render(test::piloted_snapshot(0, 10 * kRadPerDeg, 0, kAltitude_m));
+  const auto [down, plain_down] =
+      render(test::piloted_snapshot(0, -10 * kRadPerDeg, 0, kAltitude_m));
   for (const int x : {170, 470}) {
     const std::optional<double> row_up = line_centre(up, true, x, 80, 400);
     const std::optional<double> row_down = line_centre(down, true, x, 80, 400);
@@ -211,8 +211,8 @@ TEST_F(Hud, PitchUpTenDegreesMovesTheHorizonDownByTheStatedPixels) {
 
 TEST_F(Hud, PitchScaleIsConformalNotLinear) {
   // at 20 deg the tangent and a linear scale differ by 6 px
-  const double expected = kScreenCy + focal_px * std::tan(20 * kDeg);
-  const auto [hud, plain] = render(test::piloted_snapshot(0, 20 * kDeg, 0, kAltitude_m));
+  const double expected = kScreenCy + focal_px * std::tan(20 * kRadPerDeg);
+  const auto [hud, plain] = render(test::piloted_snapshot(0, 20 * kRadPerDeg, 0, kAltitude_m));
   const std::optional<double> row =
       line_centre(hud, true, 170, static_cast<int>(expected) - kWindow_px, 404);
   ASSERT_TRUE(row);
@@ -221,7 +221,7 @@ TEST_F(Hud, PitchScaleIsConformalNotLinear) {
 }
 
 TEST_F(Hud, RollNinetyStandsTheHorizonVertical) {
-  const auto [hud, plain] = render(test::piloted_snapshot(0, 0, 90 * kDeg, kAltitude_m));
+  const auto [hud, plain] = render(test::piloted_snapshot(0, 0, 90 * kRadPerDeg, kAltitude_m));
   for (const int y : {90, 95, 385, 390}) {
     const std::optional<double> column = line_centre(hud, false, y, 170, 470);
     ASSERT_TRUE(column) << "no single horizon line in row " << y;
@@ -234,8 +234,8 @@ TEST_F(Hud, RollNinetyStandsTheHorizonVertical) {
 }
 
 TEST_F(Hud, RollRightLiftsTheHorizonsRightEndAsTheSceneDoes) {
-  const auto [hud, plain] = render(test::piloted_snapshot(0, 0, 30 * kDeg, kAltitude_m));
-  const double rise = 150 * std::tan(30 * kDeg);
+  const auto [hud, plain] = render(test::piloted_snapshot(0, 0, 30 * kRadPerDeg, kAltitude_m));
+  const double rise = 150 * std::tan(30 * kRadPerDeg);
   // near the predicted rows: further along the columns the rolled ladder labels cross them
   const int up = static_cast<int>(kScreenCy - rise), down = static_cast<int>(kScreenCy + rise);
   const std::optional<double> right = line_centre(hud, true, 470, up - kWindow_px, up + kWindow_px);
@@ -258,7 +258,7 @@ TEST_F(Hud, Heading355Puts000RightOfThePointer) {
   // the whole tape row is searched; 000 must be found 5 deg right of the pointer at 355, and
   // 5 deg left of it at 005
   for (const auto& [heading_deg, offset_deg] : {std::pair{355.0, 5.0}, std::pair{5.0, -5.0}}) {
-    const auto [hud, plain] = render(test::piloted_snapshot(heading_deg * kDeg, 0, 0));
+    const auto [hud, plain] = render(test::piloted_snapshot(heading_deg * kRadPerDeg, 0, 0));
     const Match m = find_text(hud, zeros, 100, 500, baseline - 1, baseline + 1);
     const double centre = m.pen_x + 0.5 * label_width;
     EXPECT_LT(m.mismatch, kGoodMatch) << "heading " << heading_deg;
@@ -268,7 +268,7 @@ TEST_F(Hud, Heading355Puts000RightOfThePointer) {
   }
 
   // and at 355 the label left of the pointer is not 000 (it is 350)
-  const auto [hud, plain] = render(test::piloted_snapshot(355 * kDeg, 0, 0));
+  const auto [hud, plain] = render(test::piloted_snapshot(355 * kRadPerDeg, 0, 0));
   const int left_pen =
       static_cast<int>(std::lround(kScreenCx - 5 * kHeadingPxPerDeg - 0.5 * label_width));
   EXPECT_GT(find_text(hud, zeros, left_pen - 1, left_pen + 1, baseline, baseline).mismatch, 0.3);

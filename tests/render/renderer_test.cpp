@@ -19,7 +19,6 @@ namespace {
 
 using Eigen::Vector3d;
 using test::error_of;
-using test::kDeg;
 
 constexpr int kWidth = 640, kHeight = 480;
 constexpr int kCx = 320, kCy = 240;
@@ -45,7 +44,7 @@ TEST(Renderer, SkyAboveTheHorizonAndGroundBelowInLevelFlight) {
   }
 
   // upside down, the sky is below
-  const Image& inverted = renderer.render(test::piloted_snapshot(0, 0, 180 * kDeg, 300));
+  const Image& inverted = renderer.render(test::piloted_snapshot(0, 0, 180 * kRadPerDeg, 300));
   const Eigen::Vector3d below = rgb(inverted.at(kCx, kCy + 60));
   const Eigen::Vector3d above = rgb(inverted.at(kCx, kCy - 60));
   EXPECT_GT(below.z(), below.x() + 30);
@@ -55,7 +54,7 @@ TEST(Renderer, SkyAboveTheHorizonAndGroundBelowInLevelFlight) {
 TEST(Renderer, AircraftAheadAppearsAtTheCentreInItsForceColour) {
   Renderer& renderer = test::shared_renderer(kWidth, kHeight, false);
   constexpr double kAhead_m = 60;
-  const double focal_px = 0.5 * kHeight / std::tan(30 * kDeg);
+  const double focal_px = 0.5 * kHeight / std::tan(30 * kRadPerDeg);
   for (const Shape shape : {Shape::small_jet, Shape::light_propeller, Shape::large_jet}) {
     for (const std::uint8_t force : {force_friendly, force_opposing, force_neutral}) {
       // a crossing aircraft (heading east) on the line of sight, seen side on
@@ -66,7 +65,7 @@ TEST(Renderer, AircraftAheadAppearsAtTheCentreInItsForceColour) {
       other.shape = shape;
       other.force_id = force;
       other.position_ned_m = eye.position_ned_m + Vector3d(kAhead_m, 0, 0);
-      other.attitude_body_to_ned = test::euler_attitude(90 * kDeg, 0, 0);
+      other.attitude_body_to_ned = test::euler_attitude(90 * kRadPerDeg, 0, 0);
       world.entities.push_back(other);
       const Image& frame = renderer.render(world);
 
@@ -107,7 +106,7 @@ TEST(Renderer, FarMeshKeepsTheAircraftsColourAndPlace) {
   other.shape = Shape::large_jet;
   other.force_id = force_opposing;
   other.position_ned_m = camera_pose(world, 4.0 / 3.0, {}).position_ned_m + Vector3d(40, 0, 0);
-  other.attitude_body_to_ned = test::euler_attitude(90 * kDeg, 0, 0);
+  other.attitude_body_to_ned = test::euler_attitude(90 * kRadPerDeg, 0, 0);
   world.entities.push_back(other);
   const Eigen::Vector3d paint = force_colour(force_opposing).cast<double>().normalized();
   const Image& full_frame = near.render(world);
@@ -131,7 +130,7 @@ TEST(Renderer, TrailAndMapLabelAppearWhereTheyBelong) {
     EntitySnapshot e;
     e.id = world.entities.size() + 1;
     e.position_ned_m = Vector3d(0, east_m, -500);
-    e.attitude_body_to_ned = test::euler_attitude(90 * kDeg, 0, 0);
+    e.attitude_body_to_ned = test::euler_attitude(90 * kRadPerDeg, 0, 0);
     world.entities.push_back(e);
   }
   const Image bare = renderer.render(world);
@@ -210,11 +209,12 @@ TEST(Renderer, MapShowsTheRunwayNorthSouthAtTheCentre) {
 
 TEST(Renderer, SameSnapshotSameBytes) {
   Renderer& renderer = test::shared_renderer(kWidth, kHeight, true);
-  WorldSnapshot world = test::piloted_snapshot(10 * kDeg, 3 * kDeg, 20 * kDeg, 800);
+  WorldSnapshot world =
+      test::piloted_snapshot(10 * kRadPerDeg, 3 * kRadPerDeg, 20 * kRadPerDeg, 800);
   const Image first = renderer.render(world);
   const Image second = renderer.render(world);
   EXPECT_EQ(first.rgba, second.rgba);
-  world.hud.heading_rad += kDeg;
+  world.hud.heading_rad += kRadPerDeg;
   EXPECT_NE(renderer.render(world).rgba, first.rgba);
 }
 
@@ -265,8 +265,8 @@ WorldSnapshot golden_world(View view) {
     e.shape = shape;
     e.force_id = force;
     e.position_ned_m = position;
-    e.attitude_body_to_ned =
-        test::euler_attitude(heading_deg * kDeg, pitch_deg * kDeg, roll_deg * kDeg);
+    e.attitude_body_to_ned = test::euler_attitude(heading_deg * kRadPerDeg, pitch_deg * kRadPerDeg,
+                                                  roll_deg * kRadPerDeg);
     for (int k = 8; k >= 1 && velocity_mps.norm() > 0; --k) {
       e.trail_ned_m.push_back(position - 2.0 * k * velocity_mps);
     }
@@ -280,7 +280,7 @@ WorldSnapshot golden_world(View view) {
   add(6, "HEAVY", Shape::large_jet, force_friendly, {-40, 245, -4.2}, 180, 0, 0, {0, 0, 0});
   world.camera.view = view;
   world.camera.piloted_id = view == View::tower ? 4 : 1;  // the tower follows the landing
-  world.hud = {0, -20 * kDeg, 0, 150, 600, 1.0};
+  world.hud = {0, -20 * kRadPerDeg, 0, 150, 600, 1.0};
   return world;
 }
 
