@@ -43,6 +43,12 @@ set_target_properties(disnode_python PROPERTIES OUTPUT_NAME _disnode
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 configure_file(disnode/__init__.py ${package_dir}/__init__.py COPYONLY)
 
+# the Debian package's Depends: for the module (dpkg-shlibdeps sees no Python in it): the Python
+# it was built for, whose ABI its file name carries, and NumPy, whose arrays fly() returns
+math(EXPR next_minor "${Python_VERSION_MINOR} + 1")
+set(DISNODE_PYTHON_DEPENDS "python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), \
+python3 (<< ${Python_VERSION_MAJOR}.${next_minor}), python3-numpy" PARENT_SCOPE)
+
 install(TARGETS disnode_python LIBRARY DESTINATION lib/python3/dist-packages/disnode
         COMPONENT python)
 install(FILES disnode/__init__.py DESTINATION lib/python3/dist-packages/disnode COMPONENT python)

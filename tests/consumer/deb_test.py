@@ -74,6 +74,8 @@ def main():
         if list(args.build.glob("python/disnode/_disnode*.so")):
             modules = usr / "lib/python3/dist-packages"
             assert (modules / "disnode/__init__.py").exists(), "the package lacks the module"
+            for package in ("python3 (>= 3.", "python3 (<< 3.", "python3-numpy"):
+                assert package in depends, f"Depends: lacks {package}: {depends}"
             script = ("import sys, disnode; c = disnode.fly(sys.argv[1], duration=10.0); "
                       "print(len(c['t']), repr(float(c['x_n'][-1])))")
             env = {**os.environ, "PYTHONPATH": str(modules)}
