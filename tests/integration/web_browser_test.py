@@ -91,16 +91,19 @@ FRAME_STATS = """(() => {
 })()"""
 
 
-class DevTools:
-    """Commands to one page target over the DevTools protocol."""
+class JsonCommands:
+    """Numbered JSON commands over a browser's WebSocket, each waiting for its own reply (both
+    the DevTools protocol and WebDriver BiDi work so)."""
 
-    def __init__(self, url):
-        path = "/" + url.split("/", 3)[3]
-        port = int(url.split("/")[2].split(":")[1])
+    def __init__(self, port, path, protocol):
         self.ws = WebSocket(port, path, timeout_s=30)
         if not self.ws.open:
-            raise RuntimeError(f"DevTools WebSocket refused: {self.ws.status}")
+            raise RuntimeError(f"{protocol} WebSocket refused: {self.ws.status}")
         self.next_id = 0
+
+    def error_of(self, reply):
+        """The error a reply reports, or None."""
+        raise NotImplementedError
 
     def call(self, method, **params):
         self.next_id += 1
@@ -109,9 +112,22 @@ class DevTools:
             _, payload = self.ws.recv()
             reply = json.loads(payload)
             if reply.get("id") == self.next_id:
-                if "error" in reply:
-                    raise RuntimeError(f"{method}: {reply['error']}")
+                error = self.error_of(reply)
+                if error is not None:
+                    raise RuntimeError(f"{method}: {error}")
                 return reply["result"]
+
+
+class DevTools(JsonCommands):
+    """Commands to one page target over the DevTools protocol."""
+
+    def __init__(self, url):
+        path = "/" + url.split("/", 3)[3]
+        port = int(url.split("/")[2].split(":")[1])
+        super().__init__(port, path, "DevTools")
+
+    def error_of(self, reply):
+        return reply.get("error")
 
     def navigate(self, url):
         self.call("Page.enable")
@@ -135,29 +151,20 @@ class DevTools:
         self.ws.close()
 
 
-class Bidi:
+class Bidi(JsonCommands):
     """Commands to Firefox's first tab over WebDriver BiDi."""
 
     ARROW_DOWN = "\ue015"  # the WebDriver key code
 
     def __init__(self, port):
-        self.ws = WebSocket(port, "/session", timeout_s=30)
-        if not self.ws.open:
-            raise RuntimeError(f"WebDriver BiDi WebSocket refused: {self.ws.status}")
-        self.next_id = 0
+        super().__init__(port, "/session", "WebDriver BiDi")
         self.call("session.new", capabilities={})
         self.context = self.call("browsingContext.getTree")["contexts"][0]["context"]
 
-    def call(self, method, **params):
-        self.next_id += 1
-        self.ws.send_json({"id": self.next_id, "method": method, "params": params})
-        while True:
-            _, payload = self.ws.recv()
-            reply = json.loads(payload)
-            if reply.get("id") == self.next_id:
-                if reply.get("type") == "error":
-                    raise RuntimeError(f"{method}: {reply.get('error')}: {reply.get('message')}")
-                return reply["result"]
+    def error_of(self, reply):
+        if reply.get("type") != "error":
+            return None
+        return f"{reply.get('error')}: {reply.get('message')}"
 
     def navigate(self, url):
         self.call("browsingContext.navigate", context=self.context, url=url, wait="complete")
