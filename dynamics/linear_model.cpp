@@ -148,8 +148,7 @@ ModeAnalysis analyse_modes(const Airframe& af, const Trim& trim) {
 
   // convergence in the step and the size of the coupling, on the eigenvalues
   const StateMatrix half_step = linearise(af, trim, kLinearStep / 2).a;
-  out.step_change =
-      eigenvalue_change(lambda, Solver(half_step, false).eigenvalues());
+  out.step_change = eigenvalue_change(lambda, Solver(half_step, false).eigenvalues());
   out.coupling = eigenvalue_change(lambda, split_eigenvalues(out.model.a));
 
   // one mode per real eigenvalue and per pair, named from its eigenvector

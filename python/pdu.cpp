@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "dis/dis_mapping.hpp"
 #include "dynamics/dead_reckoning.hpp"
 #include "dynamics/geodesy.hpp"
-#include "dis/dis_mapping.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/entity_type.hpp"
 #include "pdu/timestamp.hpp"

@@ -216,7 +216,7 @@ dr_algorithm = "rPb"
   EXPECT_NEAR(a.initial.bank_rad, -40 * kRadPerDeg, kTol);
   EXPECT_NEAR(a.initial.roll_rad, -40 * kRadPerDeg, kTol);    // bank is the roll when no attitude
   EXPECT_NEAR(a.initial.heading_rad, 10 * kRadPerDeg, kTol);  // from the record
-  EXPECT_EQ(a.initial.load_factor, 3.0);                // from the record
+  EXPECT_EQ(a.initial.load_factor, 3.0);                      // from the record
   EXPECT_EQ(a.initial.status, dyn::FlightStatus::level_turn);
   EXPECT_EQ(a.entity_type, (pdu::EntityType{1, 2, 225, 2, 1, 3, 0}));
   EXPECT_EQ(a.force_id, 2);

@@ -323,8 +323,8 @@ TEST(Model, KinematicLoopQuaternionPassesTheVerticalEulerSkipsTheBand) {
   EXPECT_NEAR(smallest_turn_rad, rate * dt, 2e-8);
   // the quaternion passed through the vertical
   EXPECT_NEAR(max_theta, std::numbers::pi / 2, kAgreeTolRad);
-  EXPECT_EQ(skips, 1);                            // the Euler method skipped once...
-  EXPECT_GT(skip_rad, 0);                         // ...forward, by at most the band's width
+  EXPECT_EQ(skips, 1);     // the Euler method skipped once...
+  EXPECT_GT(skip_rad, 0);  // ...forward, by at most the band's width
   EXPECT_LE(skip_rad, 2 * kGimbalBandRad + 1e-12);
   EXPECT_LT(worst_gap_away_rad, kAgreeTolRad);
   // after the skip the two differ by the skip, less the quaternion's lead

@@ -37,14 +37,14 @@ namespace {
 using namespace std::chrono_literals;
 using disnode::testing::run_disnode;
 
-constexpr double kSpacingTolS = 0.030;   // replay: arrival spacing vs recorded spacing
-constexpr double kClockTolS = 0.050;     // record: kernel stamp vs the sender's clock
-constexpr double kLatLonTolDeg = 1e-8;   // inspect prints 9 decimals
-constexpr double kAltitudeTolM = 1e-3;   // inspect prints 4 decimals
-constexpr double kSpeedTolMps = 1e-3;    // inspect prints 4 decimals
+constexpr double kSpacingTolS = 0.030;          // replay: arrival spacing vs recorded spacing
+constexpr double kClockTolS = 0.050;            // record: kernel stamp vs the sender's clock
+constexpr double kLatLonTolDeg = 1e-8;          // inspect prints 9 decimals
+constexpr double kAltitudeTolM = 1e-3;          // inspect prints 4 decimals
+constexpr double kSpeedTolMps = 1e-3;           // inspect prints 4 decimals
 constexpr double kPrintedTimestampTolS = 2e-6;  // one DIS timestamp unit, 1.676 us, plus printing
-constexpr auto kReceiveWait = 500ms;     // longest wait for a datagram that should come
-constexpr auto kToolQuiet = 50ms;        // silence after which nothing more is expected
+constexpr auto kReceiveWait = 500ms;            // longest wait for a datagram that should come
+constexpr auto kToolQuiet = 50ms;               // silence after which nothing more is expected
 constexpr std::size_t kToolDrainCap = 10'000;
 
 const std::string kDisnode = std::string(DISNODE_BIN_DIR) + "/disnode";
