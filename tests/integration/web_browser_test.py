@@ -255,6 +255,7 @@ def body(checks):
     peer = checks.node(peer_file, "peer", duration_s=DURATION_S)
     if not checks.check(started and peer.wait_started(), "both nodes start"):
         return
+    peer_started = time.monotonic()
 
     profile = tempfile.mkdtemp(prefix=f"disnode-{BROWSER}-")
     browser, page = start(checks, profile)
@@ -299,7 +300,7 @@ def body(checks):
             SCREENSHOT.write_bytes(base64.b64decode(page.screenshot(jpeg=True)))
 
         # a held Down arrow: stick back, nose up
-        time.sleep(1.0)
+        web_client.wait_peer_heard(peer_started)
         start = time.time()
         page.arrow_down(True)
         time.sleep(3.0)

@@ -9,8 +9,11 @@ import os
 import socket
 import struct
 import subprocess
+import time
 import urllib.error
 import urllib.request
+
+import harness
 
 WS_GUID = "258EAFA5-E914-47DA-95CA-C5AB0DC85B11"
 TEXT, BINARY, CLOSE, PING, PONG = 1, 2, 8, 9, 10
@@ -190,11 +193,21 @@ class WebSocket:
         raise AssertionError("no frame among the messages")
 
 
+BEFORE_S = 2.0  # the flight check_pitch_up compares with: the last BEFORE_S before the stick
+
+
+def wait_peer_heard(peer_started):
+    """Waits until the peer has drawn the seat's aircraft for BEFORE_S. Flying trimmed, the
+    aircraft sends once a heartbeat, so the peer hears it first up to a heartbeat after it
+    started (time.monotonic()); flying before that leaves the peer nothing to compare with."""
+    time.sleep(max(0.0, peer_started + harness.HEARTBEAT_S + BEFORE_S + 0.5 - time.monotonic()))
+
+
 def check_pitch_up(checks, seat, peer, start, released, what):
     """The seat's aircraft 1 pitched up between start and released (UNIX times): q and theta
     rise in its local.csv, and the peer sees theta rise in its remote.csv."""
     rows = [r for r in seat.local() if r["id"] == 1]
-    before = [r for r in rows if start - 2.0 < r["t"] < start]
+    before = [r for r in rows if start - BEFORE_S < r["t"] < start]
     during = [r for r in rows if start < r["t"] < released + 0.5]
     if not (before and during):
         checks.check(False, "local.csv covers the flight", f"{len(rows)} rows")
@@ -207,9 +220,10 @@ def check_pitch_up(checks, seat, peer, start, released, what):
                  f"q before <= {q_before:.4f}, during up to {q_during:.3f} rad/s; theta "
                  f"+{math.degrees(theta_rise):.1f} deg")
     seen = [r for r in peer.remote() if (r["site"], r["application"], r["entity"]) == (1, 1, 1)]
-    seen_before = [r for r in seen if start - 2.0 < r["t"] < start]
+    seen_before = [r for r in seen if start - BEFORE_S < r["t"] < start]
     seen_during = [r for r in seen if start < r["t"] < released + 1.0]
     rise = (max(r["theta"] for r in seen_during) - seen_before[-1]["theta"]
             if seen_before and seen_during else float("nan"))
     checks.check(rise > math.radians(2), "the peer sees the pitch-up in its remote.csv",
-                 f"theta +{math.degrees(rise):.1f} deg")
+                 f"theta +{math.degrees(rise):.1f} deg; {len(seen_before)} rows in the "
+                 f"{BEFORE_S:g} s before, {len(seen_during)} during")

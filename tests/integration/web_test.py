@@ -259,6 +259,9 @@ def body(checks):
     if not checks.check(wait_http(WEB_PORT, node), "the seat serves on 127.0.0.1"):
         return
     peer = checks.node(peer_file, "peer", duration_s=DURATION_S)
+    if not checks.check(peer.wait_started(), "the peer starts"):
+        return
+    peer_started = time.monotonic()
     deadline = time.monotonic() + 10
     while time.monotonic() < deadline and sum(
             not e["local"] for e in get_json(WEB_PORT, "/api/entities")) < 2:
@@ -323,6 +326,7 @@ def body(checks):
                  f"{throttled} waits for {sent} messages")
     flood.close()
 
+    web_client.wait_peer_heard(peer_started)
     start, released = fly(checks, node, peer)
 
     # the client that never read: its frames dropped, the others still served
