@@ -69,6 +69,12 @@ void set(GLint location, const Vector3f& v) {
   glUniform3f(location, v.x(), v.y(), v.z());
 }
 
+// blending "over": colour by its alpha; the target's alpha accumulates coverage
+void blend_over() {
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+}
+
 void* byte_offset(std::size_t offset) {
   return reinterpret_cast<void*>(offset);
 }
@@ -214,7 +220,7 @@ struct Renderer::Gpu {
   const RenderSettings& settings;
   const HudScale& hud_scale;
   GlyphAtlas hud_atlas, numbers_atlas;
-  gl::Program sky, ground, mesh, overlay;
+  gl::Program sky, ground, mesh, overlay, trail;
   gl::VertexArray empty_vao = gl::make_vertex_array();  // for shaders that make their vertices
   std::vector<ShapeBuffers> shapes;  // shape k: full mesh at 2k, far mesh at 2k + 1
   OverlayBuffers airfield_buffers, trail_buffers, screen_buffers;
@@ -236,6 +242,7 @@ struct Renderer::Gpu {
         ground(gl::make_program("ground", shaders::kGroundVertex, shaders::kGroundFragment)),
         mesh(gl::make_program("mesh", shaders::kMeshVertex, shaders::kMeshFragment)),
         overlay(gl::make_program("overlay", shaders::kOverlayVertex, shaders::kOverlayFragment)),
+        trail(gl::make_program("trail", shaders::kTrailVertex, shaders::kTrailFragment)),
         hud_texture(upload_atlas(hud_atlas)),
         numbers_texture(upload_atlas(numbers_atlas)),
         screen_batch(hud_atlas) {
@@ -291,13 +298,6 @@ struct Renderer::Gpu {
 
   // the length of an aircraft symbol on the map, pixels
   double map_symbol_px() const { return kMapSymbolPx * hud_scale.unit_px; }
-
-  // the solid texel of the HUD atlas, for lines
-  Vector2f solid_uv() const {
-    return {
-        (static_cast<float>(hud_atlas.solid_x()) + 0.5f) / static_cast<float>(hud_atlas.width()),
-        (static_cast<float>(hud_atlas.solid_y()) + 0.5f) / static_cast<float>(hud_atlas.height())};
-  }
 
   // target, viewport, cleared to the far ground colour
   void begin(const Frame& f) {
@@ -359,11 +359,9 @@ struct Renderer::Gpu {
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
 
-  // overlay geometry in NED metres (airfield paint, trails), blended and fogged
-  void draw_world_overlay(const Frame& f, const OverlayBuffers& buffers, GLenum mode, GLsizei count,
-                          const gl::Texture& texture) {
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  // the airfield's paint in NED metres, blended and fogged
+  void draw_airfield(const Frame& f) {
+    blend_over();
     glUseProgram(overlay.get());
     glUniform1i(gl::uniform(overlay, "u_atlas"), 0);
     glUniformMatrix4fv(gl::uniform(overlay, "u_matrix"), 1, GL_FALSE, f.view_projection.data());
@@ -373,9 +371,9 @@ struct Renderer::Gpu {
     set(gl::uniform(overlay, "u_fog_colour"), ground_far_colour());
     glUniform1f(gl::uniform(overlay, "u_fog_per_m"), f.fog_per_m);
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, texture.get());
-    glBindVertexArray(buffers.vao.get());
-    glDrawArrays(mode, 0, count);
+    glBindTexture(GL_TEXTURE_2D, numbers_texture.get());
+    glBindVertexArray(airfield_buffers.vao.get());
+    glDrawArrays(GL_TRIANGLES, 0, airfield_count);
   }
 
   // aircraft in view, one instanced draw per shape and detail; the cockpit hides its own
@@ -432,7 +430,6 @@ struct Renderer::Gpu {
   // trails: line segments through the past positions to the aircraft, fading with age
   void draw_trails(const Frame& f) {
     trail_vertices.clear();
-    const Vector2f uv = solid_uv();
     for (const EntitySnapshot& e : f.world.entities) {
       const std::size_t n = e.trail_ned_m.size();
       if (n == 0) continue;
@@ -443,7 +440,7 @@ struct Renderer::Gpu {
           const float age = static_cast<float>(j) / static_cast<float>(n);
           const float alpha = kTrailAlphaOld + (kTrailAlphaNew - kTrailAlphaOld) * age;
           trail_vertices.push_back(
-              {p.x(), p.y(), p.z(), uv.x(), uv.y(), c.x(), c.y(), c.z(), alpha});
+              {p.x(), p.y(), p.z(), 0, 0, c.x(), c.y(), c.z(), alpha});  // no uv
         }
       }
     }
@@ -451,8 +448,14 @@ struct Renderer::Gpu {
     trail_buffers.upload(trail_vertices, GL_STREAM_DRAW);
     glDepthMask(GL_FALSE);
     glLineWidth(std::max(1.0f, std::round(2 * static_cast<float>(hud_scale.unit_px))));
-    draw_world_overlay(f, trail_buffers, GL_LINES, static_cast<GLsizei>(trail_vertices.size()),
-                       hud_texture);
+    blend_over();
+    glUseProgram(trail.get());
+    glUniformMatrix4fv(gl::uniform(trail, "u_matrix"), 1, GL_FALSE, f.view_projection.data());
+    set(gl::uniform(trail, "u_origin"), f.eye);
+    set(gl::uniform(trail, "u_fog_colour"), ground_far_colour());
+    glUniform1f(gl::uniform(trail, "u_fog_per_m"), f.fog_per_m);
+    glBindVertexArray(trail_buffers.vao.get());
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(trail_vertices.size()));
     glDepthMask(GL_TRUE);
   }
 
@@ -542,8 +545,7 @@ struct Renderer::Gpu {
     if (screen_batch.vertices().empty()) return;
     screen_buffers.upload(screen_batch.vertices(), GL_STREAM_DRAW);
     glDisable(GL_DEPTH_TEST);
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    blend_over();
     glUseProgram(overlay.get());
     const Eigen::Matrix4f pixels = pixel_matrix(f.width, f.height);
     glUniformMatrix4fv(gl::uniform(overlay, "u_matrix"), 1, GL_FALSE, pixels.data());
@@ -639,7 +641,7 @@ const Image& Renderer::render(const WorldSnapshot& world) {
   g.begin(f);
   if (!pose.orthographic) g.draw_sky(f);
   g.draw_ground(f);
-  g.draw_world_overlay(f, g.airfield_buffers, GL_TRIANGLES, g.airfield_count, g.numbers_texture);
+  g.draw_airfield(f);
   g.draw_aircraft(f);
   g.draw_trails(f);
 

@@ -110,7 +110,7 @@ void main() {
 })";
 
 // overlays: coloured triangles and lines that sample the glyph atlas (HUD, labels, runway
-// paint, trails); u_shadow_offset and u_override draw the same batch again as its shadow
+// paint); u_shadow_offset and u_override draw the same batch again as its shadow
 inline constexpr const char* kOverlayVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec2 a_uv;
@@ -143,6 +143,31 @@ void main() {
   vec4 c = u_override.a > 0.0 ? u_override : v_colour;
   float fog = 1.0 - exp(-v_distance * u_fog_per_m);
   colour = vec4(mix(c.rgb, u_fog_colour, fog), c.a * texture(u_atlas, v_uv).r);
+})";
+
+// trails: lines of one colour each, fogged at their ends (a segment spans a small fraction of
+// the fog's e-folding distance, so the fog is linear along it); the fragment only passes the
+// colour on, which is most of a thin line's cost in llvmpipe with multisampling
+inline constexpr const char* kTrailVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 2) in vec4 a_colour;
+uniform mat4 u_matrix;
+uniform vec3 u_origin;
+uniform vec3 u_fog_colour;
+uniform float u_fog_per_m;
+out vec4 v_colour;
+void main() {
+  vec3 p = a_position - u_origin;
+  float fog = 1.0 - exp(-length(p) * u_fog_per_m);
+  v_colour = vec4(mix(a_colour.rgb, u_fog_colour, fog), a_colour.a);
+  gl_Position = u_matrix * vec4(p, 1.0);
+})";
+
+inline constexpr const char* kTrailFragment = R"(#version 330 core
+in vec4 v_colour;
+out vec4 colour;
+void main() {
+  colour = v_colour;
 })";
 
 }  // namespace disnode::render::shaders
