@@ -131,7 +131,10 @@ inline double position_error_m(const Eigen::Vector3d& a_m, const Eigen::Vector3d
 inline double orientation_error_rad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   // w(a* b) = a . b; |.| because q and -q are the same rotation
   const Eigen::Quaterniond d = a.conjugate() * b;
-  return 2.0 * fast_atan2(d.vec().norm(), std::abs(d.w()));
+  const double y = d.vec().norm(), x = std::abs(d.w());
+  // under 45 degrees, nearly always, the one branch of fast_atan2 that such an angle takes
+  if (x > 0 && y <= kTanPi8 * x) return 2.0 * atan_reduced(y / x);
+  return 2.0 * fast_atan2(y, x);
 }
 
 // One remote entity dead-reckoned frame by frame at a fixed frame step. reset() (one call per

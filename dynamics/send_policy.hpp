@@ -6,6 +6,7 @@
 // sent) and compares it with the truth every frame. Frames: "world" as in dead_reckoning.hpp
 // (ECEF on the wire), body rates about body axes, attitudes body to world.
 
+#include <cmath>
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -73,6 +74,7 @@ class SendScheduler {
 
   // The rule update() would send by at this truth (none: no send), changing nothing. Of the
   // truth it needs only these; the body rates are read only with the rate-change rule on.
+  // Inline: `disnode sweep` asks it of every aircraft every frame.
   SendReason due(double time_s, const Eigen::Vector3d& location_world_m,
                  const Eigen::Quaterniond& orientation,
                  const Eigen::Vector3d& body_rates_rps) const;
@@ -92,12 +94,20 @@ class SendScheduler {
   const SendPolicy& policy() const { return policy_; }
 
  private:
+  // frame times are sums of frame steps: a due time counts as met within this
+  static constexpr double kTimeTolS = 1e-9;
+  // relative (position) and absolute (|cos|) half-width of the band where the exact tests decide
+  static constexpr double kDecisionBand = 1e-9;
+
   // whether the fixed-rate schedule has a slot due at this time
-  bool fixed_due(double time_s) const;
+  bool fixed_due(double time_s) const {
+    return fixed_period_s_ > 0 && has_sent_ && time_s >= next_fixed_time_s_ - kTimeTolS;
+  }
   // the dead-reckoning error over the threshold
   bool position_over(const Eigen::Vector3d& dr_m, const Eigen::Vector3d& truth_m) const;
   bool orientation_over(const Eigen::Quaterniond& dr, const Eigen::Quaterniond& truth) const;
 
+  // what due() reads, first, in as few cache lines as may be
   SendPolicy policy_;
   double cos_half_orientation_threshold_ = 0;  // |qa . qb| below this: angle over the threshold
   // squared bounds outside which the squared forms decide (position_over, orientation_over)
@@ -105,12 +115,12 @@ class SendScheduler {
   double cos_half_over_sq_ = 0, cos_half_under_sq_ = 0;
   double rate_threshold_rps_ = 0;
   double fixed_period_s_ = 0;
-
   bool has_sent_ = false;
   double sent_time_s_ = 0;
   double next_fixed_time_s_ = 0;
-  DrKinematics sent_;
   DrReckoner reckoner_;  // of sent_
+
+  DrKinematics sent_;
 
   // the state before the last send, for take_back()
   struct Before {
@@ -119,5 +129,59 @@ class SendScheduler {
     DrKinematics kinematics;
   } before_;
 };
+
+// The tests decide as the exact expressions after them do, bit for bit: the squared forms
+// (no square root, no normalisation) settle every case outside a band of kDecisionBand around
+// the threshold, far wider than their rounding; inside it, and for NaN, the exact one decides.
+inline bool SendScheduler::position_over(const Eigen::Vector3d& dr_m,
+                                         const Eigen::Vector3d& truth_m) const {
+  const double d2 = (dr_m - truth_m).squaredNorm();
+  if (d2 > position_over_sq_m2_) return true;
+  if (d2 < position_under_sq_m2_) return false;
+  return position_error_m(dr_m, truth_m) > policy_.position_threshold_m;
+}
+
+inline bool SendScheduler::orientation_over(const Eigen::Quaterniond& dr,
+                                            const Eigen::Quaterniond& truth) const {
+  // |qa . qb| < cos(threshold/2) is 2 acos(|qa . qb|) > threshold; qb = truth / |truth|
+  const double dot = dr.dot(truth), n2 = truth.squaredNorm();
+  if (dot * dot < cos_half_under_sq_ * n2) return true;
+  if (dot * dot > cos_half_over_sq_ * n2) return false;
+  return std::abs(dr.dot(truth.normalized())) < cos_half_orientation_threshold_;
+}
+
+inline SendReason SendScheduler::due(double time_s, const Eigen::Vector3d& location_world_m,
+                                     const Eigen::Quaterniond& orientation,
+                                     const Eigen::Vector3d& body_rates_rps) const {
+  if (!has_sent_) return SendReason::initial;
+  const double since_s = time_s - sent_time_s_;
+
+  // dead-reckoning error: what the receivers draw against the truth
+  const bool position_on = policy_.position_threshold_m > 0;
+  const bool orientation_on = policy_.orientation_threshold_deg > 0;
+  if (position_on || orientation_on) {
+    const DrPose dr = reckoner_.pose(since_s);
+    if (position_on && position_over(dr.location_world_m, location_world_m)) {
+      return SendReason::position_error;
+    }
+    if (orientation_on && orientation_over(dr.orientation, orientation)) {
+      return SendReason::orientation_error;
+    }
+  }
+
+  // the paper's rule: any body rate changed since the last send
+  if (rate_threshold_rps_ > 0 &&
+      (body_rates_rps - sent_.body_rates_rps).cwiseAbs().maxCoeff() > rate_threshold_rps_) {
+    return SendReason::rate_change;
+  }
+
+  // heartbeat: the longest silence
+  if (policy_.heartbeat_s > 0 && since_s >= policy_.heartbeat_s - kTimeTolS) {
+    return SendReason::heartbeat;
+  }
+
+  // fixed rate: its own schedule
+  return fixed_due(time_s) ? SendReason::fixed_rate : SendReason::none;
+}
 
 }  // namespace disnode::dyn

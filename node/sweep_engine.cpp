@@ -88,9 +88,6 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   const long frame_index = block.first_frame + static_cast<long>(k);
   const double t_s = static_cast<double>(frame_index) * frame_step_s_;
 
-  // the receiver's picture moves on to this frame (the clock is simulated time)
-  if (frame_index > 0) receiver_.advance(t_s, [](const dis::RemoteEntity&) {});
-
   // the owners send as the node's send policy says; the rest of the truth, which only a send
   // reads, is fetched while the others are judged
   const std::size_t first = k * block.aircraft;
@@ -127,13 +124,18 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
     link_busy_[i] = links_[i].idle() ? 0 : 1;
   }
 
-  // the error of everything the receiver draws, against the truth of this frame
-  for (const dis::RemoteEntity& e : receiver_.entities()) {
-    const std::size_t i = aircraft_of_entity_[e.id.entity];
-    const TruthPose& truth = poses[i];
-    loads_[i].error.add(dyn::position_error_m(e.track.location_world_m(), truth.location_world_m),
-                        dyn::orientation_error_rad(e.track.orientation(), truth.orientation));
-  }
+  // the error of everything the receiver draws, against the truth of this frame; then its
+  // picture moves on to the next frame (the clock is simulated time)
+  const double next_t_s = static_cast<double>(frame_index + 1) * frame_step_s_;
+  receiver_.visit_and_advance(
+      [&](const dis::RemoteEntity& e) {
+        const std::size_t i = aircraft_of_entity_[e.id.entity];
+        const TruthPose& truth = poses[i];
+        loads_[i].error.add(
+            dyn::position_error_m(e.track.location_world_m(), truth.location_world_m),
+            dyn::orientation_error_rad(e.track.orientation(), truth.orientation));
+      },
+      next_t_s, [](const dis::RemoteEntity&) {});
 }
 
 }  // namespace disnode::node

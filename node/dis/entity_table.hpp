@@ -80,7 +80,14 @@ class EntityTable {
   // Moves every track on by one frame and removes entities silent for longer than the timeout,
   // handing each to on_timeout(const RemoteEntity&) first.
   template <typename OnTimeout>
-  void advance(double frame_unix_s, OnTimeout&& on_timeout);
+  void advance(double frame_unix_s, OnTimeout&& on_timeout) {
+    visit_and_advance([](const RemoteEntity&) {}, frame_unix_s, on_timeout);
+  }
+
+  // visit(const RemoteEntity&) sees every entity as it is in this frame, then advance() moves
+  // it on to the next frame's time: the two loops over the table in one.
+  template <typename Visit, typename OnTimeout>
+  void visit_and_advance(Visit&& visit, double next_frame_unix_s, OnTimeout&& on_timeout);
 
   std::span<const RemoteEntity> entities() const { return entities_; }
   std::size_t size() const { return entities_.size(); }
@@ -129,13 +136,15 @@ Arrival EntityTable::apply(const pdu::EntityState& pdu, double frame_unix_s, OnL
   return Arrival::updated;
 }
 
-template <typename OnTimeout>
-void EntityTable::advance(double frame_unix_s, OnTimeout&& on_timeout) {
+template <typename Visit, typename OnTimeout>
+void EntityTable::visit_and_advance(Visit&& visit, double next_frame_unix_s,
+                                    OnTimeout&& on_timeout) {
   for (std::size_t i = 0; i < entities_.size();) {
     RemoteEntity& e = entities_[i];
-    if (frame_unix_s - e.last_heard_unix_s > settings_.timeout_s) {
+    visit(static_cast<const RemoteEntity&>(e));
+    if (next_frame_unix_s - e.last_heard_unix_s > settings_.timeout_s) {
       on_timeout(static_cast<const RemoteEntity&>(e));
-      remove(i);  // the last entity moves to i: look at i again
+      remove(i);  // the last entity, not yet visited, moves to i: look at i again
       continue;
     }
     e.track.advance();

@@ -403,12 +403,15 @@ TEST(DeadReckoningError, OrientationAngle) {
   // q and -q are one attitude
   EXPECT_LT(orientation_error_rad(a, Eigen::Quaterniond(-a.coeffs())), 1e-15);
   // a known angle, and the 2 acos(|qa . qb|) form of dis.md wherever acos is well conditioned
-  for (double deg : {1.0, 3.0, 30.0, 90.0, 179.0, 181.0, 359.0}) {
+  for (double deg : {1.0, 3.0, 30.0, 44.99, 45.0, 45.01, 90.0, 179.0, 181.0, 359.0}) {
     const Eigen::Quaterniond b = a * Eigen::Quaterniond(Eigen::AngleAxisd(deg * kRadPerDeg, axis));
     const double expected_deg = deg <= 180 ? deg : 360 - deg;
     EXPECT_NEAR(orientation_error_rad(a, b) / kRadPerDeg, expected_deg, 1e-11);
     EXPECT_NEAR(orientation_error_rad(a, b), 2 * std::acos(std::min(1.0, std::abs(a.dot(b)))),
                 1e-7);
+    // its short cut under 45 degrees is bit for bit the general atan2 of the same product
+    const Eigen::Quaterniond d = a.conjugate() * b;
+    EXPECT_EQ(orientation_error_rad(a, b), 2 * fast_atan2(d.vec().norm(), std::abs(d.w()))) << deg;
   }
   // tiny angles stay accurate, where acos of a dot product near 1 cannot
   const Eigen::Quaterniond tiny = a * Eigen::Quaterniond(Eigen::AngleAxisd(1e-10, axis));
