@@ -46,15 +46,17 @@ struct DrErrorStats {
 };
 
 struct RemoteEntity {
+  // what the frame loop reads, together
   pdu::EntityId id;
+  double last_heard_unix_s = 0;  // frame time its last PDU was taken
+  dyn::DrTrack track;            // where dead reckoning puts it at the current frame
+
   pdu::EntityType entity_type;
   std::uint8_t force_id = 0;
   pdu::Marking marking;
-  std::uint32_t timestamp = 0;   // of the PDU held
-  double last_heard_unix_s = 0;  // frame time its last PDU was taken
-  std::uint64_t pdus = 0;        // PDUs taken
-  dyn::DrKinematics report;      // what the PDU held reports
-  dyn::DrTrack track;            // where dead reckoning puts it at the current frame
+  std::uint32_t timestamp = 0;  // of the PDU held
+  std::uint64_t pdus = 0;       // PDUs taken
+  dyn::DrKinematics report;     // what the PDU held reports
   DrErrorStats error;
 };
 
