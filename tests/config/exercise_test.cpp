@@ -224,6 +224,16 @@ dr_algorithm = "rPb"
   EXPECT_EQ(a.dr_algorithm, dyn::DrAlgorithm::rpb);
 }
 
+// the DIS force enumeration goes on past neutral (friendly 2, opposing 2, ...): the whole byte
+TEST_F(ExerciseTest, ForceIdTakesTheWholeByte) {
+  for (const int force : {4, 255}) {
+    const Exercise e =
+        load_exercise(exercise("[[aircraft]]\nid = 1\nforce_id = " + std::to_string(force) + "\n"));
+    ASSERT_EQ(e.aircraft.size(), 1u);
+    EXPECT_EQ(e.aircraft[0].force_id, force);
+  }
+}
+
 TEST_F(ExerciseTest, NewIdAddsAnAircraft) {
   const Exercise e = load_exercise(exercise(R"(
 [[aircraft]]

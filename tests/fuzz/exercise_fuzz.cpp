@@ -50,7 +50,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fuzz::check_initial(a.initial);
       fuzz::check(exercise.find_specification(a.initial.type) != nullptr);
       fuzz::check(a.marking.size() <= 11);
-      fuzz::check(a.force_id <= 3);
     }
     const config::NetworkSettings& n = exercise.network;
     for (const std::uint16_t id : {n.site, n.application}) {
