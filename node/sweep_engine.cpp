@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "dis/dis_mapping.hpp"
+#include "dynamics/lanes.hpp"
 #include "dynamics/units.hpp"
 
 namespace disnode::node {
@@ -78,6 +79,7 @@ ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::Netwo
   }
   link_busy_.assign(links_.size(), 0);
   sending_.reserve(links_.size());
+  terms_.reserve(links_.size());
 }
 
 void ConfigurationRun::run(const TruthBlock& block) {
@@ -127,15 +129,43 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   // the error of everything the receiver draws, against the truth of this frame; then its
   // picture moves on to the next frame (the clock is simulated time)
   const double next_t_s = static_cast<double>(frame_index + 1) * frame_step_s_;
+  terms_.clear();
   receiver_.visit_and_advance(
       [&](const dis::RemoteEntity& e) {
-        const std::size_t i = aircraft_of_entity_[e.id.entity];
+        const std::uint32_t i = aircraft_of_entity_[e.id.entity];
         const TruthPose& truth = poses[i];
-        loads_[i].error.add(
-            dyn::position_error_m(e.track.location_world_m(), truth.location_world_m),
-            dyn::orientation_error_rad(e.track.orientation(), truth.orientation));
+        const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
+        terms_.push_back({i, (e.track.location_world_m() - truth.location_world_m).squaredNorm(),
+                          d.vec().squaredNorm(), std::abs(d.w())});
       },
       next_t_s, [](const dis::RemoteEntity&) {});
+  add_errors();
+}
+
+void ConfigurationRun::add_errors() {
+  // the square roots, the division and the polynomial are long chains of latency: two
+  // independent ones side by side in each instruction
+  const auto add = [&](const ErrorTerms& e, double position_m, double half_sin, double angle) {
+    if (!dyn::under_45_deg(half_sin, e.half_cos)) {
+      angle = 2.0 * dyn::fast_atan2(half_sin, e.half_cos);
+    }
+    loads_[e.aircraft].error.add(position_m, angle);
+  };
+  std::size_t k = 0;
+  for (; k + 2 <= terms_.size(); k += 2) {
+    const ErrorTerms& a = terms_[k];
+    const ErrorTerms& b = terms_[k + 1];
+    const dyn::Pair position = dyn::sqrt_of(dyn::Pair{a.position_sq_m2, b.position_sq_m2});
+    const dyn::Pair half_sin = dyn::sqrt_of(dyn::Pair{a.half_sin_sq, b.half_sin_sq});
+    const dyn::Pair angle = 2.0 * dyn::atan_reduced(half_sin / dyn::Pair{a.half_cos, b.half_cos});
+    add(a, position[0], half_sin[0], angle[0]);
+    add(b, position[1], half_sin[1], angle[1]);
+  }
+  if (k < terms_.size()) {
+    const ErrorTerms& a = terms_[k];
+    const double half_sin = std::sqrt(a.half_sin_sq);
+    add(a, std::sqrt(a.position_sq_m2), half_sin, 2.0 * dyn::atan_reduced(half_sin / a.half_cos));
+  }
 }
 
 }  // namespace disnode::node

@@ -107,7 +107,18 @@ class ConfigurationRun {
   const Configuration& configuration() const { return configuration_; }
 
  private:
+  // one remote entity's error in this frame, before its square roots and arctangent
+  struct ErrorTerms {
+    std::uint32_t aircraft = 0;
+    double position_sq_m2 = 0;  // squared distance, truth to dead reckoning
+    double half_sin_sq = 0;     // |vec(q_dr* q_truth)|^2: sin^2 of half the angle between them
+    double half_cos = 0;        // |w(q_dr* q_truth)|: cos of half the angle
+  };
+
   void frame(const TruthBlock& block, std::size_t k);
+  // adds the errors of terms_ to the loads: dyn::position_error_m and orientation_error_rad,
+  // bit for bit, two entities at a time in one SSE2 register
+  void add_errors();
 
   Configuration configuration_;
   double frame_step_s_;
@@ -119,6 +130,7 @@ class ConfigurationRun {
   std::vector<AircraftLoad> loads_;
   std::vector<SendEvent> timeline_;
   std::vector<std::uint32_t> sending_;  // the aircraft that send in this frame
+  std::vector<ErrorTerms> terms_;       // the receiver's entities in this frame
   pdu::EntityState incoming_;
 };
 
