@@ -125,12 +125,12 @@ inline double position_error_m(const Eigen::Vector3d& a_m, const Eigen::Vector3d
   return (a_m - b_m).norm();
 }
 
-// Whether the rotation whose quaternion has a vector part of norm y and a scalar part of
-// magnitude x turns by under 45 degrees: then its angle 2 atan2(y, x) is 2 atan_reduced(y / x),
-// the one branch of fast_atan2 such an angle takes, bit for bit (nearly always: `disnode sweep`
-// works it out two at a time).
-inline bool under_45_deg(double y, double x) {
-  return x > 0 && y <= kTanPi8 * x;
+// The angle 2 atan2(y, x) of a rotation whose quaternion has a vector part of norm y and a
+// scalar part of magnitude x, given short_form = 2 atan_reduced(y / x): under 45 degrees (nearly
+// always) that is the angle, bit for bit the branch fast_atan2 would take; larger angles, and
+// x = 0, go to fast_atan2. `disnode sweep` works out short_form for two entities at a time.
+inline double rotation_angle_rad(double y, double x, double short_form) {
+  return x > 0 && y <= kTanPi8 * x ? short_form : 2.0 * fast_atan2(y, x);
 }
 
 // Rotation angle between two attitudes, 2 acos(|qa . qb|) in [0, pi], evaluated as
@@ -140,7 +140,7 @@ inline double orientation_error_rad(const Eigen::Quaterniond& a, const Eigen::Qu
   // w(a* b) = a . b; |.| because q and -q are the same rotation
   const Eigen::Quaterniond d = a.conjugate() * b;
   const double y = d.vec().norm(), x = std::abs(d.w());
-  return under_45_deg(y, x) ? 2.0 * atan_reduced(y / x) : 2.0 * fast_atan2(y, x);
+  return rotation_angle_rad(y, x, 2.0 * atan_reduced(y / x));
 }
 
 // One remote entity dead-reckoned frame by frame at a fixed frame step. reset() (one call per

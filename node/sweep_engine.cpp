@@ -1,5 +1,6 @@
 #include "node/sweep_engine.hpp"
 
+#include <array>
 #include <cmath>
 
 #include "dis/dis_mapping.hpp"
@@ -144,27 +145,20 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
 
 void ConfigurationRun::add_errors() {
   // the square roots, the division and the polynomial are long chains of latency: two
-  // independent ones side by side in each instruction
-  const auto add = [&](const ErrorTerms& e, double position_m, double half_sin, double angle) {
-    if (!dyn::under_45_deg(half_sin, e.half_cos)) {
-      angle = 2.0 * dyn::fast_atan2(half_sin, e.half_cos);
-    }
-    loads_[e.aircraft].error.add(position_m, angle);
-  };
-  std::size_t k = 0;
-  for (; k + 2 <= terms_.size(); k += 2) {
-    const ErrorTerms& a = terms_[k];
-    const ErrorTerms& b = terms_[k + 1];
-    const dyn::Pair position = dyn::sqrt_of(dyn::Pair{a.position_sq_m2, b.position_sq_m2});
-    const dyn::Pair half_sin = dyn::sqrt_of(dyn::Pair{a.half_sin_sq, b.half_sin_sq});
-    const dyn::Pair angle = 2.0 * dyn::atan_reduced(half_sin / dyn::Pair{a.half_cos, b.half_cos});
-    add(a, position[0], half_sin[0], angle[0]);
-    add(b, position[1], half_sin[1], angle[1]);
-  }
-  if (k < terms_.size()) {
-    const ErrorTerms& a = terms_[k];
-    const double half_sin = std::sqrt(a.half_sin_sq);
-    add(a, std::sqrt(a.position_sq_m2), half_sin, 2.0 * dyn::atan_reduced(half_sin / a.half_cos));
+  // independent ones side by side in each instruction (an odd last one beside itself)
+  for (std::size_t k = 0; k < terms_.size(); k += 2) {
+    const bool two = k + 1 < terms_.size();
+    const std::array<const ErrorTerms*, 2> e = {&terms_[k], &terms_[two ? k + 1 : k]};
+    const dyn::Pair position = dyn::sqrt_of(dyn::Pair{e[0]->position_sq_m2, e[1]->position_sq_m2});
+    const dyn::Pair half_sin = dyn::sqrt_of(dyn::Pair{e[0]->half_sin_sq, e[1]->half_sin_sq});
+    const dyn::Pair half_cos = {e[0]->half_cos, e[1]->half_cos};
+    const dyn::Pair short_form = 2.0 * dyn::atan_reduced(half_sin / half_cos);
+    const auto add = [&](int j) {
+      loads_[e[j]->aircraft].error.add(
+          position[j], dyn::rotation_angle_rad(half_sin[j], half_cos[j], short_form[j]));
+    };
+    add(0);
+    if (two) add(1);
   }
 }
 
