@@ -186,6 +186,10 @@ function(disnode_pkg_config name description requires)
   if(NOT TARGET disnode_${name})
     return()
   endif()
+  set(libs -ldisnode_${name})
+  if(name STREQUAL "node")  # the node's rooms that are installed (node/CMakeLists.txt)
+    set(libs -ldisnode_live -ldisnode_net -ldisnode_io)
+  endif()
   file(RELATIVE_PATH to_prefix /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
   string(REGEX REPLACE "/$" "" to_prefix ${to_prefix})
   file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/package/disnode-${name}.pc @ONLY CONTENT
@@ -198,7 +202,7 @@ Description: ${description}
 Version: ${PROJECT_VERSION}
 Requires: ${requires}
 Cflags: -I\${includedir} -I\${includedir}/disnode
-Libs: -L\${libdir} -ldisnode_${name} ${ARGN}
+Libs: -L\${libdir} ${libs} ${ARGN}
 ")
   install(FILES ${CMAKE_BINARY_DIR}/package/disnode-${name}.pc
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
@@ -211,7 +215,7 @@ disnode_pkg_config(dis "disnode: from entity state to ESPDUs and back to dead-re
                    "disnode-pdu disnode-dynamics")
 disnode_pkg_config(render "disnode: offscreen rendering of a world snapshot"
                    "disnode-dynamics osmesa libpng freetype2")
-disnode_pkg_config(node "disnode: the networked node (transport, frame loop, web seat, tools)"
+disnode_pkg_config(node "disnode: the networked node (sockets, pcap, frame loop, logs, world view)"
                    "disnode-dis disnode-config disnode-render libpcap libturbojpeg spdlog nlohmann_json"
                    -lboost_system)
 

@@ -35,8 +35,8 @@ endfunction()
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/disnode)
 # NO_EXTRAS: without pybind11's link-time optimisation and stripping, built as the libraries are
 pybind11_add_module(disnode_python MODULE NO_EXTRAS module.cpp flight.cpp pdu.cpp)
-target_link_libraries(disnode_python PRIVATE disnode::node)
-disnode_position_independent(disnode::node)
+target_link_libraries(disnode_python PRIVATE disnode::tools)
+disnode_position_independent(disnode::tools)
 # only the shared libraries it calls (not the renderer's OSMesa): a shorter import
 target_link_options(disnode_python PRIVATE -Wl,--as-needed)
 set_target_properties(disnode_python PROPERTIES OUTPUT_NAME _disnode

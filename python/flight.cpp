@@ -1,5 +1,6 @@
 // disnode.load, trim, modes, fly and Fleet: the exercise and aircraft files, the workbench and
-// the offline flight of the program (node/fly.hpp, node/workbench.hpp, node/local_flight.hpp).
+// the offline flight of the program (node/tools/fly.hpp, node/tools/workbench.hpp,
+// node/live/local_flight.hpp).
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -19,10 +20,10 @@
 
 #include "config/exercise.hpp"
 #include "dynamics/fleet.hpp"
-#include "node/fly.hpp"
-#include "node/local_flight.hpp"
-#include "node/test_input.hpp"
-#include "node/workbench.hpp"
+#include "node/live/local_flight.hpp"
+#include "node/live/test_input.hpp"
+#include "node/tools/fly.hpp"
+#include "node/tools/workbench.hpp"
 #include "python/bindings.hpp"
 
 namespace disnode::python {

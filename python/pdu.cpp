@@ -22,7 +22,7 @@
 #include "dis/dis_mapping.hpp"
 #include "dynamics/dead_reckoning.hpp"
 #include "dynamics/geodesy.hpp"
-#include "node/pcap.hpp"
+#include "node/net/pcap.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/entity_type.hpp"
 #include "pdu/timestamp.hpp"

@@ -7,9 +7,14 @@ if(DISNODE_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
-# tests/<lib>/*_test.cpp -> build/bin/<lib>_test, one executable per library, run by ctest
+# tests/<lib>/*_test.cpp -> build/bin/<lib>_test, one executable per library, run by ctest;
+# tests/node/<room>/*_test.cpp all in node_test
 function(disnode_test lib)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*.cpp)
+  set(glob GLOB)
+  if(lib STREQUAL "node")
+    set(glob GLOB_RECURSE)
+  endif()
+  file(${glob} sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*.cpp)
   if(NOT sources)
     return()
   endif()
@@ -48,9 +53,10 @@ foreach(lib IN LISTS libs)
 endforeach()
 if(NOT DISNODE_CORE_ONLY)
   # the node's tests capture its log and read its pcaps themselves
-  target_link_libraries(node_test PRIVATE spdlog::spdlog PkgConfig::PCAP)
+  # and test every room of node/, the command line's included
+  target_link_libraries(node_test PRIVATE disnode::cli spdlog::spdlog PkgConfig::PCAP)
   if(DISNODE_BENCHMARKS)
-    target_link_libraries(bench_node PRIVATE spdlog::spdlog)
+    target_link_libraries(bench_node PRIVATE disnode::sweep spdlog::spdlog)
   endif()
 endif()
 

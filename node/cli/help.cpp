@@ -1,4 +1,4 @@
-#include "cli/help.hpp"
+#include "node/cli/help.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,10 +1,10 @@
-#include "cli/option_checks.hpp"
+#include "node/cli/option_checks.hpp"
 
 #include <climits>
 #include <system_error>
 
-#include "node/fly.hpp"
-#include "node/usage_error.hpp"
+#include "node/io/usage_error.hpp"
+#include "node/tools/fly.hpp"
 
 namespace disnode::node {
 

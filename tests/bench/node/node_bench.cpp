@@ -16,7 +16,7 @@
 
 #include "config/aircraft_file.hpp"
 #include "config/exercise.hpp"
-#include "node/node.hpp"
+#include "node/live/node.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/timestamp.hpp"
 

@@ -1,4 +1,4 @@
-// BM_BareReceiveLoop: the batched receive path of node/transport.hpp alone, on loopback
+// BM_BareReceiveLoop: the batched receive path of node/net/transport.hpp alone, on loopback
 // multicast (interface 127.0.0.1, TTL 0, group 239.77.1.1), the limit the node's full receive
 // path (BM_ReceiveLoopback) compares with.
 
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <vector>
 
-#include "node/transport.hpp"
+#include "node/net/transport.hpp"
 
 namespace disnode::node {
 namespace {

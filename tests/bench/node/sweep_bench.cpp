@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "config/exercise.hpp"
-#include "node/sweep_engine.hpp"
+#include "node/sweep/sweep_engine.hpp"
 
 namespace disnode::node {
 namespace {

@@ -1,0 +1,481 @@
+#include "node/live/node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "config/text.hpp"
+#include "dis/dis_mapping.hpp"
+#include "dynamics/error.hpp"
+#include "dynamics/units.hpp"
+#include "node/io/json_text.hpp"
+#include "node/io/usage_error.hpp"
+#include "node/live/snapshot.hpp"
+#include "pdu/timestamp.hpp"
+
+namespace disnode::node {
+
+namespace {
+
+TransportSettings transport_settings(const config::NetworkSettings& n) {
+  TransportSettings t;
+  t.mode = n.mode == config::NetworkMode::multicast   ? TransportMode::multicast
+           : n.mode == config::NetworkMode::broadcast ? TransportMode::broadcast
+                                                      : TransportMode::unicast;
+  t.group = n.group;
+  t.port = n.port;
+  t.interface = n.interface_address;
+  t.ttl = n.ttl;
+  t.loop = n.loop;
+  t.peers = n.peers;
+  t.receive_buffer_bytes = n.receive_buffer_bytes;
+  return t;
+}
+
+config::NetworkSettings with_overrides(config::NetworkSettings n, const NodeOptions& o) {
+  // the parser and the command line check their ranges
+  if (o.site) n.site = *o.site;
+  if (o.application) n.application = *o.application;
+  return n;
+}
+
+dyn::TangentPlane plane_of(const config::GeodeticOrigin& o) {
+  return dyn::TangentPlane(dyn::Geodetic{.latitude_rad = o.latitude_deg / kDegPerRad,
+                                         .longitude_rad = o.longitude_deg / kDegPerRad,
+                                         .altitude_m = o.altitude_m});
+}
+
+// the statistics of both sample sets together
+dis::DrErrorStats combined(dis::DrErrorStats a, const dis::DrErrorStats& b) {
+  a.samples += b.samples;
+  a.sum_sq_position_m2 += b.sum_sq_position_m2;
+  a.max_position_m = std::max(a.max_position_m, b.max_position_m);
+  a.sum_sq_orientation_rad2 += b.sum_sq_orientation_rad2;
+  a.max_orientation_rad = std::max(a.max_orientation_rad, b.max_orientation_rad);
+  return a;
+}
+
+}  // namespace
+
+Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
+           const NodeOptions& options)
+    : network_(with_overrides(exercise.network, options)),
+      frame_step_s_(1.0 / options.rate_hz),
+      plane_(plane_of(exercise.origin)),
+      flight_(exercise, dyn::OrientationMethod::quaternion),
+      announcer_(make_announcer(flight_, network_, pdu::TimeReference::absolute)),
+      transport_(io, transport_settings(network_)),
+      table_(dis::EntityTableSettings{.entity_limit = network_.entity_limit,
+                                      .frame_step_s = frame_step_s_,
+                                      .timeout_s = 2.4 * network_.send_policy.heartbeat_s}) {
+  if (network_.send_policy.heartbeat_s <= 0) {
+    throw UsageError(
+        "network.heartbeat_s: a node needs a heartbeat (peers time entities out "
+        "after 2.4 heartbeats)");
+  }
+  if (options.log_dir) {
+    logs_ = std::make_unique<RunLogs>(*options.log_dir, plane_, options.log_limit_bytes);
+  }
+  if (options.render) {
+    check_view(options.render->view, flight_);
+    render_ = std::make_unique<RenderWorker>(*options.render);
+    world_view_.emplace(options.render->view, options.render->trail_s);
+    render_period_s_ = 1.0 / options.render->fps;
+  }
+  spdlog::info("node {}:{} exercise {}: {} local aircraft, {} {}:{} on {}", network_.site,
+               network_.application, network_.exercise_id, announcer_.size(),
+               network_.mode == config::NetworkMode::multicast ? "multicast" : "datagrams",
+               network_.group, network_.port, network_.interface_address);
+}
+
+void Node::frame(double unix_s, std::uint64_t frames) {
+  // local aircraft: through the frames skipped, if any, then on to this one
+  if (!started_) {
+    start_unix_s_ = unix_s;
+    started_ = true;
+  } else {
+    for (std::uint64_t k = 1; k < frames; ++k) {
+      flight_.apply_controls(flight_.fleet().time_s());
+      flight_.fleet().advance(frame_step_s_);
+    }
+    flight_.fleet().advance(frame_step_s_);
+  }
+  const double sim_t_s = flight_.fleet().time_s();
+  note_ground_contacts(unix_s);
+
+  // remote entities: dead reckoning to this frame; the silent ones go
+  for (std::uint64_t k = 0; k < frames; ++k) {
+    table_.advance(unix_s, [&](const dis::RemoteEntity& e) { note_left(e, unix_s, "timed out"); });
+  }
+  table_unix_s_ = unix_s;
+
+  // what the network brought since the last look
+  take_waiting();
+
+  // local aircraft: controls for the coming step, then tell the others what changed
+  flight_.apply_controls(sim_t_s);
+  const dyn::Fleet& fleet = flight_.fleet();
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const dyn::Snapshot s = fleet.snapshot(i);
+    dyn::SendReason reason{};
+    const std::span<const std::byte> pdu =
+        announcer_.update(i, dis::ecef_truth(s, plane_, unix_s), reason);
+    if (!pdu.empty() && !send(i, pdu, unix_s)) announcer_.take_back(i);
+    if (const std::string outside = flight_.check_envelope(i, s); !outside.empty()) {
+      spdlog::warn("aircraft {} left the model's envelope: {} (further excursions not reported)",
+                   s.id, outside);
+    }
+    if (logs_) logs_->local(unix_s, s);
+  }
+
+  // the picture, when one is due; the drawing thread skips it if still busy
+  if (render_ && sim_t_s >= next_render_s_) {
+    next_render_s_ += render_period_s_;
+    render_->offer(world_view_->update(sim_t_s, flight_, &table_, plane_));
+  }
+
+  // remote entities as this node draws them, and the frame's rows off to the log writer
+  if (logs_) {
+    for (const dis::RemoteEntity& e : table_.entities()) {
+      logs_->remote(unix_s, e.id, e.track.location_world_m(), e.track.orientation());
+    }
+    logs_->end_frame();
+  }
+  ++counters_.frames;
+}
+
+void Node::note_ground_contacts(double unix_s) {
+  const dyn::Fleet& fleet = flight_.fleet();
+  for (const std::size_t i : flight_.new_ground_contacts()) {
+    const dyn::GroundContact& g = fleet.ground_contact(i);
+    const bool crashed = g.touchdown == dyn::Touchdown::crashed;
+    const pdu::EntityId& id = announcer_.pdu(i).entity_id;
+    spdlog::warn("aircraft {} {} at x_n {:.1f} m, y_e {:.1f} m (descent {:.2f} m/s); {}", id.entity,
+                 crashed ? "crashed into the ground" : "landed", g.position_ned_m.x(),
+                 g.position_ned_m.y(), g.descent_rate_mps,
+                 crashed ? "frozen where it hit, announced destroyed" : "stopped there");
+    if (logs_) logs_->event(unix_s, crashed ? EventKind::crashed : EventKind::landed, id, 0);
+    if (crashed) {
+      send(i, announcer_.destroy(i, dis::ecef_truth(fleet.snapshot(i), plane_, unix_s)), unix_s);
+    }
+  }
+}
+
+void Node::take_waiting() {
+  transport_.receive_all([&](const Datagram& d) { receive(d, table_unix_s_); },
+                         kMaxDatagramsPerFrame);
+  const std::uint64_t dropped = transport_.counters().datagrams_dropped;
+  if (dropped != dropped_logged_) {
+    if (logs_) logs_->event(table_unix_s_, EventKind::dropped, {}, dropped - dropped_logged_);
+    dropped_logged_ = dropped;
+    counters_.dropped = dropped;
+  }
+}
+
+void Node::receive(const Datagram& datagram, double unix_s) {
+  // this node's own datagrams are known by their source, whatever they carry
+  if (transport_.is_own(datagram)) {
+    ++counters_.own;
+    return;
+  }
+  const pdu::DecodeResult result = pdu::decode_entity_state(datagram.bytes, incoming_);
+  const pdu::EntityId& id = incoming_.entity_id;
+
+  // what is not an Entity State PDU of this exercise from another node is counted and left
+  if (result.status == pdu::DecodeStatus::other_pdu_type) {
+    ++(incoming_.header.exercise_id == network_.exercise_id ? counters_.other_pdu_types
+                                                            : counters_.foreign);
+    return;
+  }
+  if (result.status != pdu::DecodeStatus::ok) {
+    ++counters_.malformed;
+    if (logs_) logs_->event(unix_s, EventKind::malformed, {}, datagram.bytes.size());
+    if (malformed_log_.allow(unix_s)) {
+      spdlog::warn(
+          "malformed datagram from {} ({} bytes): {} at byte {} ({} more since the "
+          "last report)",
+          datagram.source.address().to_string(), datagram.bytes.size(),
+          pdu::to_string(result.status), result.offset, malformed_log_.held_back());
+    }
+    return;
+  }
+  if (incoming_.header.exercise_id != network_.exercise_id) {
+    ++counters_.foreign;
+    return;
+  }
+  // another sender with this node's site and application: two workstations started from one
+  // exercise file, say; its entities are kept apart from this node's (not taken at all)
+  if (id.site == network_.site && id.application == network_.application) {
+    ++counters_.identity_conflicts;
+    if (logs_) logs_->event(unix_s, EventKind::identity_conflict, id, datagram.bytes.size());
+    if (conflict_log_.allow(unix_s)) {
+      spdlog::warn(
+          "identity conflict: {}:{} sends as site:application {}:{}, this node's own; its "
+          "PDUs are not taken. Give one of the two nodes another identity (--site or "
+          "--application of disnode run, or [network] site and application) ({} more since the "
+          "last report)",
+          datagram.source.address().to_string(), datagram.source.port(), id.site, id.application,
+          conflict_log_.held_back());
+    }
+    return;
+  }
+  // DIS: 0 is "no entity", 0xFFFF "all of them" and 0xFFFE "request assignment", in each of
+  // the three numbers
+  if (!pdu::is_single_entity(id)) {
+    ++counters_.bad_entity_ids;
+    return;
+  }
+
+  ++counters_.pdus_received;
+  counters_.bytes_received += datagram.bytes.size();
+  if (logs_) logs_->event(unix_s, EventKind::received, id, datagram.bytes.size());
+  const dis::Arrival arrival = table_.apply(
+      incoming_, unix_s, [&](const dis::RemoteEntity& e) { note_left(e, unix_s, "deactivated"); });
+  switch (arrival) {
+    case dis::Arrival::joined: {
+      const dis::RemoteEntity& e = table_.entities().back();
+      record(e, unix_s);
+      if (joined_log_.allow(unix_s)) {
+        spdlog::info("joined: {}:{}:{} \"{}\" type {} ({} more since the last report)", id.site,
+                     id.application, id.entity, config::printable(e.marking.text()),
+                     pdu::to_string(e.entity_type), joined_log_.held_back());
+      }
+      if (logs_) logs_->event(unix_s, EventKind::joined, id, datagram.bytes.size());
+      break;
+    }
+    case dis::Arrival::updated:
+      break;
+    case dis::Arrival::duplicate:
+      ++counters_.duplicates;
+      break;
+    case dis::Arrival::stale:
+      ++counters_.stale;
+      break;
+    case dis::Arrival::future:
+      ++counters_.future_timestamps;
+      if (future_log_.allow(unix_s)) {
+        spdlog::warn(
+            "{}:{}:{} from {}: timestamp {:.3f} s past the hour ({}) is more than {} s ahead "
+            "of this node's clock: refused (are the clocks synchronised?) ({} more since the "
+            "last report)",
+            id.site, id.application, id.entity, datagram.source.address().to_string(),
+            pdu::timestamp_seconds(incoming_.header.timestamp),
+            pdu::timestamp_reference(incoming_.header.timestamp) == pdu::TimeReference::absolute
+                ? "absolute"
+                : "relative",
+            table_.settings().max_ahead_s, future_log_.held_back());
+      }
+      break;
+    case dis::Arrival::refused:
+      ++counters_.refused;
+      if (logs_) logs_->event(unix_s, EventKind::refused, id, datagram.bytes.size());
+      break;
+    case dis::Arrival::left:
+      break;
+  }
+}
+
+bool Node::send(std::size_t i, std::span<const std::byte> pdu, double unix_s) {
+  const pdu::EntityId& id = announcer_.pdu(i).entity_id;
+  if (transport_.send(pdu)) {
+    ++counters_.send_errors;
+    if (logs_) logs_->event(unix_s, EventKind::send_error, id, pdu.size());
+    return false;
+  }
+  ++counters_.pdus_sent;
+  counters_.bytes_sent += pdu.size();
+  if (logs_) logs_->event(unix_s, EventKind::sent, id, pdu.size());
+  return true;
+}
+
+void Node::deactivate(double unix_s) {
+  // the last word of each aircraft: a full buffer gets a little time to drain, not a loss
+  constexpr int kTries = 20;
+  constexpr auto kWait = std::chrono::milliseconds(10);
+  const dyn::Fleet& fleet = flight_.fleet();
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const std::span<const std::byte> pdu =
+        announcer_.deactivate(i, dis::ecef_truth(fleet.snapshot(i), plane_, unix_s));
+    for (int attempt = 1; !send(i, pdu, unix_s) && attempt < kTries; ++attempt) {
+      transport_.wait_writable(kWait);
+    }
+  }
+  if (logs_) logs_->end_frame();
+}
+
+RemoteRecord& Node::record(const dis::RemoteEntity& e, double unix_s) {
+  // the history is bounded too: past 4 entity limits, a newcomer is summarised in a spare record
+  auto found = history_.find(pdu::entity_key(e.id));
+  if (found == history_.end() && history_.size() >= 4 * network_.entity_limit) {
+    ++history_overflow_;
+    spare_record_ = {};
+    return spare_record_;
+  }
+  RemoteRecord& r = found != history_.end() ? found->second : history_[pdu::entity_key(e.id)];
+  if (r.pdus == 0) r.first_seen_unix_s = unix_s;
+  r.id = e.id;
+  r.marking = std::string(e.marking.text());
+  r.pdus = r.earlier_pdus + e.pdus;
+  r.last_seen_unix_s = e.last_heard_unix_s;
+  r.error = combined(r.earlier_error, e.error);
+  r.state = "present";
+  return r;
+}
+
+void Node::note_left(const dis::RemoteEntity& e, double unix_s, const char* state) {
+  RemoteRecord& r = record(e, unix_s);
+  r.state = state;
+  // should it come back, its next stay adds to this one
+  r.earlier_pdus = r.pdus;
+  r.earlier_error = r.error;
+  if (left_log_.allow(unix_s)) {
+    spdlog::info("left ({}): {}:{}:{} \"{}\" ({} more since the last report)", state, e.id.site,
+                 e.id.application, e.id.entity, config::printable(e.marking.text()),
+                 left_log_.held_back());
+  }
+  if (logs_) logs_->event(unix_s, EventKind::left, e.id, 0);
+}
+
+void Node::finish(double unix_s) {
+  // what the throttled log lines held back since their last report
+  const std::pair<const char*, const LogThrottle*> throttled[] = {
+      {"malformed datagram", &malformed_log_},
+      {"identity conflict", &conflict_log_},
+      {"future timestamp", &future_log_},
+      {"joined", &joined_log_},
+      {"left", &left_log_}};
+  for (const auto& [kind, log] : throttled) {
+    if (log->pending() > 0) spdlog::info("{} more \"{}\" lines not logged", log->pending(), kind);
+  }
+  transport_.update_drop_count();
+  counters_.dropped = transport_.counters().datagrams_dropped;
+  for (const dis::RemoteEntity& e : table_.entities()) record(e, unix_s);
+  if (render_) {
+    render_->finish();
+    spdlog::info("rendered {} frames, skipped {}", render_->frames_written(),
+                 render_->frames_skipped());
+  }
+  if (!logs_) return;
+
+  // the summary is written even when a log failed, then the failure is reported
+  std::string log_failure;
+  try {
+    logs_->close();
+  } catch (const RunError& e) {
+    log_failure = e.what();
+  }
+  write_summary(logs_->dir() / "summary.json", unix_s);
+  if (!log_failure.empty()) throw RunError(log_failure);
+}
+
+Json Node::summary(double unix_s, HistoryRange range) const {
+  using json = Json;  // keys in the order written
+  const NodeCounters& c = counters_;
+  json summary = {
+      {"site", network_.site},
+      {"application", network_.application},
+      {"exercise_id", network_.exercise_id},
+      {"start_unix_s", start_unix_s_},
+      {"end_unix_s", unix_s},
+      {"duration_s", unix_s - start_unix_s_},
+      {"frames", c.frames},
+      {"late_frames", c.late_frames},
+      {"frames_skipped", c.frames_skipped},
+      {"pdus_sent", c.pdus_sent},
+      {"bytes_sent", c.bytes_sent},
+      {"send_errors", c.send_errors},
+      {"pdus_received", c.pdus_received},
+      {"bytes_received", c.bytes_received},
+      {"malformed", c.malformed},
+      {"dropped", c.dropped},
+      {"refused", c.refused},
+      {"foreign", c.foreign},
+      {"other_pdu_types", c.other_pdu_types},
+      {"own", c.own},
+      {"identity_conflicts", c.identity_conflicts},
+      {"duplicates", c.duplicates},
+      {"stale", c.stale},
+      {"future_timestamps", c.future_timestamps},
+      {"bad_entity_ids", c.bad_entity_ids},
+      {"entities_seen", history_.size() + history_overflow_},
+      {"entities_present", table_.size()},
+  };
+  if (render_) {
+    summary["frames_rendered"] = render_->frames_written();
+    summary["frames_render_skipped"] = render_->frames_skipped();
+  }
+
+  // what the logs wrote and what they could not, per file
+  if (logs_) {
+    const LogCounts logs = logs_->counts();
+    json& log = summary["log"];
+    log["bytes_written"] = logs.bytes_written;
+    for (std::size_t f = 0; f < kLogFileNames.size(); ++f) {
+      log["files"][kLogFileNames[f]] = {{"rows_written", logs.written[f]},
+                                        {"rows_dropped_queue_full", logs.dropped_queue_full[f]},
+                                        {"rows_dropped_limit", logs.dropped_limit[f]},
+                                        {"rows_dropped_write_error", logs.dropped_write_error[f]}};
+    }
+  }
+
+  json& reasons = summary["send_reasons"];
+  reasons = json::object();
+  for (std::size_t r = 1; r < announcer_.reasons().size(); ++r) {
+    reasons[dyn::to_string(static_cast<dyn::SendReason>(r))] = announcer_.reasons()[r];
+  }
+  json& local = summary["local"];
+  local = json::array();
+  for (std::size_t i = 0; i < announcer_.size(); ++i) {
+    const pdu::EntityState& pdu = announcer_.pdu(i);
+    const dyn::GroundContact& g = flight_.fleet().ground_contact(i);
+    json ground = nullptr;
+    if (g.touchdown != dyn::Touchdown::none) {
+      ground = {
+          {"touchdown", g.touchdown == dyn::Touchdown::crashed ? "crashed" : "landed"},
+          {"fleet_time_s", g.time_s},
+          {"descent_rate_mps", g.descent_rate_mps},
+          {"position_ned_m", {g.position_ned_m.x(), g.position_ned_m.y(), g.position_ned_m.z()}}};
+    }
+    local.push_back({{"entity", pdu.entity_id.entity},
+                     {"marking", json_bytes(pdu.marking.text())},
+                     {"pdus_sent", announcer_.sent(i)},
+                     {"ground", ground}});
+  }
+  json& remote = summary["remote"];
+  remote = json::array();
+  auto first = history_.begin();
+  std::advance(first, std::min(range.offset, history_.size()));
+  std::size_t taken = 0;
+  for (auto it = first; it != history_.end() && taken < range.limit; ++it, ++taken) {
+    const RemoteRecord& r = it->second;
+    remote.push_back({{"site", r.id.site},
+                      {"application", r.id.application},
+                      {"entity", r.id.entity},
+                      {"marking", json_bytes(r.marking)},
+                      {"state", r.state},
+                      {"pdus", r.pdus},
+                      {"first_seen_unix_s", r.first_seen_unix_s},
+                      {"last_seen_unix_s", r.last_seen_unix_s},
+                      {"dr_error",
+                       {{"samples", r.error.samples},
+                        {"position_rms_m", r.error.rms_position_m()},
+                        {"position_max_m", r.error.max_position_m},
+                        {"orientation_rms_deg", r.error.rms_orientation_rad() * kDegPerRad},
+                        {"orientation_max_deg", r.error.max_orientation_rad * kDegPerRad}}}});
+  }
+
+  return summary;
+}
+
+void Node::write_summary(const std::filesystem::path& path, double unix_s) const {
+  // strict JSON: a non-finite number (a peer's absurd report) is written as null
+  std::ofstream out(path);
+  out << summary(unix_s).dump(2, ' ', true) << '\n';
+  out.close();
+  if (!out) throw RunError(path.string() + ": cannot write the summary");
+}
+
+}  // namespace disnode::node

@@ -1,0 +1,166 @@
+#pragma once
+// One disnode process in an exercise: it flies its local aircraft, sends their Entity State PDUs
+// as the send policy says, takes everyone else's from the network and dead-reckons them each
+// frame. Node::frame() is one frame and Node::take_waiting() takes what arrived between frames;
+// node/run.cpp calls them from its event loop in real time.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "config/exercise.hpp"
+#include "dis/announcer.hpp"
+#include "dis/entity_table.hpp"
+#include "dynamics/geodesy.hpp"
+#include "dynamics/send_policy.hpp"
+#include "node/io/json_text.hpp"
+#include "node/live/local_flight.hpp"
+#include "node/live/log_throttle.hpp"
+#include "node/live/render_output.hpp"
+#include "node/live/run_logs.hpp"
+#include "node/live/world_view.hpp"
+#include "node/net/transport.hpp"
+#include "pdu/entity_state.hpp"
+
+namespace disnode::node {
+
+// Settings of a node beyond its exercise file.
+struct NodeOptions {
+  double rate_hz = 60.0;                                  // frame rate
+  std::optional<std::filesystem::path> log_dir;           // --log DIR
+  std::uint64_t log_limit_bytes = kDefaultLogLimitBytes;  // --log-limit: the CSV files in all
+  std::optional<std::uint16_t> site;                      // replaces [network] site
+  std::optional<std::uint16_t> application;               // replaces [network] application
+  std::optional<RenderOptions> render;                    // --render DIR and its settings
+};
+
+// Most datagrams one frame takes off the socket; the rest wait for the next frame.
+inline constexpr std::size_t kMaxDatagramsPerFrame = 20000;
+
+// Running totals of one node, reported in summary.json.
+struct NodeCounters {
+  std::uint64_t frames = 0;
+  std::uint64_t late_frames = 0;     // started more than one frame period after their time
+  std::uint64_t frames_skipped = 0;  // passed while the process was held up: never run
+  std::uint64_t pdus_sent = 0, bytes_sent = 0;
+  std::uint64_t send_errors = 0;  // PDUs the kernel refused (EAGAIN, ENOBUFS): sent again later
+  std::uint64_t pdus_received = 0, bytes_received = 0;  // ESPDUs of this exercise from others
+  std::uint64_t malformed = 0;                          // datagrams that do not decode
+  std::uint64_t dropped = 0;                            // lost in the socket buffer (kernel count)
+  std::uint64_t refused = 0;                            // new entities past the entity limit
+  std::uint64_t foreign = 0;                            // PDUs of other exercises
+  std::uint64_t other_pdu_types = 0;  // PDUs of this exercise that are not Entity State
+  std::uint64_t own = 0;  // this node's own datagrams heard back (from its sending socket)
+  std::uint64_t identity_conflicts = 0;  // PDUs of another sender with this node's site:application
+  std::uint64_t duplicates = 0, stale = 0;
+  std::uint64_t future_timestamps = 0;  // stamped too far ahead of this clock: refused
+  std::uint64_t bad_entity_ids = 0;     // a 0, 0xFFFE or 0xFFFF in site, application or entity
+};
+
+// What the node remembers of a remote entity for its summary, also after it left.
+struct RemoteRecord {
+  pdu::EntityId id;
+  std::string marking;
+  std::uint64_t pdus = 0;
+  double first_seen_unix_s = 0, last_seen_unix_s = 0;
+  std::string state = "present";  // present, timed out, deactivated
+  dis::DrErrorStats error;
+  // what its earlier stays added, when it left and came back (a restarted node)
+  std::uint64_t earlier_pdus = 0;
+  dis::DrErrorStats earlier_error;
+};
+
+// A part of the remote entities' history, in its order (by entity ID): `limit` records from
+// the `offset`-th.
+struct HistoryRange {
+  std::size_t offset = 0;
+  std::size_t limit = std::numeric_limits<std::size_t>::max();
+};
+
+class Node {
+ public:
+  // Sets up the local aircraft, the socket (on the event loop `io`) and the logs. Throws an
+  // InputError (config::ParseError, dyn::TrimError, TransportError, UsageError) on bad input.
+  Node(boost::asio::io_context& io, const config::Exercise& exercise, const NodeOptions& options);
+
+  // One frame at UNIX time unix_s, `frames` frame periods after the last one (more than one
+  // when frames were skipped: the local aircraft fly through them, with no PDUs and no log
+  // rows): dead-reckons the remote entities and drops the silent ones, takes what the network
+  // brought, advances the local aircraft and sends what the send policy says, hands the rows to
+  // the logs. Throws RunError when the logs failed.
+  void frame(double unix_s, std::uint64_t frames = 1);
+
+  // Takes every datagram waiting on the socket (at most kMaxDatagramsPerFrame), placing
+  // reports at the last frame's time; for the event loop, between frames.
+  void take_waiting();
+
+  // Sends each local aircraft's last ESPDU, marked deactivated, so peers drop it at once;
+  // waits a little for a full socket buffer rather than lose one.
+  void deactivate(double unix_s);
+
+  // Closes the logs and writes summary.json into the log directory (if any). Throws RunError
+  // when a log or the summary cannot be written.
+  void finish(double unix_s);
+
+  // Counts a frame that started more than one frame period after its time.
+  void count_late_frame() { ++counters_.late_frames; }
+  // Counts frames that passed while the process was held up and were never run.
+  void count_skipped_frames(std::uint64_t n) { counters_.frames_skipped += n; }
+
+  // What summary.json holds, as of UNIX time unix_s (live for the web seat); "log" only with logs.
+  // "remote" holds the records of `remote` only (the web seat's pages of the history).
+  Json summary(double unix_s, HistoryRange remote = {}) const;
+  // Remote entities in the history (summary's "remote", whole).
+  std::size_t history_size() const { return history_.size(); }
+
+  const NodeCounters& counters() const { return counters_; }
+  const dis::EntityTable& entities() const { return table_; }
+  const LocalFlight& flight() const { return flight_; }
+  LocalFlight& flight() { return flight_; }
+  const dis::Announcer& announcer() const { return announcer_; }
+  const dyn::TangentPlane& plane() const { return plane_; }
+  Transport& transport() { return transport_; }
+  // Frame period, s.
+  double frame_step_s() const { return frame_step_s_; }
+
+ private:
+  void receive(const Datagram& datagram, double unix_s);
+  // reports, logs and announces the aircraft that reached the ground since the last frame
+  void note_ground_contacts(double unix_s);
+  // sends aircraft i's PDU; false (counted, logged) when the kernel refused it
+  bool send(std::size_t i, std::span<const std::byte> pdu, double unix_s);
+  void note_left(const dis::RemoteEntity& e, double unix_s, const char* state);
+  RemoteRecord& record(const dis::RemoteEntity& e, double unix_s);
+  void write_summary(const std::filesystem::path& path, double unix_s) const;
+
+  config::NetworkSettings network_;
+  double frame_step_s_;
+  dyn::TangentPlane plane_;
+  LocalFlight flight_;
+  dis::Announcer announcer_;
+  Transport transport_;
+  dis::EntityTable table_;
+  std::unique_ptr<RunLogs> logs_;
+  std::unique_ptr<RenderWorker> render_;
+  std::optional<WorldView> world_view_;
+  double render_period_s_ = 0, next_render_s_ = 0;
+  NodeCounters counters_;
+  std::uint64_t dropped_logged_ = 0;
+  std::map<std::uint64_t, RemoteRecord> history_;  // every remote entity seen, bounded
+  std::uint64_t history_overflow_ = 0;             // entities the history had no room for
+  RemoteRecord spare_record_;
+  pdu::EntityState incoming_;  // decode buffer, reused
+  double start_unix_s_ = 0;
+  double table_unix_s_ = 0;  // the time the remote entities' tracks are at: the last frame's
+  bool started_ = false;
+  // the log lines a peer can make the node write, each kind once a second at most
+  LogThrottle malformed_log_, conflict_log_, future_log_, joined_log_, left_log_;
+};
+
+}  // namespace disnode::node

@@ -1,0 +1,131 @@
+#include "node/live/world_view.hpp"
+
+#include "dynamics/atmosphere.hpp"
+#include "dynamics/orientation.hpp"
+
+namespace disnode::node {
+
+render::Shape shape_of(const pdu::EntityType& type) {
+  constexpr std::uint8_t kPlatform = 1, kAir = 2;
+  if (type.kind != kPlatform || type.domain != kAir) return render::Shape::generic;
+  switch (type.category) {
+    case 1:   // fighter
+    case 2:   // attack
+    case 57:  // trainer
+      return render::Shape::small_jet;
+    case 3:  // bomber
+    case 4:  // cargo, tanker
+    case 5:  // ASW, patrol
+    case 6:  // electronic warfare
+    case 7:  // reconnaissance
+    case 8:  // surveillance, C2
+    case 87:
+    case 88:  // civilian fixed wing, large
+    case 89:
+      return render::Shape::large_jet;
+    case 83:
+    case 84:
+    case 85:  // civilian fixed wing, small and medium
+    case 86:
+      return render::Shape::light_propeller;
+    default:
+      return render::Shape::generic;
+  }
+}
+
+render::HudValues hud_of(const dyn::Snapshot& s) {
+  // specific force f = a - g in NED; its component along body -z, over g, is the load factor
+  const Eigen::Vector3d specific_force_ned =
+      s.acceleration_ned_mps2 - Eigen::Vector3d(0, 0, dyn::kGravityMps2);
+  const Eigen::Vector3d body_z_ned = dyn::dcm_from_quaternion(s.attitude).col(2);
+  return {.heading_rad = s.euler.psi_rad,
+          .pitch_rad = s.euler.theta_rad,
+          .roll_rad = s.euler.phi_rad,
+          .airspeed_mps = s.airspeed_mps,
+          .altitude_m = -s.position_ned_m.z(),
+          .load_factor_g = -specific_force_ned.dot(body_z_ned) / dyn::kGravityMps2};
+}
+
+WorldView::WorldView(render::View view, double trail_s, double trail_step_s)
+    : trail_s_(trail_s), trail_step_s_(trail_step_s) {
+  world_.camera.view = view;
+}
+
+const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight& flight,
+                                               const dis::EntityTable* remote,
+                                               const dyn::TangentPlane& plane) {
+  world_.time_s = time_s;
+  world_.entities.clear();
+  world_.camera.piloted_id.reset();
+  sample_trails_ = trail_s_ > 0 && time_s - last_trail_time_s_ >= trail_step_s_;
+  if (sample_trails_) {
+    last_trail_time_s_ = time_s;
+    // trails of entities gone for a whole trail length go too
+    std::erase_if(trails_,
+                  [&](const auto& kv) { return time_s - kv.second.last_seen_s > trail_s_; });
+  }
+
+  // local aircraft at truth; local ids are below 2^16, remote ones carry site and application
+  const dyn::Fleet& fleet = flight.fleet();
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const dyn::Snapshot s = fleet.snapshot(i);
+    const config::AircraftSetup& setup = flight.setup(i);
+    const auto id = static_cast<std::uint64_t>(setup.initial.id);
+    if (!world_.camera.piloted_id && setup.initial.status == dyn::FlightStatus::piloted) {
+      world_.camera.piloted_id = id;
+      world_.hud = hud_of(s);
+    }
+    add(id,
+        {.label = setup.marking,
+         .shape = shape_of(setup.entity_type),
+         .force_id = setup.force_id,
+         .position_ned_m = s.position_ned_m,
+         .attitude_body_to_ned =
+             Eigen::Quaterniond(s.attitude[0], s.attitude[1], s.attitude[2], s.attitude[3]),
+         .trail_ned_m = {}},
+        time_s);
+  }
+
+  // remote entities where dead reckoning puts them
+  if (remote != nullptr) {
+    for (const dis::RemoteEntity& e : remote->entities()) {
+      const std::uint64_t id = pdu::entity_key(e.id);
+      add(id,
+          {.label = std::string(e.marking.text()),
+           .shape = shape_of(e.entity_type),
+           .force_id = e.force_id,
+           .position_ned_m = plane.ned_from_ecef(e.track.location_world_m()),
+           .attitude_body_to_ned = plane.ned_attitude_from_ecef(e.track.orientation()),
+           .trail_ned_m = {}},
+          time_s);
+    }
+  }
+  return world_;
+}
+
+render::WorldSnapshot WorldView::take(double time_s, const LocalFlight& flight,
+                                      const dis::EntityTable* remote,
+                                      const dyn::TangentPlane& plane) {
+  update(time_s, flight, remote, plane);
+  render::WorldSnapshot world = std::move(world_);
+  world_.camera = world.camera;  // the view chosen at the start stays for the next ones
+  return world;
+}
+
+void WorldView::add(std::uint64_t id, const render::EntitySnapshot& entity, double time_s) {
+  render::EntitySnapshot& e = world_.entities.emplace_back(entity);
+  e.id = id;
+  if (trail_s_ <= 0) return;
+  Trail& t = trails_[id];
+  t.last_seen_s = time_s;
+  std::deque<Eigen::Vector3d>& trail = t.positions_ned_m;
+  if (sample_trails_) {
+    trail.push_back(e.position_ned_m);
+    const auto keep = static_cast<std::size_t>(trail_s_ / trail_step_s_) + 1;
+    while (trail.size() > keep) trail.pop_front();
+  }
+  e.trail_ned_m.assign(trail.begin(), trail.end());
+  e.trail_ned_m.push_back(e.position_ned_m);
+}
+
+}  // namespace disnode::node

@@ -1,0 +1,55 @@
+#pragma once
+// From what the node knows to what the renderer reads: local aircraft at truth, remote ones
+// where dead reckoning puts them, in the exercise's NED frame, and the piloted aircraft's HUD.
+
+#include <cstddef>
+#include <deque>
+#include <unordered_map>
+#include <vector>
+
+#include "dis/entity_table.hpp"
+#include "dynamics/geodesy.hpp"
+#include "node/live/local_flight.hpp"
+#include "pdu/entity_type.hpp"
+#include "render/snapshot.hpp"
+
+namespace disnode::node {
+
+// The mesh that draws an aircraft of this DIS entity type (its air category).
+render::Shape shape_of(const pdu::EntityType& type);
+
+// HUD values of a local aircraft: its Euler angles, airspeed, height above the ground and the
+// normal load factor (the specific force along the body's -z axis, in g).
+render::HudValues hud_of(const dyn::Snapshot& aircraft);
+
+// Builds snapshots frame after frame, keeping a trail of past positions for each aircraft.
+class WorldView {
+ public:
+  // trail_s of history (0: no trails), sampled every trail_step_s.
+  explicit WorldView(render::View view, double trail_s = 0, double trail_step_s = 0.5);
+
+  // The world now: every local aircraft (the first piloted one is the camera's) and every
+  // remote entity, if a table is given, converted into the plane's NED frame. Local aircraft
+  // come first, so the tower's default subject is this node's first aircraft.
+  const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
+                                      const dis::EntityTable* remote,
+                                      const dyn::TangentPlane& plane);
+  // The same, handed over rather than kept (no copy of every entity): the web seat's snapshot.
+  render::WorldSnapshot take(double time_s, const LocalFlight& flight,
+                             const dis::EntityTable* remote, const dyn::TangentPlane& plane);
+
+ private:
+  void add(std::uint64_t id, const render::EntitySnapshot& entity, double time_s);
+
+  render::WorldSnapshot world_;
+  double trail_s_, trail_step_s_;
+  double last_trail_time_s_ = -1e300;
+  bool sample_trails_ = false;
+  struct Trail {
+    std::deque<Eigen::Vector3d> positions_ned_m;
+    double last_seen_s = 0;
+  };
+  std::unordered_map<std::uint64_t, Trail> trails_;
+};
+
+}  // namespace disnode::node

@@ -1,0 +1,212 @@
+#include "node/sweep/sweep_engine.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "dis/dis_mapping.hpp"
+#include "dynamics/lanes.hpp"
+#include "dynamics/units.hpp"
+
+namespace disnode::node {
+
+namespace {
+
+config::NetworkSettings with_policy(config::NetworkSettings network, const dyn::SendPolicy& p) {
+  const dyn::DrAlgorithm default_algorithm = network.send_policy.algorithm;
+  network.send_policy = p;
+  network.send_policy.algorithm = default_algorithm;
+  return network;
+}
+
+}  // namespace
+
+TruthFlight::TruthFlight(const config::Exercise& exercise, double rate_hz)
+    : flight_(exercise, dyn::OrientationMethod::quaternion),
+      plane_(dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
+                           .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
+                           .altitude_m = exercise.origin.altitude_m}),
+      frame_step_s_(1.0 / rate_hz) {}
+
+void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
+  dyn::Fleet& fleet = flight_.fleet();
+  block.first_frame = next_frame_;
+  block.frames = frames;
+  block.aircraft = fleet.size();
+  block.time_s.resize(frames);
+  block.pose.resize(frames * fleet.size());
+  block.motion.resize(frames * fleet.size());
+  for (std::size_t k = 0; k < frames; ++k, ++next_frame_) {
+    // as `disnode fly`: frame 0 is the initial state; controls, then the state, then a step
+    const double t_s = static_cast<double>(next_frame_) * frame_step_s_;
+    if (next_frame_ > 0) fleet.advance(frame_step_s_);
+    flight_.apply_controls(t_s);
+    block.time_s[k] = t_s;
+    for (std::size_t i = 0; i < fleet.size(); ++i) {
+      const dyn::EntityTruth truth = dis::ecef_truth(fleet.snapshot(i), plane_, t_s);
+      const std::size_t j = k * fleet.size() + i;
+      block.pose[j] = {truth.location_world_m, truth.orientation};
+      block.motion[j] = {truth.velocity_world_mps, truth.acceleration_world_mps2,
+                         truth.body_rates_rps};
+    }
+  }
+}
+
+dyn::EntityTruth TruthBlock::at(std::size_t frame, std::size_t i) const {
+  const std::size_t j = frame * aircraft + i;
+  return {.time_s = time_s[frame],
+          .location_world_m = pose[j].location_world_m,
+          .velocity_world_mps = motion[j].velocity_world_mps,
+          .acceleration_world_mps2 = motion[j].acceleration_world_mps2,
+          .orientation = pose[j].orientation,
+          .body_rates_rps = motion[j].body_rates_rps};
+}
+
+ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::NetworkSettings& network,
+                                   const Configuration& configuration, std::uint64_t seed,
+                                   bool heartbeat_stagger)
+    : configuration_(configuration),
+      frame_step_s_(truth.frame_step_s()),
+      window_frames_(static_cast<long>(std::ceil(1.0 / truth.frame_step_s() - 1e-9))),
+      announcer_(make_announcer(truth.flight(), with_policy(network, configuration.policy),
+                                pdu::TimeReference::absolute, configuration.algorithm)),
+      receiver_(dis::EntityTableSettings{.entity_limit = truth.flight().fleet().size(),
+                                         .frame_step_s = truth.frame_step_s()}) {
+  const LocalFlight& flight = truth.flight();
+  for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
+    const auto entity = static_cast<std::uint32_t>(flight.setup(i).initial.id);
+    links_.emplace_back(configuration.network, link_seed(seed, configuration.index, entity));
+    if (aircraft_of_entity_.size() <= entity) aircraft_of_entity_.resize(entity + 1);
+    aircraft_of_entity_[entity] = static_cast<std::uint32_t>(i);
+    AircraftLoad& load = loads_.emplace_back();
+    load.algorithm = configuration.algorithm.value_or(flight.setup(i).dr_algorithm);
+    if (heartbeat_stagger) {
+      const double n = static_cast<double>(flight.fleet().size());
+      announcer_.stagger_first_heartbeat(
+          i, configuration.policy.heartbeat_s * static_cast<double>(i) / n);
+    }
+  }
+  link_busy_.assign(links_.size(), 0);
+  sending_.reserve(links_.size());
+  terms_.reserve(links_.size());
+}
+
+void ConfigurationRun::run(const TruthBlock& block) {
+  for (std::size_t k = 0; k < block.frames; ++k) frame(block, k);
+}
+
+void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
+  const long frame_index = block.first_frame + static_cast<long>(k);
+  const double t_s = static_cast<double>(frame_index) * frame_step_s_;
+
+  // the owners send as the node's send policy says; the rest of the truth, which only a send
+  // reads, is fetched while the others are judged
+  const std::size_t first = k * block.aircraft;
+  const std::span<const TruthPose> poses(&block.pose[first], block.aircraft);
+  sending_.clear();
+  for (std::size_t i = 0; i < block.aircraft; ++i) {
+    const TruthPose& pose = poses[i];
+    const TruthMotion& motion = block.motion[first + i];
+    if (announcer_.scheduler(i).due(t_s, pose.location_world_m, pose.orientation,
+                                    motion.body_rates_rps) != dyn::SendReason::none) {
+      __builtin_prefetch(&motion);  // both cache lines it may span
+      __builtin_prefetch(reinterpret_cast<const char*>(&motion) + sizeof motion - 1);
+      sending_.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  for (const std::uint32_t i : sending_) {
+    dyn::SendReason reason{};
+    const std::span<const std::byte> pdu = announcer_.update(i, block.at(k, i), reason);
+    AircraftLoad& load = loads_[i];
+    const auto bytes = static_cast<std::uint16_t>(pdu.size() + kFrameOverheadBytes);
+    ++load.pdus;
+    load.frame_bytes += bytes;
+    timeline_.push_back({t_s, i, reason, bytes});
+    links_[i].send(pdu, t_s);
+    link_busy_[i] = 1;
+  }
+  ++frames_;
+
+  // what has arrived is decoded and taken, as the node takes it (idle links are not looked at)
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (!link_busy_[i]) continue;
+    links_[i].deliver_until(t_s, [&](std::span<const std::byte> datagram) {
+      if (pdu::decode_entity_state(datagram, incoming_).status != pdu::DecodeStatus::ok) return;
+      receiver_.apply(incoming_, t_s, [](const dis::RemoteEntity&) {});
+    });
+    link_busy_[i] = links_[i].idle() ? 0 : 1;
+  }
+
+  // the error of everything the receiver draws, against the truth of this frame; then its
+  // picture moves on to the next frame (the clock is simulated time)
+  const double next_t_s = static_cast<double>(frame_index + 1) * frame_step_s_;
+  terms_.clear();
+  receiver_.visit_and_advance(
+      [&](const dis::RemoteEntity& e) {
+        const std::uint32_t i = aircraft_of_entity_[e.id.entity];
+        const TruthPose& truth = poses[i];
+        const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
+        terms_.push_back({i, (e.track.location_world_m() - truth.location_world_m).squaredNorm(),
+                          d.vec().squaredNorm(), std::abs(d.w())});
+      },
+      next_t_s, [](const dis::RemoteEntity&) {});
+  add_errors();
+}
+
+std::vector<BusiestSecond> ConfigurationRun::busiest_seconds() const {
+  // the sends of each aircraft, in order: their indices in the timeline, aircraft by aircraft
+  const std::size_t aircraft = loads_.size();
+  std::vector<std::size_t> start(aircraft + 1, 0);
+  for (std::size_t i = 0; i < aircraft; ++i) start[i + 1] = start[i] + loads_[i].pdus;
+  std::vector<std::uint32_t> sends(timeline_.size());
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
+  for (std::size_t k = 0; k < timeline_.size(); ++k) {
+    sends[next[timeline_[k].aircraft]++] = static_cast<std::uint32_t>(k);
+  }
+
+  // a window of the frames less than one second apart slides over each list
+  const auto frame_of = [&](std::size_t k) {
+    return std::lround(timeline_[k].t_s / frame_step_s_);
+  };
+  const auto busiest = [&](auto&& event, std::size_t count) {
+    BusiestSecond peak, window;
+    for (std::size_t first = 0, last = 0; last < count; ++last) {
+      while (frame_of(event(first)) <= frame_of(event(last)) - window_frames_) {
+        --window.pdus;
+        window.bytes -= timeline_[event(first++)].frame_bytes;
+      }
+      ++window.pdus;
+      window.bytes += timeline_[event(last)].frame_bytes;
+      peak.pdus = std::max(peak.pdus, window.pdus);
+      peak.bytes = std::max(peak.bytes, window.bytes);
+    }
+    return peak;
+  };
+  std::vector<BusiestSecond> peaks;
+  for (std::size_t i = 0; i < aircraft; ++i) {
+    peaks.push_back(busiest([&](std::size_t k) { return sends[start[i] + k]; }, loads_[i].pdus));
+  }
+  peaks.push_back(busiest([](std::size_t k) { return k; }, timeline_.size()));
+  return peaks;
+}
+
+void ConfigurationRun::add_errors() {
+  // the square roots, the division and the polynomial are long chains of latency: two
+  // independent ones side by side in each instruction (an odd last one beside itself)
+  for (std::size_t k = 0; k < terms_.size(); k += 2) {
+    const bool two = k + 1 < terms_.size();
+    const std::array<const ErrorTerms*, 2> e = {&terms_[k], &terms_[two ? k + 1 : k]};
+    const dyn::Pair position = dyn::sqrt_of(dyn::Pair{e[0]->position_sq_m2, e[1]->position_sq_m2});
+    const dyn::Pair half_sin = dyn::sqrt_of(dyn::Pair{e[0]->half_sin_sq, e[1]->half_sin_sq});
+    const dyn::Pair half_cos = {e[0]->half_cos, e[1]->half_cos};
+    const dyn::Pair short_form = 2.0 * dyn::atan_reduced(half_sin / half_cos);
+    const auto add = [&](int j) {
+      loads_[e[j]->aircraft].error.add(
+          position[j], dyn::rotation_angle_rad(half_sin[j], half_cos[j], short_form[j]));
+    };
+    add(0);
+    if (two) add(1);
+  }
+}
+
+}  // namespace disnode::node

@@ -1,0 +1,142 @@
+#include "node/sweep/sweep_live.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include <toml++/toml.h>
+
+#include "node/io/child_process.hpp"
+#include "node/io/csv_writer.hpp"
+#include "node/io/usage_error.hpp"
+
+namespace disnode::node {
+
+namespace {
+
+// `disnode run` sends one more PDU at the end: each aircraft's deactivation
+constexpr std::uint64_t kDeactivationPdus = 1;
+// a node that has not stopped this long after its duration is stopped
+constexpr double kGraceS = 10.0;
+
+// a path the scenario names, made absolute (the exercise is written elsewhere)
+void make_absolute(toml::node* node, const std::filesystem::path& base) {
+  if (node == nullptr) return;
+  if (auto* text = node->as_string()) {
+    const std::filesystem::path given(text->get());
+    if (!given.is_absolute()) *text = (base / given).lexically_normal().string();
+  }
+}
+
+// the scenario as an exercise of one configuration: its send rules in [network], everything on
+// loopback, no [sweep]
+std::string live_exercise(const std::filesystem::path& scenario, const Configuration& c) {
+  toml::table root = toml::parse_file(scenario.string());
+  const std::filesystem::path base = std::filesystem::absolute(scenario).parent_path();
+  root.erase("sweep");
+  if (auto* files = root["exercise"]["aircraft_files"].as_array()) {
+    for (toml::node& file : *files) make_absolute(&file, base);
+  }
+  if (auto* aircraft = root["aircraft"].as_array()) {
+    for (toml::node& node : *aircraft) {
+      toml::table& table = *node.as_table();
+      make_absolute(table.get("controls"), base);
+      if (c.algorithm && table.contains("dr_algorithm")) {
+        table.insert_or_assign("dr_algorithm", dyn::to_string(*c.algorithm));
+      }
+    }
+  }
+
+  if (!root.contains("network")) root.insert("network", toml::table{});
+  toml::table& network = *root["network"].as_table();
+  network.insert_or_assign("mode", "multicast");
+  network.insert_or_assign("interface", "127.0.0.1");
+  network.insert_or_assign("ttl", 0);
+  network.insert_or_assign("loop", true);
+  network.insert_or_assign("position_threshold_m", c.policy.position_threshold_m);
+  network.insert_or_assign("orientation_threshold_deg", c.policy.orientation_threshold_deg);
+  network.insert_or_assign("rate_change_threshold_dps", c.policy.rate_change_threshold_dps);
+  network.insert_or_assign("heartbeat_s", c.policy.heartbeat_s);
+  network.insert_or_assign("fixed_rate_hz", c.policy.fixed_rate_hz);
+  if (c.algorithm) network.insert_or_assign("dr_algorithm", dyn::to_string(*c.algorithm));
+  std::ostringstream text;
+  text << root << "\n";
+  return text.str();
+}
+
+// each local aircraft's PDUs from a node's summary.json, by entity number
+std::vector<std::uint64_t> live_pdus(const std::filesystem::path& summary,
+                                     const config::Exercise& exercise) {
+  std::ifstream in(summary);
+  if (!in) throw std::runtime_error("live run: no " + summary.string());
+  const nlohmann::json json = nlohmann::json::parse(in);
+  std::vector<std::uint64_t> pdus(exercise.aircraft.size(), 0);
+  for (const auto& local : json.at("local")) {
+    const int entity = local.at("entity").get<int>();
+    for (std::size_t i = 0; i < exercise.aircraft.size(); ++i) {
+      if (exercise.aircraft[i].initial.id != entity) continue;
+      const auto sent = local.at("pdus_sent").get<std::uint64_t>();
+      pdus[i] = sent >= kDeactivationPdus ? sent - kDeactivationPdus : 0;
+    }
+  }
+  return pdus;
+}
+
+}  // namespace
+
+void run_live(const std::filesystem::path& scenario, const config::Exercise& exercise,
+              double live_s, const std::vector<LiveConfiguration>& configurations,
+              const std::filesystem::path& dir, bool quiet) {
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  CsvWriter csv(dir / "live.csv", kLiveHeader);
+  const double rate_hz = exercise.sweep->rate_hz;
+  for (const LiveConfiguration& live : configurations) {
+    const Configuration& c = live.configuration;
+    const std::filesystem::path run_dir = dir / "live" / ("config_" + std::to_string(c.index));
+    std::filesystem::create_directories(run_dir);
+    {
+      std::ofstream out(run_dir / "exercise.toml");
+      out << live_exercise(scenario, c);
+      if (!out.flush()) throw UsageError("--live: cannot write " + run_dir.string());
+    }
+    if (!quiet) {
+      std::fprintf(stderr, "sweep: live run of configuration %zu for %g s\n", c.index, live_s);
+    }
+    char duration[32], rate[32];
+    std::snprintf(duration, sizeof duration, "%.17g", live_s);
+    std::snprintf(rate, sizeof rate, "%.17g", rate_hz);
+    ChildOptions child;
+    child.output = run_dir / "node.log";
+    child.timeout_s = live_s + kGraceS;
+    const int status = run_child(self,
+                                 {"run", (run_dir / "exercise.toml").string(), "--duration",
+                                  duration, "--rate", rate, "--log", run_dir.string()},
+                                 child);
+    if (status != 0) {
+      throw std::runtime_error("live run of configuration " + std::to_string(c.index) +
+                               " failed (exit status " + std::to_string(status) + "; see " +
+                               (run_dir / "node.log").string() + ")");
+    }
+
+    // one row per aircraft
+    const std::vector<std::uint64_t> pdus = live_pdus(run_dir / "summary.json", exercise);
+    for (std::size_t i = 0; i < pdus.size(); ++i) {
+      const auto simulated = static_cast<double>(live.simulated_pdus[i]);
+      csv.field(static_cast<long long>(c.index));
+      csv.field(exercise.aircraft[i].initial.id);
+      csv.field_text(exercise.aircraft[i].marking);
+      csv.field(static_cast<long long>(pdus[i]));
+      csv.field(static_cast<double>(pdus[i]) / live_s);
+      csv.field(static_cast<long long>(live.simulated_pdus[i]));
+      csv.field(simulated / live_s);
+      csv.field(simulated > 0 ? static_cast<double>(pdus[i]) / simulated : 0.0);
+      csv.end_row();
+    }
+  }
+  csv.flush();
+}
+
+}  // namespace disnode::node

@@ -1,0 +1,291 @@
+#include "node/tools/inspect.hpp"
+
+#include <time.h>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <string>
+#include <unordered_set>
+
+#include "config/text.hpp"
+#include "dis/dis_mapping.hpp"
+#include "dynamics/dead_reckoning.hpp"
+#include "dynamics/geodesy.hpp"
+#include "dynamics/units.hpp"
+#include "node/io/json_text.hpp"
+#include "node/net/listen.hpp"
+#include "node/net/pcap.hpp"
+#include "node/net/stop_signal.hpp"
+#include "pdu/entity_state.hpp"
+#include "pdu/timestamp.hpp"
+
+namespace disnode::node {
+
+namespace {
+
+double unix_s_of(std::chrono::system_clock::time_point time) {
+  return std::chrono::duration<double>(time.time_since_epoch()).count();
+}
+
+// "HH:MM:SS.uuuuuu", UTC, of a UNIX time
+std::string time_of_day(double unix_s) {
+  const auto whole = static_cast<time_t>(unix_s);
+  const auto micros = static_cast<long>((unix_s - static_cast<double>(whole)) * 1e6);
+  tm parts{};
+  gmtime_r(&whole, &parts);
+  char text[32];
+  std::snprintf(text, sizeof text, "%02d:%02d:%02d.%06ld", parts.tm_hour, parts.tm_min,
+                parts.tm_sec, micros);
+  return text;
+}
+
+std::string source_of(const Datagram& datagram) {
+  const auto address = datagram.source.address().to_v4().to_bytes();
+  return to_string(
+      Ipv4Endpoint{{address[0], address[1], address[2], address[3]}, datagram.source.port()});
+}
+
+// One JSON line on standard output.
+void print_json(const Json& line) {
+  std::fputs(json_text(line).c_str(), stdout);
+  std::fputc('\n', stdout);
+}
+
+int version_of(const pdu::PduHeader& header) {
+  return static_cast<int>(header.protocol_version);
+}
+
+// the dead-reckoning algorithm of a PDU by its name ("RVB"); one outside 1..9 by its number
+std::string dr_name(std::uint8_t wire) {
+  if (wire >= 1 && wire <= 9) return dyn::to_string(static_cast<dyn::DrAlgorithm>(wire));
+  return std::to_string(wire);
+}
+
+// Datagrams and bytes over some time.
+struct Tally {
+  std::uint64_t pdus = 0;  // every datagram shown: Entity State, other PDU types, malformed
+  std::uint64_t bytes = 0;
+  std::uint64_t malformed = 0;
+  std::uint64_t foreign = 0;  // PDUs of other exercises, not shown
+};
+
+// The monitor's state: what it counted and how it prints.
+class Monitor {
+ public:
+  Monitor(const InspectOptions& options, Transport& transport)
+      : options_(options), transport_(transport) {}
+
+  // prints one datagram and counts it
+  void on_datagram(const Datagram& datagram) {
+    const double t_s = unix_s_of(datagram.received_at);
+    const std::string source = source_of(datagram);
+    const std::size_t size = datagram.bytes.size();
+
+    // longer than the receive buffer: the decoder would see a cut PDU
+    if (datagram.truncated) {
+      show_malformed(t_s, source, size, "longer than the 8192-byte receive buffer",
+                     kMaxDatagramBytes);
+      return;
+    }
+    const pdu::DecodeResult result = pdu::decode_entity_state(datagram.bytes, pdu_);
+    const bool header_read = result.status == pdu::DecodeStatus::ok ||
+                             result.status == pdu::DecodeStatus::other_pdu_type;
+    if (!header_read) {
+      show_malformed(t_s, source, size, pdu::to_string(result.status), result.offset);
+      return;
+    }
+
+    // the exercise filter needs a header
+    if (options_.exercise_id && pdu_.header.exercise_id != *options_.exercise_id) {
+      ++interval_.foreign;
+      ++total_.foreign;
+      return;
+    }
+    count(size);
+    if (result.status == pdu::DecodeStatus::other_pdu_type) {
+      show_other_pdu(t_s, source, size);
+    } else {
+      show_entity_state(t_s, source, size);
+      interval_entities_.insert(pdu::entity_key(pdu_.entity_id));
+      if (all_entities_.size() < kInspectMaxEntities)
+        all_entities_.insert(pdu::entity_key(pdu_.entity_id));
+    }
+  }
+
+  // prints the rates over the last interval and starts the next
+  void on_second(double interval_s) {
+    transport_.update_drop_count();
+    const std::uint64_t dropped = transport_.counters().datagrams_dropped;
+    const double pdus_per_s = static_cast<double>(interval_.pdus) / interval_s;
+    const double bytes_per_s = static_cast<double>(interval_.bytes) / interval_s;
+    const double now_s = unix_s_of(std::chrono::system_clock::now());
+    if (options_.json) {
+      print_json({{"kind", "summary"},
+                  {"t", now_s},
+                  {"interval_s", interval_s},
+                  {"pdus_per_s", pdus_per_s},
+                  {"bytes_per_s", bytes_per_s},
+                  {"entities", interval_entities_.size()},
+                  {"malformed", interval_.malformed},
+                  {"foreign", interval_.foreign},
+                  {"dropped", dropped - dropped_before_}});
+    } else {
+      std::printf("-- %s %.2f s: %.0f PDUs/s, %.0f B/s, %s, %" PRIu64 " malformed, %" PRIu64
+                  " foreign, %" PRIu64 " dropped\n",
+                  time_of_day(now_s).c_str(), interval_s, pdus_per_s, bytes_per_s,
+                  config::counted(interval_entities_.size(), "entity", "entities").c_str(),
+                  interval_.malformed, interval_.foreign, dropped - dropped_before_);
+    }
+    std::fflush(stdout);
+    interval_ = {};
+    interval_entities_.clear();
+    dropped_before_ = dropped;
+  }
+
+  // prints the totals of the whole run
+  void on_end(double listened_s) {
+    const std::uint64_t dropped = transport_.counters().datagrams_dropped;
+    if (options_.json) {
+      print_json({{"kind", "total"},
+                  {"duration_s", listened_s},
+                  {"pdus", total_.pdus},
+                  {"bytes", total_.bytes},
+                  {"entities", all_entities_.size()},
+                  {"malformed", total_.malformed},
+                  {"foreign", total_.foreign},
+                  {"dropped", dropped}});
+    } else {
+      std::printf("== %.2f s: %s, %" PRIu64 " B, %s, %" PRIu64 " malformed, %" PRIu64
+                  " foreign, %" PRIu64 " dropped\n",
+                  listened_s, config::counted(total_.pdus, "PDU", "PDUs").c_str(), total_.bytes,
+                  config::counted(all_entities_.size(), "entity", "entities").c_str(),
+                  total_.malformed, total_.foreign, dropped);
+    }
+    std::fflush(stdout);
+  }
+
+ private:
+  void count(std::size_t size) {
+    ++interval_.pdus;
+    ++total_.pdus;
+    interval_.bytes += size;
+    total_.bytes += size;
+  }
+
+  void show_malformed(double t_s, const std::string& source, std::size_t size,
+                      std::string_view reason, std::size_t offset) {
+    count(size);
+    ++interval_.malformed;
+    ++total_.malformed;
+    const std::string reason_text(reason);
+    if (options_.json) {
+      print_json({{"kind", "malformed"},
+                  {"t", t_s},
+                  {"source", source},
+                  {"size", size},
+                  {"reason", reason_text},
+                  {"offset", offset}});
+    } else {
+      std::printf("%s %s malformed: %s at byte %zu, %zu B\n", time_of_day(t_s).c_str(),
+                  source.c_str(), reason_text.c_str(), offset, size);
+    }
+    std::fflush(stdout);
+  }
+
+  void show_other_pdu(double t_s, const std::string& source, std::size_t size) {
+    const pdu::PduHeader& h = pdu_.header;
+    if (options_.json) {
+      print_json({{"kind", "other_pdu"},
+                  {"t", t_s},
+                  {"source", source},
+                  {"size", size},
+                  {"version", version_of(h)},
+                  {"exercise", h.exercise_id},
+                  {"pdu_type", h.pdu_type},
+                  {"protocol_family", h.protocol_family}});
+    } else {
+      std::printf("%s %s PDU type %d family %d v%d ex %d (not decoded), %zu B\n",
+                  time_of_day(t_s).c_str(), source.c_str(), h.pdu_type, h.protocol_family,
+                  version_of(h), h.exercise_id, size);
+    }
+    std::fflush(stdout);
+  }
+
+  void show_entity_state(double t_s, const std::string& source, std::size_t size) {
+    const pdu::EntityState& p = pdu_;
+    const dyn::Geodetic where = dyn::ecef_to_geodetic(
+        Eigen::Vector3d(p.location_ecef_m[0], p.location_ecef_m[1], p.location_ecef_m[2]));
+    const double speed_mps =
+        Eigen::Vector3d(p.linear_velocity_ecef_mps[0], p.linear_velocity_ecef_mps[1],
+                        p.linear_velocity_ecef_mps[2])
+            .norm();
+    const double latitude_deg = where.latitude_rad * kDegPerRad;
+    const double longitude_deg = where.longitude_rad * kDegPerRad;
+    const double stamp_s = pdu::timestamp_seconds(p.header.timestamp);
+    const bool absolute =
+        pdu::timestamp_reference(p.header.timestamp) == pdu::TimeReference::absolute;
+    const bool deactivated = (p.appearance & dis::kAppearanceDeactivated) != 0;
+    const std::string type = pdu::to_string(p.entity_type);
+    if (options_.json) {
+      print_json({{"kind", "entity_state"},
+                  {"t", t_s},
+                  {"source", source},
+                  {"size", size},
+                  {"version", version_of(p.header)},
+                  {"exercise", p.header.exercise_id},
+                  {"site", p.entity_id.site},
+                  {"application", p.entity_id.application},
+                  {"entity", p.entity_id.entity},
+                  {"marking", json_bytes(p.marking.text())},
+                  {"entity_type", type},
+                  {"force", p.force_id},
+                  {"latitude_deg", latitude_deg},
+                  {"longitude_deg", longitude_deg},
+                  {"altitude_m", where.altitude_m},
+                  {"speed_mps", speed_mps},
+                  {"dr_algorithm", dr_name(p.dead_reckoning.algorithm)},
+                  {"timestamp_s", stamp_s},
+                  {"timestamp_absolute", absolute},
+                  {"deactivated", deactivated}});
+    } else {
+      const std::string marking = json_string(p.marking.text());
+      std::printf(
+          "%s %s %d:%d:%d %s %s v%d ex %d lat %.7f lon %.7f alt %.1f m speed %.1f m/s dr %s "
+          "ts %.6f %s%s, %zu B\n",
+          time_of_day(t_s).c_str(), source.c_str(), p.entity_id.site, p.entity_id.application,
+          p.entity_id.entity, marking.c_str(), type.c_str(), version_of(p.header),
+          p.header.exercise_id, latitude_deg, longitude_deg, where.altitude_m, speed_mps,
+          dr_name(p.dead_reckoning.algorithm).c_str(), stamp_s, absolute ? "abs" : "rel",
+          deactivated ? " deactivated" : "", size);
+    }
+    std::fflush(stdout);
+  }
+
+  const InspectOptions& options_;
+  Transport& transport_;
+  pdu::EntityState pdu_;  // decode buffer, reused
+  Tally interval_, total_;
+  std::unordered_set<std::uint64_t> interval_entities_;  // bounded by the PDUs of one second
+  std::unordered_set<std::uint64_t> all_entities_;       // at most kInspectMaxEntities
+  std::uint64_t dropped_before_ = 0;
+};
+
+}  // namespace
+
+int inspect(const InspectOptions& options) {
+  Transport transport(options.network);
+  install_stop_handlers();
+  std::fprintf(stderr, "inspect: listening on %s:%d via %s\n", options.network.group.c_str(),
+               options.network.port, transport.interface_address().to_string().c_str());
+
+  Monitor monitor(options, transport);
+  const double listened_s = listen(
+      transport, options.duration_s, [&](const Datagram& d) { monitor.on_datagram(d); },
+      [&](double interval_s) { monitor.on_second(interval_s); });
+  monitor.on_end(listened_s);
+  return 0;
+}
+
+}  // namespace disnode::node

@@ -1,0 +1,1008 @@
+#include "node/web/web_server.hpp"
+
+#include <spdlog/spdlog.h>
+#include <turbojpeg.h>
+
+#include <algorithm>
+#include <boost/asio/post.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <cassert>
+#include <cctype>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <fstream>
+#include <limits>
+
+#include "config/text.hpp"
+#include "dynamics/geodesy.hpp"
+#include "dynamics/orientation.hpp"
+#include "dynamics/units.hpp"
+#include "node/io/usage_error.hpp"
+#include "node/live/node.hpp"
+#include "node/live/snapshot.hpp"
+#include "node/web/web_page/index.html.hpp"
+#include "node/web/web_page/map.js.hpp"
+#include "node/web/web_page/pilot.js.hpp"
+#include "node/web/web_page/seat.js.hpp"
+#include "node/web/web_page/style.css.hpp"
+#include "render/error.hpp"
+
+namespace disnode::node {
+
+namespace {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+
+constexpr auto kUpdatePeriod = std::chrono::milliseconds(100);  // entities to the pages, 10 Hz
+constexpr double kFreshWorldS = 0.05;  // a snapshot this young serves again (frame and update)
+constexpr std::uint32_t kMaxRequestBytes = 8192;  // head and body together
+constexpr int kJpegQuality = 80;
+constexpr std::string_view kTokenCookie = "disnode_token";
+constexpr int kSendBufferBytes = 256 * 1024;  // per WebSocket: about half a second of frames
+constexpr double kMaxAcceptBackoffS = 1.0;    // waiting to accept again, when descriptors ran out
+
+double unix_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::chrono::steady_clock::duration seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
+}
+
+// the value of `name` in "a=1&b=2" (no percent-decoding: tokens are plain), or nothing
+std::optional<std::string_view> field_value(std::string_view text, std::string_view name,
+                                            char separator) {
+  while (!text.empty()) {
+    const std::size_t end = std::min(text.find(separator), text.size());
+    std::string_view field = text.substr(0, end);
+    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+    if (field.size() > name.size() && field.substr(0, name.size()) == name &&
+        field[name.size()] == '=') {
+      return field.substr(name.size() + 1);
+    }
+    text.remove_prefix(std::min(end + 1, text.size()));
+  }
+  return std::nullopt;
+}
+
+std::string_view path_of(std::string_view target) {
+  return target.substr(0, target.find('?'));
+}
+
+std::string_view query_of(std::string_view target) {
+  const std::size_t q = target.find('?');
+  return q == std::string_view::npos ? std::string_view{} : target.substr(q + 1);
+}
+
+bool equal_ignoring_case(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+// the same bytes, in a time that does not depend on where they first differ
+bool same_secret(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  unsigned char differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differ |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return differ == 0;
+}
+
+// RGBA frame to JPEG bytes
+std::string jpeg_of(const render::Image& image) {
+  tjhandle handle = tjInitCompress();
+  if (handle == nullptr) throw RunError("libjpeg-turbo: cannot make a compressor");
+  unsigned char* jpeg = nullptr;
+  unsigned long size = 0;
+  const int status = tjCompress2(handle, image.rgba.data(), image.width, 0, image.height, TJPF_RGBA,
+                                 &jpeg, &size, TJSAMP_420, kJpegQuality, TJFLAG_FASTDCT);
+  std::string bytes;
+  if (status == 0) bytes.assign(reinterpret_cast<const char*>(jpeg), size);
+  const std::string failure = status == 0 ? "" : tjGetErrorStr2(handle);
+  tjFree(jpeg);
+  tjDestroy(handle);
+  if (status != 0) throw RunError("libjpeg-turbo: " + failure);
+  return bytes;
+}
+
+// a count from a query, at most `high`: the default when absent, nothing when not a number
+std::optional<std::size_t> count_in(std::string_view query, std::string_view name,
+                                    std::size_t fallback, std::size_t high) {
+  const std::optional<std::string_view> text = field_value(query, name, '&');
+  if (!text) return fallback;
+  std::size_t value = 0;
+  const auto [end, ec] = std::from_chars(text->data(), text->data() + text->size(), value);
+  if (ec != std::errc{} || end != text->data() + text->size() || value > high) return std::nullopt;
+  return value;
+}
+
+// a number in [low, high] at key, or nothing (missing, not a number, out of range)
+std::optional<double> number_in(const Json& object, const char* key, double low, double high) {
+  const auto found = object.find(key);
+  if (found == object.end() || !found->is_number()) return std::nullopt;
+  const double v = found->get<double>();
+  if (!(v >= low && v <= high)) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+// One WebSocket client: reads its messages (throttled), writes updates and frames from a
+// bounded queue (dropping, for a client that does not read, and closing it when it stops reading).
+class WebSession : public std::enable_shared_from_this<WebSession> {
+ public:
+  WebSession(WebServer& server, tcp::socket socket, std::shared_ptr<const char> ticket)
+      : server_(server),
+        ws_(std::move(socket)),
+        ticket_(std::move(ticket)),
+        wait_(ws_.get_executor()) {}
+
+  void start(http::request<http::string_body> request) {
+    websocket::stream_base::timeout timeout{};
+    timeout.handshake_timeout = std::chrono::seconds(5);
+    timeout.idle_timeout = std::chrono::seconds(10);  // half of it, a ping; no pong: closed
+    timeout.keep_alive_pings = true;
+    ws_.set_option(timeout);
+    ws_.read_message_max(kMaxInputMessageBytes);
+    ws_.auto_fragment(false);
+    // a small send buffer: a client that does not read fills it soon, and its queue then drops
+    boost::system::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().set_option(
+        asio::socket_base::send_buffer_size(kSendBufferBytes), ignored);
+    ws_.async_accept(request, [self = shared_from_this()](const beast::error_code& ec) {
+      if (ec) return;
+      self->open_ = true;
+      ++self->server_.count().websockets;
+      self->server_.add_session(self);
+      self->read();
+    });
+  }
+
+  // the server's name for this session
+  std::uintptr_t key() const { return reinterpret_cast<std::uintptr_t>(this); }
+
+  // queues a message; false (the caller counts it) when the client is that far behind. A client
+  // whose queue stays full for kMaxStallS is closed.
+  bool send(std::shared_ptr<const std::string> message, bool binary) {
+    if (!open_) return false;
+    if (queue_.size() >= kMaxQueuedMessages) {
+      const auto now = std::chrono::steady_clock::now();
+      if (!stalled_since_) stalled_since_ = now;
+      if (now - *stalled_since_ > seconds(kMaxStallS)) {
+        ++server_.count().websockets_dropped;
+        asio::post(ws_.get_executor(), [self = shared_from_this()] { self->close(); });
+      }
+      return false;
+    }
+    queue_.push_back({std::move(message), binary});
+    if (queue_.size() == 1) write();
+    return true;
+  }
+
+ private:
+  struct Outgoing {
+    std::shared_ptr<const std::string> bytes;
+    bool binary;
+  };
+
+  void read() {
+    ws_.async_read(buffer_, [self = shared_from_this()](const beast::error_code& ec, std::size_t) {
+      self->on_read(ec);
+    });
+  }
+
+  void on_read(const beast::error_code& ec) {
+    if (ec) {
+      if (ec == websocket::error::message_too_big) ++server_.count().inputs_bad;
+      close();
+      return;
+    }
+    const std::string text = beast::buffers_to_string(buffer_.data());
+    buffer_.consume(buffer_.size());
+    if (!ws_.got_text() || !server_.take_message(key(), text)) ++server_.count().inputs_bad;
+
+    // a token bucket: past the rate, the next read waits (the kernel's buffer then holds the
+    // client back), so a flood costs the loop no more than kMaxInputsPerSecond messages
+    const auto now = std::chrono::steady_clock::now();
+    const double refill = std::chrono::duration<double>(now - last_read_).count();
+    last_read_ = now;
+    tokens_ = std::min(kMaxInputsPerSecond / 10, tokens_ + refill * kMaxInputsPerSecond) - 1;
+    if (tokens_ >= 0) {
+      read();
+      return;
+    }
+    ++server_.count().inputs_throttled;
+    wait_.expires_after(seconds(-tokens_ / kMaxInputsPerSecond));
+    wait_.async_wait([self = shared_from_this()](const beast::error_code& wait_ec) {
+      if (!wait_ec) self->read();
+    });
+  }
+
+  void write() {
+    const Outgoing& out = queue_.front();
+    ws_.binary(out.binary);
+    ws_.async_write(asio::buffer(*out.bytes),
+                    [self = shared_from_this()](const beast::error_code& ec, std::size_t) {
+                      if (ec) {
+                        self->close();
+                        return;
+                      }
+                      self->stalled_since_.reset();
+                      self->queue_.pop_front();
+                      if (!self->queue_.empty()) self->write();
+                    });
+  }
+
+  void close() {
+    if (!open_) return;
+    open_ = false;
+    queue_.clear();
+    wait_.cancel();
+    server_.release(key());
+    beast::get_lowest_layer(ws_).close();
+  }
+
+  WebServer& server_;
+  websocket::stream<beast::tcp_stream> ws_;
+  std::shared_ptr<const char> ticket_;
+  beast::flat_buffer buffer_;
+  std::deque<Outgoing> queue_;
+  asio::steady_timer wait_;
+  double tokens_ = kMaxInputsPerSecond / 10;
+  std::chrono::steady_clock::time_point last_read_ = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> stalled_since_;  // queue full since
+  bool open_ = false;
+};
+
+// One HTTP connection: requests one after the other (keep-alive), or an upgrade to /ws. Until its
+// first request passes, it is one of the server's waiting connections.
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(WebServer& server, tcp::socket socket)
+      : server_(server), stream_(std::move(socket)), ticket_(server.ticket()) {
+    boost::system::error_code ec;
+    const tcp::endpoint local = stream_.socket().local_endpoint(ec);
+    if (!ec) local_address_ = local.address().to_string();
+  }
+
+  void start() {
+    boost::system::error_code ec;
+    const tcp::endpoint remote = stream_.socket().remote_endpoint(ec);
+    server_.add_waiting(shared_from_this(),
+                        !ec && remote.address().is_v4() ? remote.address().to_v4().to_uint() : 0);
+    read();
+  }
+
+  // still waiting for its first request to pass
+  bool waiting() const { return waiting_; }
+
+  // closed to make room for newcomers (it was waiting the longest)
+  void evict() {
+    evicted_ = true;
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+    stream_.socket().close(ignored);
+  }
+
+ private:
+  void read() {
+    parser_.emplace();
+    parser_->header_limit(kMaxRequestBytes);
+    parser_->body_limit(kMaxRequestBytes);
+    stream_.expires_after(seconds(kHeaderDeadlineS));
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](const beast::error_code& ec, std::size_t) {
+                       self->on_read(ec);
+                     });
+  }
+
+  void on_read(const beast::error_code& ec) {
+    if (evicted_) return;
+    if (ec == http::error::end_of_stream) {
+      beast::error_code ignored;
+      stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+      return;
+    }
+    if (ec) {
+      if (ec != beast::error::timeout) {
+        ++server_.count().bad_requests;
+        respond(http::status::bad_request, "text/plain", "bad request\n", false);
+      }
+      return;
+    }
+    ++server_.count().http_requests;
+    http::request<http::string_body> request = parser_->release();
+    const std::string_view target = request.target();
+    const WebOptions& options = server_.options();
+    const std::uint16_t port = server_.port();
+
+    // a name of this server only (DNS rebinding), a page of its own origin only (cross-site
+    // requests and WebSockets), then the token
+    if (!host_accepted(request[http::field::host], local_address_, port, options.hosts)) {
+      ++server_.count().wrong_host;
+      respond(http::status::misdirected_request, "text/plain",
+              "this server does not answer to that Host\n", false);
+      return;
+    }
+    const auto origin = request.find(http::field::origin);
+    if (!origin_accepted(origin == request.end() ? std::string_view{} : origin->value(),
+                         origin != request.end(), local_address_, port, options.hosts,
+                         options.origins)) {
+      ++server_.count().wrong_origin;
+      respond(http::status::forbidden, "text/plain", "a page of another origin\n", false);
+      return;
+    }
+    if (!server_.authorized(target, request[http::field::authorization],
+                            request[http::field::cookie])) {
+      ++server_.count().unauthorized;
+      respond(http::status::unauthorized, "text/plain", "a token is needed: ?token=TOKEN\n",
+              request.keep_alive());
+      return;
+    }
+    waiting_ = false;
+    if (path_of(target) == "/ws" && websocket::is_upgrade(request)) {
+      stream_.expires_never();
+      std::make_shared<WebSession>(server_, stream_.release_socket(), ticket_)
+          ->start(std::move(request));
+      return;
+    }
+    if (request.method() != http::verb::get) {
+      ++server_.count().bad_requests;
+      respond(http::status::method_not_allowed, "text/plain", "GET only\n", request.keep_alive());
+      return;
+    }
+    // a page opened with ?token=... keeps it in a cookie, for its modules and its WebSocket
+    std::string cookie;
+    if (server_.token() && field_value(query_of(target), "token", '&')) {
+      cookie = std::string(kTokenCookie) + "=" + *server_.token() + "; HttpOnly; SameSite=Strict";
+    }
+    server_.get(target, [self = shared_from_this(), keep_alive = request.keep_alive(),
+                         cookie = std::move(cookie)](WebAnswer answer) {
+      self->respond(static_cast<http::status>(answer.status), answer.type, std::move(answer.body),
+                    keep_alive, answer.status == 200 ? cookie : std::string{});
+    });
+  }
+
+  void respond(http::status status, std::string_view type, std::string body, bool keep_alive,
+               const std::string& cookie = {}) {
+    auto response = std::make_shared<http::response<http::string_body>>(status, 11);
+    response->set(http::field::server, "disnode");
+    response->set(http::field::content_type, type);
+    response->set(http::field::cache_control, "no-store");
+    if (!cookie.empty()) response->set(http::field::set_cookie, cookie);
+    response->body() = std::move(body);
+    response->keep_alive(keep_alive);
+    response->prepare_payload();
+    stream_.expires_after(seconds(kHeaderDeadlineS));
+    http::async_write(
+        stream_, *response,
+        [self = shared_from_this(), response](const beast::error_code& ec, std::size_t) {
+          if (!ec && response->keep_alive()) {
+            self->read();
+          } else {
+            beast::error_code ignored;
+            self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+          }
+        });
+  }
+
+  WebServer& server_;
+  beast::tcp_stream stream_;
+  std::shared_ptr<const char> ticket_;
+  std::string local_address_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  bool waiting_ = true, evicted_ = false;
+};
+
+void parse_web_address(const std::string& text, WebOptions& options) {
+  const std::size_t colon = text.rfind(':');
+  const std::string address = colon == std::string::npos ? "127.0.0.1" : text.substr(0, colon);
+  const std::string port = colon == std::string::npos ? text : text.substr(colon + 1);
+  unsigned value = 0;
+  const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), value);
+  boost::system::error_code address_ec;
+  asio::ip::make_address_v4(address, address_ec);
+  if (ec != std::errc{} || end != port.data() + port.size() || value < 1 || value > 65535 ||
+      address_ec) {
+    throw UsageError("--web: expected [ADDRESS:]PORT, an IPv4 address and a port 1..65535, got " +
+                     config::in_quotes(text));
+  }
+  options.address = address;
+  options.port = static_cast<std::uint16_t>(value);
+}
+
+void check_web_access(const WebOptions& options) {
+  // anyone on the network could fly the aircraft: beyond this machine, only with a token
+  if (options.address != "127.0.0.1" && !options.token) {
+    throw UsageError("--web " + options.address + ":" + std::to_string(options.port) +
+                     ": serving beyond 127.0.0.1 needs --web-token TOKEN");
+  }
+  if (options.token && options.token->empty()) throw UsageError("--web-token: an empty token");
+}
+
+std::optional<std::string> web_token_from(const std::optional<std::string>& token,
+                                          const std::optional<std::filesystem::path>& token_file,
+                                          const char* environment) {
+  if (token && token_file) throw UsageError("--web-token and --web-token-file: give one of them");
+  if (token) return token;
+  if (token_file) {
+    const std::string name = "--web-token-file " + config::in_quotes(token_file->string());
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(*token_file, ec)) {
+      throw UsageError(name + ": expected a regular file holding the token");
+    }
+    const std::uintmax_t size = std::filesystem::file_size(*token_file, ec);
+    if (ec || size > kMaxTokenFileBytes) {
+      throw UsageError(name + ": expected at most " + std::to_string(kMaxTokenFileBytes) +
+                       " bytes");
+    }
+    std::ifstream in(*token_file, std::ios::binary);
+    std::string line;
+    std::getline(in, line);
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    if (!in && !in.eof()) throw UsageError(name + ": cannot read it");
+    if (line.empty()) throw UsageError(name + ": expected the token on its first line");
+    return line;
+  }
+  if (environment != nullptr) {
+    if (*environment == '\0') throw UsageError("DISNODE_WEB_TOKEN: an empty token");
+    return std::string(environment);
+  }
+  return std::nullopt;
+}
+
+bool bearer_carries(std::string_view authorization, std::string_view token) {
+  constexpr std::string_view kScheme = "bearer";
+  if (authorization.size() <= kScheme.size() ||
+      !equal_ignoring_case(authorization.substr(0, kScheme.size()), kScheme) ||
+      authorization[kScheme.size()] != ' ') {
+    return false;
+  }
+  std::string_view given = authorization.substr(kScheme.size());
+  while (!given.empty() && given.front() == ' ') given.remove_prefix(1);
+  while (!given.empty() && given.back() == ' ') given.remove_suffix(1);
+  return same_secret(given, token);
+}
+
+bool host_accepted(std::string_view host, std::string_view local_address, std::uint16_t port,
+                   const std::vector<std::string>& names) {
+  // "name" or "name:port", the port this server's
+  std::string_view name = host;
+  if (const std::size_t colon = host.rfind(':'); colon != std::string_view::npos) {
+    name = host.substr(0, colon);
+    if (host.substr(colon + 1) != std::to_string(port)) return false;
+  }
+  if (name.empty()) return false;
+  if (equal_ignoring_case(name, local_address) || equal_ignoring_case(name, "localhost")) {
+    return true;
+  }
+  return std::any_of(names.begin(), names.end(),
+                     [&](const std::string& n) { return equal_ignoring_case(name, n); });
+}
+
+bool origin_accepted(std::string_view origin, bool given, std::string_view local_address,
+                     std::uint16_t port, const std::vector<std::string>& names,
+                     const std::vector<std::string>& origins) {
+  if (!given) return true;
+  if (std::find(origins.begin(), origins.end(), origin) != origins.end()) return true;
+  constexpr std::string_view kHttp = "http://";
+  if (origin.size() <= kHttp.size() || !equal_ignoring_case(origin.substr(0, kHttp.size()), kHttp))
+    return false;
+  const std::string_view host = origin.substr(kHttp.size());
+  return host.find('/') == std::string_view::npos &&
+         host_accepted(host, local_address, port, names);
+}
+
+WebServer::WebServer(asio::io_context& io, Node& node, const WebOptions& options)
+    : io_(io),
+      node_(node),
+      options_(options),
+      acceptor_(io),
+      update_timer_(io),
+      frame_timer_(io),
+      world_view_(options.view),
+      accept_timer_(io),
+      ticket_(std::make_shared<const char>('\0')),
+      pilots_(node.flight().fleet().size()) {
+  check_web_access(options);
+  check_view(options.view, node.flight());
+  const tcp::endpoint endpoint(asio::ip::make_address_v4(options.address), options.port);
+  boost::system::error_code ec;
+  acceptor_.open(endpoint.protocol(), ec);
+  if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) acceptor_.bind(endpoint, ec);
+  if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) {
+    throw UsageError("--web " + options.address + ":" + std::to_string(options.port) +
+                     ": cannot listen: " + ec.message());
+  }
+  render_ = std::make_unique<RenderWorker>(
+      options.width, options.height,
+      [this](const render::Image& frame, const render::CameraSpec& camera) {
+        auto jpeg = std::make_shared<const std::string>(jpeg_of(frame));
+        const PageView view{camera.view, camera.tower_target_id};
+        asio::post(io_, [this, jpeg, view] { send_frame(jpeg, view); });
+      });
+  asio::post(serialiser_, [] { yield_to_the_frame_loop(); });
+  spdlog::info("web seat on http://{}:{}/{}", options.address, port(),
+               options.token ? " (with a token)" : "");
+  accept();
+  push_update();
+  offer_frame();
+}
+
+WebServer::~WebServer() {
+  serialiser_.stop();
+  serialiser_.join();
+  render_->finish();
+}
+
+std::uint16_t WebServer::port() const {
+  return acceptor_.local_endpoint().port();
+}
+
+void WebServer::accept() {
+  acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+    if (ec == asio::error::operation_aborted) return;
+    if (ec) {
+      // out of descriptors, say: the connection waits in the backlog while the loop waits too,
+      // longer each time, instead of trying again at once
+      ++counters_.accept_errors;
+      if (accept_backoff_s_ == 0) spdlog::warn("web seat: cannot accept: {}", ec.message());
+      accept_backoff_s_ = std::clamp(2 * accept_backoff_s_, 0.01, kMaxAcceptBackoffS);
+      accept_timer_.expires_after(seconds(accept_backoff_s_));
+      accept_timer_.async_wait([this](const boost::system::error_code& wait_ec) {
+        if (!wait_ec) accept();
+      });
+      return;
+    }
+    accept_backoff_s_ = 0;
+    // the server's own ticket is one of the copies; when all are taken, the connection that
+    // waited longest for its request makes room
+    if (static_cast<std::size_t>(ticket_.use_count()) > kMaxWebConnections && !evict_oldest({})) {
+      ++counters_.connections_refused;
+    } else {
+      std::make_shared<HttpSession>(*this, std::move(socket))->start();
+    }
+    accept();
+  });
+}
+
+void WebServer::forget_done_waiting() {
+  std::erase_if(waiting_, [](const Waiting& w) {
+    const std::shared_ptr<HttpSession> s = w.session.lock();
+    return !s || !s->waiting();
+  });
+}
+
+bool WebServer::evict_oldest(std::optional<std::uint32_t> address) {
+  forget_done_waiting();
+  const auto oldest = std::find_if(waiting_.begin(), waiting_.end(), [&](const Waiting& w) {
+    return !address || w.address == *address;
+  });
+  if (oldest == waiting_.end()) return false;
+  if (const std::shared_ptr<HttpSession> s = oldest->session.lock()) s->evict();
+  waiting_.erase(oldest);
+  ++counters_.connections_evicted;
+  return true;
+}
+
+void WebServer::add_waiting(const std::shared_ptr<HttpSession>& session, std::uint32_t address) {
+  forget_done_waiting();
+  const auto from_address = static_cast<std::size_t>(std::count_if(
+      waiting_.begin(), waiting_.end(), [&](const Waiting& w) { return w.address == address; }));
+  if (from_address >= kMaxWaitingPerAddress) {
+    evict_oldest(address);
+  } else if (waiting_.size() >= kMaxWaitingConnections) {
+    evict_oldest({});
+  }
+  waiting_.push_back({session, address});
+}
+
+bool WebServer::authorized(std::string_view target, std::string_view authorization,
+                           std::string_view cookie) const {
+  if (!options_.token) return true;
+  const std::string_view token = *options_.token;
+  const auto in_query = field_value(query_of(target), "token", '&');
+  if (in_query && same_secret(*in_query, token)) return true;
+  if (bearer_carries(authorization, token)) return true;
+  const auto in_cookie = field_value(cookie, kTokenCookie, ';');
+  return in_cookie && same_secret(*in_cookie, token);
+}
+
+void WebServer::get(std::string_view target, std::function<void(WebAnswer)> done) {
+  struct File {
+    std::string_view path, type, text;
+  };
+  static constexpr File kFiles[] = {
+      {"/", "text/html; charset=utf-8", kWebIndexHtml},
+      {"/seat.js", "text/javascript", kWebSeatJs},
+      {"/map.js", "text/javascript", kWebMapJs},
+      {"/pilot.js", "text/javascript", kWebPilotJs},
+      {"/style.css", "text/css", kWebStyleCss},
+  };
+  const std::string_view path = path_of(target);
+  for (const File& f : kFiles) {
+    if (f.path == path) {
+      done({.status = 200, .body = std::string(f.text), .type = f.type});
+      return;
+    }
+  }
+  if (path == "/api/entities") {
+    // the world's snapshot here; its JSON on the serialising thread
+    prepare(
+        [w = world(), &plane = node_.plane()] {
+          return WebAnswer{.status = 200,
+                           .body = json_text(entities_json(*w, plane, all_entities(*w))),
+                           .type = "application/json"};
+        },
+        std::move(done));
+    return;
+  }
+  if (path == "/api/summary") {
+    const std::optional<std::size_t> offset =
+        count_in(query_of(target), "remote_offset", 0, std::numeric_limits<std::size_t>::max());
+    const std::optional<std::size_t> limit =
+        count_in(query_of(target), "remote_limit", kSummaryRemoteDefault, kSummaryRemoteMax);
+    if (!offset || !limit) {
+      ++counters_.bad_requests;
+      done({.status = 400,
+            .body = "remote_offset: a count; remote_limit: a count up to " +
+                    std::to_string(kSummaryRemoteMax) + "\n"});
+      return;
+    }
+    auto summary = std::make_shared<Json>(summary_json(*offset, *limit));
+    prepare(
+        [summary] {
+          return WebAnswer{.status = 200, .body = json_text(*summary), .type = "application/json"};
+        },
+        std::move(done));
+    return;
+  }
+  ++counters_.bad_requests;
+  done({.status = 404, .body = "not found\n"});
+}
+
+Json WebServer::summary_json(std::size_t offset, std::size_t limit) const {
+  // summary.json's keys, with one page of the remote history
+  Json summary = node_.summary(unix_now_s(), HistoryRange{.offset = offset, .limit = limit});
+  summary["remote_page"] = {{"offset", offset}, {"limit", limit}, {"total", node_.history_size()}};
+  const WebCounters& c = counters_;
+  summary["web"] = {{"http_requests", c.http_requests},
+                    {"unauthorized", c.unauthorized},
+                    {"wrong_host", c.wrong_host},
+                    {"wrong_origin", c.wrong_origin},
+                    {"busy", c.busy},
+                    {"bad_requests", c.bad_requests},
+                    {"connections_refused", c.connections_refused},
+                    {"connections_evicted", c.connections_evicted},
+                    {"accept_errors", c.accept_errors},
+                    {"websockets", c.websockets},
+                    {"websockets_dropped", c.websockets_dropped},
+                    {"inputs", c.inputs},
+                    {"inputs_bad", c.inputs_bad},
+                    {"inputs_throttled", c.inputs_throttled},
+                    {"inputs_refused", c.inputs_refused},
+                    {"frames_sent", c.frames_sent},
+                    {"frames_dropped", c.frames_dropped},
+                    {"updates_sent", c.updates_sent},
+                    {"updates_dropped", c.updates_dropped},
+                    {"updates_skipped", c.updates_skipped},
+                    {"frames_render_skipped", render_->frames_skipped()}};
+  return summary;
+}
+
+void WebServer::prepare(std::function<WebAnswer()> make, std::function<void(WebAnswer)> done) {
+  if (answers_in_preparation_ >= kMaxAnswersInPreparation) {
+    ++counters_.busy;
+    done({.status = 503, .body = "busy: try again\n"});
+    return;
+  }
+  ++answers_in_preparation_;
+  asio::post(serialiser_, [this, make = std::move(make), done = std::move(done)]() mutable {
+    asio::post(io_, [this, answer = make(), done = std::move(done)]() mutable {
+      --answers_in_preparation_;
+      done(std::move(answer));
+    });
+  });
+}
+
+std::shared_ptr<const SeatWorld> WebServer::world() {
+  // once a frame at most, however many ask, and the last one while it is young
+  const std::uint64_t frame = node_.counters().frames;
+  if (world_ && (frame == world_frame_ || unix_now_s() - world_->unix_s < kFreshWorldS)) {
+    return world_;
+  }
+  const LocalFlight& flight = node_.flight();
+  const dis::Announcer& announcer = node_.announcer();
+  auto w = std::make_shared<SeatWorld>();
+  w->unix_s = unix_now_s();
+  w->world = world_view_.take(flight.fleet().time_s(), flight, &node_.entities(), node_.plane());
+  w->facts.reserve(w->world.entities.size());
+
+  // the same entities in the same order as WorldView::update: local aircraft, then remote ones
+  for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
+    const pdu::EntityState& pdu = announcer.pdu(i);
+    const bool piloted = flight.setup(i).initial.status == dyn::FlightStatus::piloted;
+    EntityFacts& f = w->facts.emplace_back(
+        EntityFacts{.id = pdu.entity_id,
+                    .marking = std::string(pdu.marking.text()),
+                    .entity_type = pdu.entity_type,
+                    .dr_algorithm = pdu.dead_reckoning.algorithm,
+                    .local = true,
+                    .piloted = piloted,
+                    .speed_mps = flight.fleet().snapshot(i).velocity_body_mps.norm(),
+                    .pdus = announcer.sent(i),
+                    .last_heard_unix_s = w->unix_s,
+                    .controls = std::nullopt,
+                    .trim = std::nullopt,
+                    .live = pilots_[i].has_value()});
+    if (piloted) {
+      f.controls = flight.fleet().controls(i);
+      f.trim = flight.trim_controls(i);
+    }
+  }
+  for (const dis::RemoteEntity& r : node_.entities().entities()) {
+    w->facts.push_back({.id = r.id,
+                        .marking = std::string(r.marking.text()),
+                        .entity_type = r.entity_type,
+                        .dr_algorithm = static_cast<std::uint8_t>(r.report.algorithm),
+                        .local = false,
+                        .piloted = false,
+                        .speed_mps = r.report.velocity_mps.norm(),
+                        .pdus = r.pdus,
+                        .last_heard_unix_s = r.last_heard_unix_s,
+                        .controls = std::nullopt,
+                        .trim = std::nullopt,
+                        .live = false});
+  }
+  assert(w->facts.size() == w->world.entities.size());
+  // the last one is freed on the serialising thread, not here (10,000 entities' strings)
+  asio::post(serialiser_, [old = std::move(world_)] {});
+  world_ = std::move(w);
+  world_frame_ = frame;
+  return world_;
+}
+
+bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
+  const Json message = Json::parse(text, nullptr, false);
+  if (!message.is_object()) return false;
+
+  // {"view": "chase"}: the frames from now on
+  if (const auto view = message.find("view"); view != message.end()) {
+    if (!view->is_string()) return false;
+    const std::optional<render::View> v = render::parse_view(view->get<std::string>());
+    if (!v) return false;
+    try {
+      check_view(*v, node_.flight());
+    } catch (const InputError&) {
+      return false;  // a cockpit with nobody in it
+    }
+    views_[session].view = *v;
+    send_view(session);
+    return true;
+  }
+
+  // {"select": {"site": s, "application": a, "entity": e}} or {"select": null}: the tower follows
+  if (const auto select = message.find("select"); select != message.end()) {
+    if (select->is_null()) {
+      views_[session].tower_target_id.reset();
+      return true;
+    }
+    const auto site = number_in(*select, "site", 0, 65535);
+    const auto application = number_in(*select, "application", 0, 65535);
+    const auto entity = number_in(*select, "entity", 0, 65535);
+    if (!site || !application || !entity) return false;
+    const pdu::EntityId id{.site = static_cast<std::uint16_t>(*site),
+                           .application = static_cast<std::uint16_t>(*application),
+                           .entity = static_cast<std::uint16_t>(*entity)};
+    // the snapshot's ids: a local aircraft's number, a remote entity's key (WorldView::update)
+    std::uint64_t snapshot_id = pdu::entity_key(id);
+    for (std::size_t i = 0; i < node_.announcer().size(); ++i) {
+      if (pdu::entity_key(node_.announcer().pdu(i).entity_id) == snapshot_id) {
+        snapshot_id = static_cast<std::uint64_t>(node_.flight().setup(i).initial.id);
+      }
+    }
+    views_[session].tower_target_id = snapshot_id;
+    return true;
+  }
+
+  // {"stick": {"elevator": e, "aileron": a, "rudder": r}, "throttle": t, "aircraft": id}
+  const auto stick = message.find("stick");
+  if (stick == message.end() || !stick->is_object()) return false;
+  const auto elevator = number_in(*stick, "elevator", -1, 1);
+  const auto aileron = number_in(*stick, "aileron", -1, 1);
+  const auto rudder = number_in(*stick, "rudder", -1, 1);
+  if (!elevator || !aileron || !rudder) return false;
+  std::optional<double> throttle;
+  if (message.contains("throttle")) {
+    throttle = number_in(message, "throttle", 0, 1);
+    if (!throttle) return false;
+  }
+
+  // the aircraft: by entity number, or the one piloted aircraft
+  LocalFlight& flight = node_.flight();
+  std::optional<std::size_t> aircraft;
+  std::size_t piloted = 0;
+  for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
+    if (flight.setup(i).initial.status != dyn::FlightStatus::piloted) continue;
+    ++piloted;
+    if (!message.contains("aircraft") ||
+        (message["aircraft"].is_number_integer() &&
+         message["aircraft"].get<std::int64_t>() == node_.announcer().pdu(i).entity_id.entity)) {
+      aircraft = i;
+    }
+  }
+  if (!aircraft || (!message.contains("aircraft") && piloted != 1)) return false;
+
+  // one pilot at a time: another page's stick waits until this one lets go (it was told)
+  std::optional<std::uintptr_t>& pilot = pilots_[*aircraft];
+  if (pilot && *pilot != session) {
+    ++counters_.inputs_refused;
+    return true;
+  }
+  const dyn::Controls now = flight.fleet().controls(*aircraft);
+  flight.set_live_controls(*aircraft, dyn::Controls{.elevator = *elevator,
+                                                    .aileron = *aileron,
+                                                    .rudder = *rudder,
+                                                    .throttle = throttle.value_or(now.throttle)});
+  ++counters_.inputs;
+  if (!pilot) {
+    pilot = session;
+    spdlog::info("web seat: aircraft {} flown from a page",
+                 node_.announcer().pdu(*aircraft).entity_id.entity);
+    tell_pilot(*aircraft);
+  }
+  return true;
+}
+
+void WebServer::release(std::uintptr_t session) {
+  views_.erase(session);
+  for (std::size_t i = 0; i < pilots_.size(); ++i) {
+    if (pilots_[i] != session) continue;
+    pilots_[i].reset();
+    node_.flight().set_live_controls(i, std::nullopt);
+    spdlog::info("web seat: aircraft {} back on its schedule",
+                 node_.announcer().pdu(i).entity_id.entity);
+    tell_pilot(i);
+  }
+}
+
+void WebServer::add_session(const std::shared_ptr<WebSession>& session) {
+  std::erase_if(sessions_, [](const std::weak_ptr<WebSession>& s) { return s.expired(); });
+  sessions_.push_back(session);
+  views_[session->key()] = {.view = options_.view, .tower_target_id = std::nullopt};
+  send_view(session->key());
+  for (std::size_t i = 0; i < pilots_.size(); ++i) {
+    if (pilots_[i]) tell_pilot(i);
+  }
+}
+
+void WebServer::broadcast(std::shared_ptr<const std::string> message) {
+  for (const std::weak_ptr<WebSession>& weak : sessions_) {
+    const std::shared_ptr<WebSession> s = weak.lock();
+    if (!s) continue;
+    ++(s->send(message, false) ? counters_.updates_sent : counters_.updates_dropped);
+  }
+}
+
+void WebServer::send_frame(const std::shared_ptr<const std::string>& jpeg, const PageView& view) {
+  for (const std::weak_ptr<WebSession>& weak : sessions_) {
+    const std::shared_ptr<WebSession> s = weak.lock();
+    if (!s) continue;
+    const auto asked = views_.find(s->key());
+    if (asked == views_.end() || asked->second != view) continue;
+    ++(s->send(jpeg, true) ? counters_.frames_sent : counters_.frames_dropped);
+  }
+}
+
+void WebServer::send_to(std::uintptr_t session, const Json& message) {
+  const auto text = std::make_shared<const std::string>(json_text(message));
+  for (const std::weak_ptr<WebSession>& weak : sessions_) {
+    const std::shared_ptr<WebSession> s = weak.lock();
+    if (s && s->key() == session) s->send(text, false);
+  }
+}
+
+void WebServer::send_view(std::uintptr_t session) {
+  // {"type": "view", "view": "map"}: the view of the frames this page gets from now on
+  const auto view = views_.find(session);
+  if (view == views_.end()) return;
+  send_to(session, {{"type", "view"}, {"view", render::view_name(view->second.view)}});
+}
+
+void WebServer::tell_pilot(std::size_t i) {
+  // {"type": "pilot", "aircraft": 1, "flown_by": "you" | "another page" | null}
+  const std::uint16_t entity = node_.announcer().pdu(i).entity_id.entity;
+  for (const std::weak_ptr<WebSession>& weak : sessions_) {
+    const std::shared_ptr<WebSession> s = weak.lock();
+    if (!s) continue;
+    Json flown_by = nullptr;
+    if (pilots_[i]) flown_by = *pilots_[i] == s->key() ? "you" : "another page";
+    send_to(s->key(), {{"type", "pilot"}, {"aircraft", entity}, {"flown_by", flown_by}});
+  }
+}
+
+void WebServer::push_update() {
+  std::erase_if(sessions_, [](const std::weak_ptr<WebSession>& s) { return s.expired(); });
+  if (!sessions_.empty() && update_in_preparation_) {
+    ++counters_.updates_skipped;
+  } else if (!sessions_.empty()) {
+    // the snapshot here; the choice of entities and their JSON on the serialising thread
+    std::vector<std::uint64_t> selected;
+    for (const auto& [session, view] : views_) {
+      if (view.tower_target_id) selected.push_back(*view.tower_target_id);
+    }
+    update_in_preparation_ = true;
+    asio::post(
+        serialiser_, [this, w = world(), selected = std::move(selected), &plane = node_.plane()] {
+          const Json update = {
+              {"type", "entities"},
+              {"unix_s", w->unix_s},
+              {"entities_total", w->facts.size()},
+              {"entities",
+               entities_json(*w, plane, entities_shown(*w, selected, kMaxEntitiesPerUpdate))}};
+          auto text = std::make_shared<const std::string>(json_text(update));
+          asio::post(io_, [this, text = std::move(text)] {
+            update_in_preparation_ = false;
+            broadcast(text);
+          });
+        });
+  }
+  // 10 a second on average: the next one a period after the last one was due
+  update_timer_.expires_at(
+      std::max(update_timer_.expiry() + kUpdatePeriod, asio::steady_timer::clock_type::now()));
+  update_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) push_update();
+  });
+}
+
+void WebServer::offer_frame() {
+  // a frame in each view some page asks for, up to kMaxViewsPerFrame (the views take turns
+  // beyond that); the drawing thread skips the tick when still busy
+  std::vector<PageView> distinct;
+  for (const auto& [session, view] : views_) {
+    if (std::find(distinct.begin(), distinct.end(), view) == distinct.end())
+      distinct.push_back(view);
+  }
+  if (!distinct.empty() && !render_->ready()) {
+    render_->skip();  // still drawing: no snapshot taken for nothing
+  } else if (!distinct.empty()) {
+    // a fixed order (the map's is not), so that the turns go round every view
+    const auto order = [](const PageView& a, const PageView& b) {
+      return std::pair(static_cast<int>(a.view), a.tower_target_id) <
+             std::pair(static_cast<int>(b.view), b.tower_target_id);
+    };
+    std::sort(distinct.begin(), distinct.end(), order);
+    const std::shared_ptr<const SeatWorld> seat_world = world();
+    const render::WorldSnapshot& world = seat_world->world;
+    std::vector<render::CameraSpec> cameras;
+    const std::size_t count = std::min(distinct.size(), kMaxViewsPerFrame);
+    for (std::size_t k = 0; k < count; ++k) {
+      const PageView& view = distinct[(view_turn_ + k) % distinct.size()];
+      render::CameraSpec camera = world.camera;
+      camera.view = view.view;
+      camera.tower_target_id = view.tower_target_id;
+      cameras.push_back(camera);
+    }
+    if (render_->offer(world, std::move(cameras)))
+      view_turn_ = (view_turn_ + count) % distinct.size();
+  }
+  frame_timer_.expires_after(seconds(1.0 / options_.fps));
+  frame_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) offer_frame();
+  });
+}
+
+}  // namespace disnode::node

@@ -1,0 +1,226 @@
+#pragma once
+// `disnode run --web [ADDRESS:]PORT`: the seat at a workstation, in a web browser, served by the
+// node itself on its own event loop (Boost.Beast, HTTP and WebSocket): the page, the world as
+// JSON, rendered frames as JPEG and the pilot's stick back. docs/web.md describes the protocol.
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "node/io/json_text.hpp"
+#include "node/live/render_output.hpp"
+#include "node/live/world_view.hpp"
+#include "node/web/web_world.hpp"
+#include "render/snapshot.hpp"
+
+namespace disnode::node {
+
+class Node;
+
+struct WebOptions {
+  std::string address = "127.0.0.1";
+  std::uint16_t port = 0;
+  std::optional<std::string> token;  // --web-token: every request and WebSocket must carry it
+  std::vector<std::string> hosts;    // --web-host: Host names accepted beside the bound address
+  std::vector<std::string> origins;  // --web-origin: origins accepted beside the seat's own
+  render::View view = render::View::cockpit;  // of the frames until a page asks for another
+  int width = 640, height = 480;
+  double fps = 15.0;  // frames a second to the pages
+};
+
+// "[ADDRESS:]PORT" into options.address and options.port; then the address must be 127.0.0.1
+// unless a token is given. Throws UsageError naming --web and what was expected.
+void parse_web_address(const std::string& text, WebOptions& options);
+
+// Refuses (UsageError, exit 2) what would open the seat to others: an address other than
+// 127.0.0.1 without a token, or an empty token.
+void check_web_access(const WebOptions& options);
+
+// The token of --web-token, else of --web-token-file (its first line), else of the environment
+// variable DISNODE_WEB_TOKEN (`environment`, null when unset), else none. Throws UsageError
+// naming the option for both options at once, an empty token, or a file that is not a regular
+// file of at most kMaxTokenFileBytes.
+std::optional<std::string> web_token_from(const std::optional<std::string>& token,
+                                          const std::optional<std::filesystem::path>& token_file,
+                                          const char* environment);
+
+// Largest --web-token-file, bytes.
+inline constexpr std::uintmax_t kMaxTokenFileBytes = 4096;
+
+// Whether an Authorization header carries the token: "Bearer TOKEN", the scheme in any case.
+bool bearer_carries(std::string_view authorization, std::string_view token);
+
+// Whether a Host header names this server: `local_address` (the address the client connected
+// to), "localhost", or one of `names`, each with this server's `port` or none.
+bool host_accepted(std::string_view host, std::string_view local_address, std::uint16_t port,
+                   const std::vector<std::string>& names);
+
+// Whether an Origin header may use the seat: none given (not a browser, or a same-origin
+// navigation), "http://" and a Host that host_accepted takes, or one of `origins` exactly. "null"
+// (a sandboxed or file page) is refused.
+bool origin_accepted(std::string_view origin, bool given, std::string_view local_address,
+                     std::uint16_t port, const std::vector<std::string>& names,
+                     const std::vector<std::string>& origins);
+
+// Everything the server counted; GET /api/summary reports it under "web".
+struct WebCounters {
+  std::uint64_t http_requests = 0;
+  std::uint64_t unauthorized = 0;         // answered 401: no token or a wrong one
+  std::uint64_t wrong_host = 0;           // answered 421: a Host header naming another server
+  std::uint64_t wrong_origin = 0;         // answered 403: a page of another origin
+  std::uint64_t busy = 0;                 // answered 503: too many answers being prepared
+  std::uint64_t bad_requests = 0;         // did not parse, too large, or an unknown path
+  std::uint64_t connections_refused = 0;  // past kMaxWebConnections
+  std::uint64_t connections_evicted = 0;  // waiting for a request, closed to make room
+  std::uint64_t accept_errors = 0;        // accepting failed (no descriptor left): waited
+  std::uint64_t websockets = 0;           // WebSocket sessions opened
+  std::uint64_t websockets_dropped = 0;   // closed: not reading for kMaxStallS
+  std::uint64_t inputs = 0;               // pilot messages taken
+  std::uint64_t inputs_bad = 0;           // messages that do not parse or are out of range
+  std::uint64_t inputs_throttled = 0;     // messages after which reading waited: too fast
+  std::uint64_t inputs_refused = 0;       // sticks for an aircraft another page flies
+  std::uint64_t frames_sent = 0, frames_dropped = 0;  // to pages; dropped: the client was slow
+  std::uint64_t updates_sent = 0, updates_dropped = 0;
+  std::uint64_t updates_skipped = 0;  // ticks with the last update still being serialised
+};
+
+// Connections served at once (HTTP and WebSocket); more are closed as they come.
+inline constexpr std::size_t kMaxWebConnections = 256;
+// Connections still waiting for their first request, in all and from one client address; a
+// newcomer past either closes the oldest such connection (of that address), so that room is kept
+// for the ones that ask.
+inline constexpr std::size_t kMaxWaitingConnections = 64;
+inline constexpr std::size_t kMaxWaitingPerAddress = 16;
+// Seconds a request's head may take to arrive, from the connection or the last answer.
+inline constexpr double kHeaderDeadlineS = 5.0;
+// Seconds a WebSocket client may leave its queue full before it is closed.
+inline constexpr double kMaxStallS = 5.0;
+// Answers being prepared off the frame loop at once; past this, 503.
+inline constexpr std::size_t kMaxAnswersInPreparation = 8;
+// Entities one WebSocket update carries (entities_shown); "entities_total" says how many exist.
+inline constexpr std::size_t kMaxEntitiesPerUpdate = 200;
+// Records of /api/summary's "remote" by default, and at most (?remote_limit=).
+inline constexpr std::size_t kSummaryRemoteDefault = 100;
+inline constexpr std::size_t kSummaryRemoteMax = 1000;
+// Messages waiting to go to one WebSocket client; past this, new ones are dropped for it.
+inline constexpr std::size_t kMaxQueuedMessages = 4;
+// Pilot messages a second one client may send; past this its socket is read more slowly.
+inline constexpr double kMaxInputsPerSecond = 100.0;
+// Largest message a client may send, bytes; a larger one closes its WebSocket.
+inline constexpr std::size_t kMaxInputMessageBytes = 4096;
+// Distinct views drawn for one frame tick; when the pages ask for more, they take turns.
+inline constexpr std::size_t kMaxViewsPerFrame = 4;
+
+// The frames one page asks for: its view and, for the tower, the entity it follows (a snapshot
+// id, see WorldView::update), or none: down the runway.
+struct PageView {
+  render::View view = render::View::cockpit;
+  std::optional<std::uint64_t> tower_target_id;
+  bool operator==(const PageView&) const = default;
+};
+
+class WebSession;
+class HttpSession;
+
+// An HTTP answer: status, body and content type.
+struct WebAnswer {
+  unsigned status = 200;
+  std::string body;
+  std::string_view type = "text/plain";
+};
+
+class WebServer {
+ public:
+  // Binds and listens on the node's event loop; pushes entities at 10 Hz to each WebSocket and
+  // frames at --fps, each page's in the view it asks for (all drawn on one thread). Throws
+  // UsageError when the address cannot be bound, render::Error when the renderer cannot be made.
+  WebServer(boost::asio::io_context& io, Node& node, const WebOptions& options);
+  ~WebServer();
+  WebServer(const WebServer&) = delete;
+  WebServer& operator=(const WebServer&) = delete;
+
+  const WebCounters& counters() const { return counters_; }
+  std::uint16_t port() const;
+
+  // --- for the sessions (node/web_server.cpp), on the event loop ---
+  // whether the request's target, Authorization header or cookie carries the token
+  bool authorized(std::string_view target, std::string_view authorization,
+                  std::string_view cookie) const;
+  const std::optional<std::string>& token() const { return options_.token; }
+  const WebOptions& options() const { return options_; }
+  // the answer to GET target, handed to `done` on the event loop (now for the page's files,
+  // after the serialising thread for the API)
+  void get(std::string_view target, std::function<void(WebAnswer)> done);
+  // a text message from WebSocket client `session`: pilot input or a view; false when bad
+  bool take_message(std::uintptr_t session, std::string_view text);
+  // the client closed: its aircraft go back to their schedules
+  void release(std::uintptr_t session);
+  void add_session(const std::shared_ptr<WebSession>& session);
+  // a connection waiting for its first request, from `address`; the oldest waiting ones are
+  // closed when there are too many (kMaxWaitingConnections, kMaxWaitingPerAddress)
+  void add_waiting(const std::shared_ptr<HttpSession>& session, std::uint32_t address);
+  // a connection's ticket: the server counts those alive
+  std::shared_ptr<const char> ticket() const { return ticket_; }
+  WebCounters& count() { return counters_; }
+
+ private:
+  void accept();
+  void push_update();
+  void offer_frame();
+  void broadcast(std::shared_ptr<const std::string> message);
+  void send_frame(const std::shared_ptr<const std::string>& jpeg, const PageView& view);
+  void send_to(std::uintptr_t session, const Json& message);
+  void send_view(std::uintptr_t session);
+  // tells every page who flies local aircraft i
+  void tell_pilot(std::size_t i);
+  // the world now, taken once a frame
+  std::shared_ptr<const SeatWorld> world();
+  // runs make() on the serialising thread and hands its answer to done on the event loop; 503
+  // when too many are being prepared
+  void prepare(std::function<WebAnswer()> make, std::function<void(WebAnswer)> done);
+  // what /api/summary answers: summary.json's keys with `limit` remote records from `offset`
+  Json summary_json(std::size_t offset, std::size_t limit) const;
+  // closes the connection waiting longest for its request (from `address`, if given); false
+  // when none waits
+  bool evict_oldest(std::optional<std::uint32_t> address);
+  // drops from waiting_ the connections gone or no longer waiting
+  void forget_done_waiting();
+
+  boost::asio::io_context& io_;
+  Node& node_;
+  WebOptions options_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  boost::asio::steady_timer update_timer_, frame_timer_;
+  WorldView world_view_;
+  std::shared_ptr<const SeatWorld> world_;
+  std::uint64_t world_frame_ = 0;  // the node's frame count when world_ was taken
+  bool update_in_preparation_ = false;
+  std::size_t answers_in_preparation_ = 0;
+  double accept_backoff_s_ = 0;
+  boost::asio::steady_timer accept_timer_;
+  struct Waiting {
+    std::weak_ptr<HttpSession> session;
+    std::uint32_t address;
+  };
+  std::deque<Waiting> waiting_;  // oldest first
+  std::unique_ptr<RenderWorker> render_;
+  std::shared_ptr<const char> ticket_;
+  std::vector<std::weak_ptr<WebSession>> sessions_;
+  std::unordered_map<std::uintptr_t, PageView> views_;  // per open WebSocket session
+  std::size_t view_turn_ = 0;  // the first of the distinct views drawn next, when they take turns
+  std::vector<std::optional<std::uintptr_t>> pilots_;  // per local aircraft: the session flying it
+  WebCounters counters_;
+  boost::asio::thread_pool serialiser_{1};  // last: joined before the rest goes
+};
+
+}  // namespace disnode::node

@@ -1,0 +1,192 @@
+// Tests of the web seat's pieces that need no browser (node/web_server.hpp, the live controls of
+// node/local_flight.hpp); tests/integration/web_test.py and web_browser_test.py serve it.
+
+#include "node/web/web_server.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "config/exercise.hpp"
+#include "node/io/usage_error.hpp"
+#include "node/live/local_flight.hpp"
+#include "node/web/web_world.hpp"
+
+namespace disnode::node {
+namespace {
+
+WebOptions parsed(const std::string& text) {
+  WebOptions o;
+  parse_web_address(text, o);
+  return o;
+}
+
+TEST(WebAddress, PortAloneIsLoopback) {
+  const WebOptions o = parsed("8080");
+  EXPECT_EQ(o.address, "127.0.0.1");
+  EXPECT_EQ(o.port, 8080);
+  const WebOptions any = parsed("0.0.0.0:1");
+  EXPECT_EQ(any.address, "0.0.0.0");
+  EXPECT_EQ(any.port, 1);
+}
+
+TEST(WebAddress, RefusesWhatIsNoAddressAndPort) {
+  for (const char* bad : {"", ":", "0", "65536", "127.0.0.1:", "127.0.0.1:0", "x:80", "80x",
+                          "1.2.3:80", "256.1.1.1:80", "::1:80", "127.0.0.1:-5"}) {
+    EXPECT_THROW(parsed(bad), UsageError) << bad;
+  }
+}
+
+TEST(WebAccess, BeyondLoopbackOnlyWithAToken) {
+  WebOptions o = parsed("0.0.0.0:8080");
+  EXPECT_THROW(check_web_access(o), UsageError);
+  o.token = "";
+  EXPECT_THROW(check_web_access(o), UsageError);
+  o.token = "secret";
+  EXPECT_NO_THROW(check_web_access(o));
+  EXPECT_NO_THROW(check_web_access(parsed("8080")));
+}
+
+TEST(WebToken, FromTheOptionTheFileOrTheEnvironmentInThatOrder) {
+  const std::filesystem::path file =
+      std::filesystem::path(::testing::TempDir()) / "disnode_web_token.txt";
+  std::ofstream(file) << "fromfile  \nsecond line\n";
+  EXPECT_EQ(web_token_from(std::string("flag"), std::nullopt, "env"), "flag");
+  EXPECT_EQ(web_token_from(std::nullopt, file, "env"), "fromfile");
+  EXPECT_EQ(web_token_from(std::nullopt, std::nullopt, "env"), "env");
+  EXPECT_EQ(web_token_from(std::nullopt, std::nullopt, nullptr), std::nullopt);
+  EXPECT_THROW(web_token_from(std::string("flag"), file, nullptr), UsageError);
+  EXPECT_THROW(web_token_from(std::nullopt, std::nullopt, ""), UsageError);
+}
+
+TEST(WebToken, RefusesAFileThatHoldsNoTokenOrIsNoRegularFile) {
+  const std::filesystem::path dir = ::testing::TempDir();
+  std::ofstream(dir / "disnode_empty_token.txt") << "\n";
+  std::ofstream(dir / "disnode_big_token.txt") << std::string(kMaxTokenFileBytes + 1, 'x');
+  for (const std::filesystem::path& bad :
+       {dir / "disnode_empty_token.txt", dir / "disnode_big_token.txt", dir,
+        dir / "disnode_no_such_token.txt", std::filesystem::path("/dev/zero")}) {
+    try {
+      web_token_from(std::nullopt, bad, nullptr);
+      ADD_FAILURE() << bad << " taken";
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("--web-token-file"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(WebToken, BearerSchemeInAnyCaseTheTokenExactly) {
+  for (const char* good : {"Bearer s3cret", "bearer s3cret", "BEARER s3cret", "Bearer  s3cret "})
+    EXPECT_TRUE(bearer_carries(good, "s3cret")) << good;
+  for (const char* bad : {"Bearer S3CRET", "Bearer s3cre", "Bearer", "Bearers3cret", "Basic s3cret",
+                          "s3cret", "", "Bearer s3cret2"})
+    EXPECT_FALSE(bearer_carries(bad, "s3cret")) << bad;
+}
+
+TEST(WebHost, OnlyTheBoundAddressLocalhostAndListedNames) {
+  const std::vector<std::string> names = {"seat.example"};
+  for (const char* good : {"127.0.0.1:8080", "127.0.0.1", "localhost:8080", "LOCALHOST",
+                           "seat.example:8080", "Seat.Example"})
+    EXPECT_TRUE(host_accepted(good, "127.0.0.1", 8080, names)) << good;
+  for (const char* bad : {"attacker.example:8080", "attacker.example", "127.0.0.1:8081",
+                          "localhost:80", "", ":8080", "127.0.0.2:8080", "seat.example.evil:8080"})
+    EXPECT_FALSE(host_accepted(bad, "127.0.0.1", 8080, names)) << bad;
+  // served on every address: the one the client reached
+  EXPECT_TRUE(host_accepted("192.0.2.7:8080", "192.0.2.7", 8080, {}));
+}
+
+TEST(WebOrigin, OnlyTheSeatsOwnAndListedOrigins) {
+  const std::vector<std::string> origins = {"http://console.example:3000"};
+  const auto accepted = [&](std::string_view origin) {
+    return origin_accepted(origin, true, "127.0.0.1", 8080, {}, origins);
+  };
+  EXPECT_TRUE(origin_accepted("", false, "127.0.0.1", 8080, {}, origins));  // none sent
+  for (const char* good :
+       {"http://127.0.0.1:8080", "http://localhost:8080", "http://console.example:3000"})
+    EXPECT_TRUE(accepted(good)) << good;
+  for (const char* bad : {"http://evil.example", "null", "", "https://127.0.0.1:8080",
+                          "http://127.0.0.1:8081", "http://127.0.0.1:8080/x", "file://",
+                          "http://console.example:3001", "http://evil.example:8080"})
+    EXPECT_FALSE(accepted(bad)) << bad;
+}
+
+TEST(WebWorld, HeadingsFrom0To360AsTheHudShows) {
+  constexpr double kTol = 1e-12;
+  EXPECT_NEAR(heading_0_360_deg(0), 0, kTol);
+  EXPECT_NEAR(heading_0_360_deg(-std::numbers::pi / 2), 270, kTol);
+  EXPECT_NEAR(heading_0_360_deg(std::numbers::pi / 2), 90, kTol);
+  EXPECT_NEAR(heading_0_360_deg(-1e-9), 360 - 1e-9 * 180 / std::numbers::pi, 1e-9);
+  for (double psi = -4; psi <= 4; psi += 0.01) {
+    const double h = heading_0_360_deg(psi);
+    EXPECT_TRUE(h >= 0 && h < 360) << psi;
+  }
+}
+
+// a world of one local aircraft at the origin and remote ones east of it, entity k at k km
+SeatWorld world_of(std::size_t remote) {
+  SeatWorld w;
+  for (std::size_t k = 0; k <= remote; ++k) {
+    render::EntitySnapshot e;
+    e.id = k + 100;
+    e.position_ned_m = Eigen::Vector3d(0, 1000.0 * static_cast<double>(remote - k), -1000);
+    w.world.entities.push_back(e);
+    EntityFacts facts;
+    facts.local = k == remote;
+    w.facts.push_back(facts);
+  }
+  return w;
+}
+
+TEST(WebWorld, AnUpdateShowsTheLocalTheSelectedThenTheNearest) {
+  const SeatWorld w = world_of(10);  // index 10 is local, index 9 nearest, index 0 farthest
+  EXPECT_EQ(entities_shown(w, {}, 4), (std::vector<std::size_t>{10, 9, 8, 7}));
+  EXPECT_EQ(entities_shown(w, {100}, 4), (std::vector<std::size_t>{0, 10, 9, 8}));
+  EXPECT_EQ(entities_shown(w, {}, 100).size(), 11u);
+  EXPECT_EQ(entities_shown(w, {}, 1), (std::vector<std::size_t>{10}));
+}
+
+TEST(LiveControls, ReplaceTheScheduleUntilClearedThenTheScheduleIsBack) {
+  const config::Exercise exercise =
+      config::load_exercise(DISNODE_SOURCE_DIR "/config/exercises/a4_solo.toml");
+  LocalFlight flight(exercise, dyn::OrientationMethod::quaternion);
+  LocalFlight scheduled(exercise, dyn::OrientationMethod::quaternion);
+  const double t_s = 6.0;  // inside maneuver.csv's first pulse: the schedule is not the trim
+  scheduled.apply_controls(t_s);
+  const dyn::Controls schedule = scheduled.fleet().controls(0);
+  ASSERT_NE(schedule.elevator, flight.trim_controls(0).elevator);
+
+  const dyn::Controls live{.elevator = -0.4, .aileron = 0.25, .rudder = -0.1, .throttle = 0.9};
+  flight.set_live_controls(0, live);
+  flight.apply_controls(t_s);
+  const dyn::Controls flown = flight.fleet().controls(0);
+  EXPECT_EQ(flown.elevator, live.elevator);
+  EXPECT_EQ(flown.aileron, live.aileron);
+  EXPECT_EQ(flown.rudder, live.rudder);
+  EXPECT_EQ(flown.throttle, live.throttle);
+
+  flight.set_live_controls(0, std::nullopt);
+  flight.apply_controls(t_s);
+  EXPECT_EQ(flight.fleet().controls(0).elevator, schedule.elevator);
+  EXPECT_EQ(flight.fleet().controls(0).throttle, schedule.throttle);
+}
+
+TEST(LiveControls, WithoutAScheduleTheAircraftHoldsItsTrimAgain) {
+  config::Exercise exercise =
+      config::load_exercise(DISNODE_SOURCE_DIR "/config/exercises/a4_solo.toml");
+  exercise.aircraft[0].controls_path.clear();
+  LocalFlight flight(exercise, dyn::OrientationMethod::quaternion);
+  flight.set_live_controls(
+      0, dyn::Controls{.elevator = 0.5, .aileron = 0, .rudder = 0, .throttle = 0.1});
+  flight.apply_controls(1.0);
+  EXPECT_EQ(flight.fleet().controls(0).elevator, 0.5);
+  flight.set_live_controls(0, std::nullopt);
+  flight.apply_controls(2.0);
+  EXPECT_EQ(flight.fleet().controls(0).elevator, flight.trim_controls(0).elevator);
+  EXPECT_EQ(flight.fleet().controls(0).throttle, flight.trim_controls(0).throttle);
+}
+
+}  // namespace
+}  // namespace disnode::node
