@@ -3,8 +3,9 @@
 port, for 7 s. Exercise 1's two nodes must see each other (the control, its counter checked the
 same way), nobody may see across the exercises, and each node's `foreign` counter must count the
 other exercise's PDUs that reached it while it ran: at least those the others sent (their
-events.csv) between its first and last frame, at most those sent from a second before its start
-to its end.
+events.csv) between its first frame and 0.1 s before its end, at most those sent from a second
+before its start to 0.1 s after its end (the socket is read until it closes, a little after the
+end time is taken).
 """
 
 import harness
@@ -12,7 +13,7 @@ from harness import EXERCISES, entity_key
 
 DURATION_S = 7.0  # past 5 s, when node_a's pitch doublet makes it send often
 START_SLACK_S = 1.0  # the socket opens before the first frame, by at most this
-END_MARGIN_S = 0.1  # PDUs sent this close to a node's last frame may come after it
+END_MARGIN_S = 0.1  # PDUs sent this close to a node's end may be counted or not
 EXERCISE = {"a": 2, "b": 1, "c": 1}  # exercise_id of node_a, node_b, node_c
 
 
@@ -26,7 +27,8 @@ def check_counted(checks, name, counter, node, senders):
     """node's summary counter against what the senders sent while node listened."""
     s = node.summary()
     low = sent_between(senders, s["start_unix_s"], s["end_unix_s"] - END_MARGIN_S)
-    high = sent_between(senders, s["start_unix_s"] - START_SLACK_S, s["end_unix_s"])
+    high = sent_between(senders, s["start_unix_s"] - START_SLACK_S,
+                        s["end_unix_s"] + END_MARGIN_S)
     checks.check(s["dropped"] == 0 and 0 < low <= s[counter] <= high,
                  f"{name}: '{counter}' counts the PDUs of the others it heard",
                  f"{s[counter]} in [{low}, {high}], dropped {s['dropped']}")

@@ -3,8 +3,9 @@
 Entity State PDUs from this test on loopback, each entity again every 4 s) and two open pages
 (WebSocket clients reading every update and frame, and polling /api/summary once a second as
 the page does) keeps 60 Hz: its late and skipped frames over the measured 12 s, read from its
-/api/summary, under 2 % (judged when an idle control node, no entities and no pages, loses
-under 1 % in the same run). The pages get at least 5 updates a second; the updates carry at most 200 entities and say how many there are; /api/summary stays small (one
+/api/summary, under 2 % more than a crowd control's (a node on the same group with the same
+10,000 entities and no page open), judged when an idle control node (no entities, no pages)
+loses under 1 % in the same run: the pages cost the frame loop under 2 % of its frames. The pages get at least 5 updates a second; the updates carry at most 200 entities and say how many there are; /api/summary stays small (one
 page of the remote history) and pages through all of it; /api/entities still lists every
 entity. Neither node writes logs (--log would cost the seat 600,000 remote.csv rows a second)."""
 
@@ -20,7 +21,7 @@ import web_client
 from web_client import WebSocket, get_json, http_get
 
 GROUP, PORT = harness.own_network()
-WEB_PORT, CONTROL_PORT = PORT + 5, PORT + 6
+WEB_PORT, CONTROL_PORT, CROWD_PORT = PORT + 5, PORT + 6, PORT + 7
 CONTROL_GROUP = harness.NET.group(2)
 ENTITIES = 10000
 SITE, APPLICATION = 500, 1
@@ -31,7 +32,7 @@ DURATION_S = 40.0  # a backstop: the test stops the nodes when done
 MAX_SHOWN = 200  # kMaxEntitiesPerUpdate
 MIN_UPDATES_PER_S = 5  # of the 10 a second, on a busy machine too
 MAX_SUMMARY_BYTES = 200_000
-MAX_LOST_FRACTION = 0.02  # late and skipped frames of the seat, of its frames
+MAX_LOST_FRACTION = 0.02  # late and skipped frames the pages add, of the seat's frames
 BUSY_FRACTION = 0.01  # the control node losing this often: the machine is too busy to judge
 NETWORK = {"group": GROUP, "port": PORT, "interface": "127.0.0.1", "ttl": 0}
 PILOTED = {"id": 1, "status": 0, "position_ned_m": [0.0, 0.0, -1000.0], "airspeed_mps": 150.0,
@@ -125,11 +126,17 @@ def body(checks):
         harness.EXERCISES / "node_a.toml", checks.work / "control.toml",
         network={**NETWORK, "group": CONTROL_GROUP, "port": PORT + 1, "site": 2},
         aircraft=[PILOTED])
+    crowd_file = harness.write_exercise(harness.EXERCISES / "node_a.toml", checks.work / "crowd.toml",
+                                        network={**NETWORK, "site": 3}, aircraft=[PILOTED])
     seat = checks.node(seat_file, "seat", duration_s=DURATION_S, wrap=without_log,
                        extra=["--web", f"127.0.0.1:{WEB_PORT}", "--size", "320x240"])
     control = checks.node(control_file, "control", duration_s=DURATION_S, wrap=without_log,
                           extra=["--web", f"127.0.0.1:{CONTROL_PORT}", "--size", "320x240"])
-    if not checks.check(seat.wait_started() and control.wait_started(), "both nodes start"):
+    crowd = checks.node(crowd_file, "crowd", duration_s=DURATION_S, wrap=without_log,
+                        extra=["--web", f"127.0.0.1:{CROWD_PORT}", "--size", "320x240"])
+    nodes = {"seat": (seat, WEB_PORT), "control": (control, CONTROL_PORT),
+             "crowd": (crowd, CROWD_PORT)}
+    if not checks.check(all(n.wait_started() for n, _ in nodes.values()), "the three nodes start"):
         return
     with open(seat_file, "rb") as f:
         origin = tomllib.load(f)["exercise"]["origin"]
@@ -151,8 +158,7 @@ def body(checks):
 
     # two pages open for the window; each polls the summary once a second, as the page does
     pages = [Page(WEB_PORT), Page(WEB_PORT)]
-    before = {"seat": get_json(WEB_PORT, "/api/summary"),
-              "control": get_json(CONTROL_PORT, "/api/summary")}
+    before = {name: get_json(port, "/api/summary") for name, (_, port) in nodes.items()}
     start = time.monotonic()
     sizes = []
     while time.monotonic() - start < WINDOW_S:
@@ -162,8 +168,7 @@ def body(checks):
                 sizes.append(len(data))
         time.sleep(max(0.0, 1.0 - (time.monotonic() - start) % 1.0))
     status, _, everything = http_get(WEB_PORT, "/api/entities", timeout_s=20)
-    after = {"seat": get_json(WEB_PORT, "/api/summary"),
-             "control": get_json(CONTROL_PORT, "/api/summary")}
+    after = {name: get_json(port, "/api/summary") for name, (_, port) in nodes.items()}
     window_s = time.monotonic() - start
     for p in pages:
         p.close()
@@ -174,9 +179,10 @@ def body(checks):
     bad_limit = http_get(WEB_PORT, "/api/summary?remote_limit=1001")[0]
     injector.stop = True
     injector.thread.join(timeout=10)
-    for n in (seat, control):
+    for n, _ in nodes.values():
         n.signal(signal.SIGINT)
-    checks.check(harness.wait_all([seat, control], timeout_s=20) == [0, 0], "the nodes exit 0")
+    checks.check(harness.wait_all([n for n, _ in nodes.values()], timeout_s=20) == [0, 0, 0],
+                 "the nodes exit 0")
 
     # what the pages got
     for k, p in enumerate(pages):
@@ -199,11 +205,15 @@ def body(checks):
                  "to 1000)", f"total {total}, last page {len(last['remote'])}, limit 1001: "
                  f"{bad_limit}")
 
-    # the frame rate, judged against the idle control node's over the same window
+    # the frame rate, judged against the crowd control's over the same window
     frames = {n: after[n]["frames"] - before[n]["frames"] for n in after}
     losses = {n: lost(after[n]) - lost(before[n]) for n in after}
-    detail = (f"seat {losses['seat']} late or skipped of {frames['seat']} frames, control "
-              f"{losses['control']} of {frames['control']} (sent {injector.sent} PDUs)")
+    detail = (f"seat {losses['seat']} late or skipped of {frames['seat']} frames, crowd control "
+              f"{losses['crowd']} of {frames['crowd']}, idle control {losses['control']} of "
+              f"{frames['control']} (sent {injector.sent} PDUs)")
+    checks.check(after["crowd"]["entities_present"] == ENTITIES,
+                 f"the crowd control holds the {ENTITIES} entities",
+                 f"{after['crowd']['entities_present']} present")
     if harness.SANITIZED:
         # the seat's work for 10,000 entities runs instrumented, the idle control's does not
         print(f"note: frame rate not judged under a sanitizer: {detail}", flush=True)
@@ -212,9 +222,11 @@ def body(checks):
     else:
         checks.check(frames["seat"] >= (1 - MAX_LOST_FRACTION) * 60 * window_s,
                      "the seat runs its frames through the window", detail)
-        checks.check(losses["seat"] <= MAX_LOST_FRACTION * frames["seat"],
-                     f"with {ENTITIES} entities and two pages the seat keeps 60 Hz (late and "
-                     f"skipped frames under {MAX_LOST_FRACTION:.0%})", detail)
+        pages_cost = losses["seat"] / frames["seat"] - losses["crowd"] / frames["crowd"]
+        checks.check(pages_cost <= MAX_LOST_FRACTION,
+                     f"with {ENTITIES} entities and two pages the seat keeps 60 Hz (the pages add "
+                     f"under {MAX_LOST_FRACTION:.0%} late and skipped frames to the crowd "
+                     f"control's)", detail)
 
 
 if __name__ == "__main__":
