@@ -96,4 +96,5 @@ endif()
 # the Debian package: made by cpack, unpacked with dpkg -x, its program run from there
 add_test(NAME package.deb COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/consumer/deb_test.py
          --build ${CMAKE_BINARY_DIR} --disnode $<TARGET_FILE:disnode>)
-set_tests_properties(package.deb PROPERTIES TIMEOUT 600)
+# label `package`: what it checks is the packaging, not code a sanitizer would see
+set_tests_properties(package.deb PROPERTIES TIMEOUT 600 LABELS package)

@@ -13,12 +13,13 @@ foreach(test IN LISTS integration_tests)
     TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS integration)
 endforeach()
 
-# The web seat in Firefox ESR too (web_browser_test.py drives Chromium by default)
+# The web seat in Firefox ESR too (web_browser_test.py drives Chromium by default); label
+# `second_browser`: the server's side of it is the Chromium test's, so the sanitizer runs skip it
 add_test(NAME integration.web_firefox
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/web_browser_test.py --disnode $<TARGET_FILE:disnode>
           --browser firefox)
 set_tests_properties(integration.web_firefox PROPERTIES
-  TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS integration)
+  TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS "integration;second_browser")
 
 # The node on a LAN: workstations as network namespaces of the test's own on one bridge, with
 # addresses in 198.18.0.0/24 (netns.py), removed when the test ends. Label `lan`; skipped (77)
