@@ -16,7 +16,7 @@ namespace {
 constexpr double kCheckPointTolM = 1e-3;
 constexpr double kCheckAngleTolDeg = 6e-4;
 
-// round trips: the issue asks for 1e-9 rad and 1e-4 m; the iteration does far better
+// round trips: the goal is 1e-9 rad and 1e-4 m; the iteration does far better
 constexpr double kRoundTripAngleTolRad = 1e-12;
 constexpr double kRoundTripHeightTolM = 1e-6;
 constexpr double kRoundTripPointTolM = 1e-6;
@@ -27,7 +27,7 @@ constexpr double kAttitudeTolRad = 1e-12;
 // Euler angles at (or within 1e-8 of) gimbal lock carry ~1e-8 rad whichever way they are read
 constexpr double kNearLockTolRad = 1e-7;
 
-// the issue's default exercise origin, the Naval Postgraduate School
+// the default exercise origin (config/exercise.hpp), the Naval Postgraduate School
 const Geodetic kNps{36.597 * kRadPerDeg, -121.874 * kRadPerDeg, 0.0};
 
 double angle_difference(double a_rad, double b_rad) {
