@@ -349,11 +349,7 @@ void read_network(TableReader& table, Context& context) {
   n.loop = table.boolean("loop").value_or(n.loop);
   if (auto peers = table.strings("peers")) {
     for (Text& peer : *peers) {
-      const auto colon = peer.value.rfind(':');
-      const auto port = colon == std::string::npos
-                            ? std::nullopt
-                            : parse_integer(std::string_view(peer.value).substr(colon + 1));
-      if (colon == 0 || !port || *port < 1 || *port > 65535) {
+      if (!split_host_port(peer.value)) {
         fail_expected(peer.where, peer.path, "\"address:port\" with a port in 1..65535",
                       in_quotes(peer.value, '\"'));
       }

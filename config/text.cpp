@@ -209,6 +209,17 @@ std::optional<long long> parse_integer(std::string_view token) {
   return value;
 }
 
+std::optional<HostPort> split_host_port(std::string_view text) {
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string_view::npos || colon == 0) return std::nullopt;
+  const std::string_view port_text = text.substr(colon + 1);
+  unsigned port = 0;
+  const char* end = port_text.data() + port_text.size();
+  const auto [next, ec] = std::from_chars(port_text.data(), end, port);
+  if (ec != std::errc{} || next != end || port < 1 || port > 65535) return std::nullopt;
+  return HostPort{text.substr(0, colon), static_cast<std::uint16_t>(port)};
+}
+
 std::string describe_integer(long long low, long long high) {
   if (high == std::numeric_limits<long long>::max()) {
     return "an integer >= " + std::to_string(low);

@@ -111,6 +111,17 @@ std::optional<double> parse_number(std::string_view token);
 // The whole token as a decimal integer ("42", "-1"); nullopt for anything else ("1.0" too).
 std::optional<long long> parse_integer(std::string_view token);
 
+// An address as people write one, "HOST:PORT": the host as written and the port.
+struct HostPort {
+  std::string_view host;
+  std::uint16_t port = 0;
+};
+
+// The text split at its last colon into a host of at least one character and a port of decimal
+// digits in 1..65535 ("127.0.0.1:3000", "localhost:80"); nullopt for anything else (no colon,
+// an empty host, port 0 or 65536, a sign, other characters). The host is not checked.
+std::optional<HostPort> split_host_port(std::string_view text);
+
 // "an integer in 1..65534", "an integer >= 0".
 std::string describe_integer(long long low, long long high);
 

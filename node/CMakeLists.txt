@@ -1,6 +1,6 @@
 # The node and the commands that `disnode` runs, one folder (and one library) per job:
 #   io/     files and processes: CSV and JSON text, child processes, the input error
-#   net/    the wire: multicast sockets and pcap files
+#   net/    the wire: multicast sockets, addresses, the tools' event loop, pcap files
 #   live/   the networked node: its frame loop, local flight, logs, world view and pictures
 #   web/    the web seat: HTTP, WebSocket and the page
 #   sweep/  network-load experiments: the grid, the simulated network, the report

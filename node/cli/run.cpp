@@ -1,11 +1,8 @@
 #include "node/cli/run.hpp"
 
-#include <signal.h>
 #include <spdlog/spdlog.h>
-#include <time.h>
 
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <chrono>
 #include <cmath>
@@ -17,6 +14,8 @@
 #include "config/text.hpp"
 #include "dynamics/error.hpp"
 #include "node/live/snapshot.hpp"
+#include "node/net/event_loop.hpp"
+#include "node/net/unix_clock.hpp"
 
 namespace disnode::node {
 
@@ -29,22 +28,16 @@ using Clock = asio::steady_timer::clock_type;  // CLOCK_MONOTONIC
 // machine's hiccup); after a longer one it skips to the present.
 constexpr double kCatchUpS = 0.1;
 
-double unix_now_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // The node's event loop: one io_context on this thread with the frame timer, the DIS socket's
-// readiness and SIGINT/SIGTERM; more sockets and servers can join it. Frame k is due at
-// start + k dt on the monotonic clock and stamped start_unix + k dt.
+// readiness and SIGINT/SIGTERM (StopSignals, as the tools have); more sockets and servers can
+// join it. Frame k is due at start + k dt on the monotonic clock and stamped start_unix + k dt.
 class FrameLoop {
  public:
   FrameLoop(asio::io_context& io, Node& node, std::optional<double> duration_s)
       : io_(io),
         node_(node),
         timer_(io),
-        signals_(io, SIGINT, SIGTERM),
+        signals_(io),
         dt_s_(node.frame_step_s()),
         last_frame_(
             duration_s ? static_cast<std::uint64_t>(std::llround(*duration_s / node.frame_step_s()))
@@ -56,16 +49,11 @@ class FrameLoop {
     start_ = Clock::now();
     start_unix_s_ = unix_now_s();
     unix_s_ = start_unix_s_;
-    signals_.async_wait([this](const boost::system::error_code& ec, int signal) {
-      if (ec) return;
-      signal_ = signal;
-      stop();
-    });
     // the first frame starts the clocks of the node's tables; datagrams are taken after it
     on_frame_due(0);
     wait_for_datagrams();
     io_.run();
-    return signal_;
+    return signals_.signal();
   }
 
   double last_unix_s() const { return unix_s_; }
@@ -129,7 +117,6 @@ class FrameLoop {
   void stop() {
     stopped_ = true;
     timer_.cancel();
-    signals_.cancel();
     node_.transport().cancel();
     io_.stop();  // and whatever else is on the loop (the web seat)
   }
@@ -137,14 +124,13 @@ class FrameLoop {
   asio::io_context& io_;
   Node& node_;
   asio::steady_timer timer_;
-  asio::signal_set signals_;
+  StopSignals signals_;  // a signal stops io_ at once
   double dt_s_;
   std::uint64_t last_frame_;
   Clock::time_point start_;
   double start_unix_s_ = 0, unix_s_ = 0;
   std::uint64_t last_run_ = 0, next_frame_ = 0;
   bool ran_ = false, stopped_ = false;
-  int signal_ = 0;
 };
 
 }  // namespace

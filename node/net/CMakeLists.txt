@@ -1,2 +1,3 @@
-# The wire: multicast UDP sockets (Boost.Asio), pcap files, the stop signal
+# The wire: multicast UDP sockets (Boost.Asio), addresses, the tools' event loop (stop signals,
+# listening), the UNIX clock, pcap files
 disnode_room(net PUBLIC disnode::config disnode::dynamics Boost::system PRIVATE PkgConfig::PCAP)

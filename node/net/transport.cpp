@@ -7,11 +7,11 @@
 
 #include <boost/asio/ip/multicast.hpp>
 #include <cerrno>
-#include <charconv>
 #include <climits>
 #include <cstring>
 #include <optional>
-#include <string_view>
+
+#include "node/net/address.hpp"
 
 namespace disnode::node {
 
@@ -105,25 +105,16 @@ sockaddr_in make_sockaddr(address_v4 address, int port) {
 
 // A unicast peer "a.b.c.d:port"; throws when the text is anything else.
 sockaddr_in parse_peer(const std::string& text) {
-  const std::size_t colon = text.rfind(':');
-  const std::optional<address_v4> host =
-      colon == std::string::npos ? std::nullopt : parse_ipv4(text.substr(0, colon));
-  int port = 0;
-  if (host) {
-    const std::string_view port_text = std::string_view(text).substr(colon + 1);
-    const char* const last = port_text.data() + port_text.size();
-    const auto [end, ec] = std::from_chars(port_text.data(), last, port);
-    if (ec != std::errc{} || end != last) port = 0;
-  }
-  if (!host || port < 1 || port > 65535) {
+  const std::optional<udp::endpoint> peer = parse_ipv4_endpoint(text);
+  if (!peer) {
     throw TransportError("peer '" + text +
                          "' is not host:port with a numeric IPv4 host and a port from 1 to 65535");
   }
   // a group address here would leave by the default route, not the interface: refuse it
-  if (host->is_multicast()) {
+  if (peer->address().is_multicast()) {
     throw TransportError("peer '" + text + "' is a multicast address: use the multicast mode");
   }
-  return make_sockaddr(*host, port);
+  return make_sockaddr(peer->address().to_v4(), peer->port());
 }
 
 // Whether fd became ready for `events` (POLLIN, POLLOUT) within the timeout.

@@ -49,7 +49,7 @@ struct TransportSettings {
   std::string interface = "127.0.0.1";  // an IPv4 address of a local interface, or its name
   int ttl = 0;                          // multicast hops, 0..255; 0 keeps datagrams on this host
   bool loop = true;  // multicast: IP_MULTICAST_LOOP; no effect on lo, which delivers to all anyway
-  std::vector<std::string> peers;  // unicast only: "a.b.c.d:port" numeric IPv4
+  std::vector<std::string> peers;  // unicast only: "a.b.c.d:port" numeric IPv4 (address.hpp)
   std::size_t receive_buffer_bytes = std::size_t{4} << 20;  // SO_RCVBUF request
 };
 
@@ -85,7 +85,8 @@ class Transport {
   // whose handlers await its readiness; throws TransportError.
   Transport(boost::asio::io_context& io, const TransportSettings& settings);
 
-  // The same on an event loop of the transport's own, for tools and tests that poll the socket.
+  // The same on an event loop of the transport's own, for programs and tests that read the
+  // socket synchronously (wait_readable, receive_batch) rather than on an event loop.
   explicit Transport(const TransportSettings& settings);
 
   Transport(const Transport&) = delete;
@@ -110,7 +111,8 @@ class Transport {
   template <typename OnDatagram>
   std::size_t receive_all(OnDatagram&& on_datagram, std::size_t max_datagrams);
 
-  // Blocks until a datagram is waiting (true) or the timeout or a signal ends the wait (false).
+  // Blocks until a datagram is waiting (true) or the timeout or a signal ends the wait (false):
+  // for synchronous readers; on an event loop, async_wait_readable.
   bool wait_readable(std::chrono::nanoseconds timeout);
 
   // Blocks until the sending socket takes datagrams again (true) or the timeout or a signal

@@ -3,7 +3,6 @@
 #include <time.h>
 
 #include <Eigen/Core>
-#include <chrono>
 #include <cinttypes>
 #include <cstdio>
 #include <string>
@@ -15,19 +14,15 @@
 #include "dynamics/geodesy.hpp"
 #include "dynamics/units.hpp"
 #include "node/io/json_text.hpp"
-#include "node/net/listen.hpp"
-#include "node/net/pcap.hpp"
-#include "node/net/stop_signal.hpp"
+#include "node/net/address.hpp"
+#include "node/net/event_loop.hpp"
+#include "node/net/unix_clock.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/timestamp.hpp"
 
 namespace disnode::node {
 
 namespace {
-
-double unix_s_of(std::chrono::system_clock::time_point time) {
-  return std::chrono::duration<double>(time.time_since_epoch()).count();
-}
 
 // "HH:MM:SS.uuuuuu", UTC, of a UNIX time
 std::string time_of_day(double unix_s) {
@@ -39,12 +34,6 @@ std::string time_of_day(double unix_s) {
   std::snprintf(text, sizeof text, "%02d:%02d:%02d.%06ld", parts.tm_hour, parts.tm_min,
                 parts.tm_sec, micros);
   return text;
-}
-
-std::string source_of(const Datagram& datagram) {
-  const auto address = datagram.source.address().to_v4().to_bytes();
-  return to_string(
-      Ipv4Endpoint{{address[0], address[1], address[2], address[3]}, datagram.source.port()});
 }
 
 // One JSON line on standard output.
@@ -79,8 +68,8 @@ class Monitor {
 
   // prints one datagram and counts it
   void on_datagram(const Datagram& datagram) {
-    const double t_s = unix_s_of(datagram.received_at);
-    const std::string source = source_of(datagram);
+    const double t_s = unix_s(datagram.received_at);
+    const std::string source = to_string(to_ipv4_endpoint(datagram.source));
     const std::size_t size = datagram.bytes.size();
 
     // longer than the receive buffer: the decoder would see a cut PDU
@@ -120,7 +109,7 @@ class Monitor {
     const std::uint64_t dropped = transport_.counters().datagrams_dropped;
     const double pdus_per_s = static_cast<double>(interval_.pdus) / interval_s;
     const double bytes_per_s = static_cast<double>(interval_.bytes) / interval_s;
-    const double now_s = unix_s_of(std::chrono::system_clock::now());
+    const double now_s = unix_now_s();
     if (options_.json) {
       print_json({{"kind", "summary"},
                   {"t", now_s},
@@ -275,14 +264,15 @@ class Monitor {
 }  // namespace
 
 int inspect(const InspectOptions& options) {
-  Transport transport(options.network);
-  install_stop_handlers();
+  boost::asio::io_context io;
+  Transport transport(io, options.network);
+  const StopSignals signals(io);
   std::fprintf(stderr, "inspect: listening on %s:%d via %s\n", options.network.group.c_str(),
                options.network.port, transport.interface_address().to_string().c_str());
 
   Monitor monitor(options, transport);
   const double listened_s = listen(
-      transport, options.duration_s, [&](const Datagram& d) { monitor.on_datagram(d); },
+      io, transport, options.duration_s, [&](const Datagram& d) { monitor.on_datagram(d); },
       [&](double interval_s) { monitor.on_second(interval_s); });
   monitor.on_end(listened_s);
   return 0;

@@ -24,6 +24,8 @@
 #include "node/io/usage_error.hpp"
 #include "node/live/node.hpp"
 #include "node/live/snapshot.hpp"
+#include "node/net/address.hpp"
+#include "node/net/unix_clock.hpp"
 #include "node/web/web_page/index.html.hpp"
 #include "node/web/web_page/map.js.hpp"
 #include "node/web/web_page/pilot.js.hpp"
@@ -48,10 +50,6 @@ constexpr int kJpegQuality = 80;
 constexpr std::string_view kTokenCookie = "disnode_token";
 constexpr int kSendBufferBytes = 256 * 1024;  // per WebSocket: about half a second of frames
 constexpr double kMaxAcceptBackoffS = 1.0;    // waiting to accept again, when descriptors ran out
-
-double unix_now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 std::chrono::steady_clock::duration seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -406,20 +404,15 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 };
 
 void parse_web_address(const std::string& text, WebOptions& options) {
-  const std::size_t colon = text.rfind(':');
-  const std::string address = colon == std::string::npos ? "127.0.0.1" : text.substr(0, colon);
-  const std::string port = colon == std::string::npos ? text : text.substr(colon + 1);
-  unsigned value = 0;
-  const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), value);
-  boost::system::error_code address_ec;
-  asio::ip::make_address_v4(address, address_ec);
-  if (ec != std::errc{} || end != port.data() + port.size() || value < 1 || value > 65535 ||
-      address_ec) {
+  // a port alone is on loopback
+  const std::optional<asio::ip::udp::endpoint> endpoint =
+      parse_ipv4_endpoint(text.find(':') == std::string::npos ? "127.0.0.1:" + text : text);
+  if (!endpoint) {
     throw UsageError("--web: expected [ADDRESS:]PORT, an IPv4 address and a port 1..65535, got " +
                      config::in_quotes(text));
   }
-  options.address = address;
-  options.port = static_cast<std::uint16_t>(value);
+  options.address = endpoint->address().to_string();
+  options.port = endpoint->port();
 }
 
 void check_web_access(const WebOptions& options) {

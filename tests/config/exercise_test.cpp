@@ -424,6 +424,13 @@ INSTANTIATE_TEST_SUITE_P(
                     "network.peers[1]: expected \"address:port\" with a port in 1..65535, got "
                     "\"localhost\""},
         BadExercise{"[network]\nmode = \"unicast\"\npeers = [\":3001\"]\n", 5, "got \":3001\""},
+        BadExercise{"[network]\nmode = \"unicast\"\npeers = [\"127.0.0.1:0\"]\n", 5,
+                    "network.peers[0]: expected \"address:port\" with a port in 1..65535, got "
+                    "\"127.0.0.1:0\""},
+        BadExercise{"[network]\nmode = \"unicast\"\npeers = [\"127.0.0.1:65536\"]\n", 5,
+                    "got \"127.0.0.1:65536\""},
+        BadExercise{"[network]\nmode = \"unicast\"\npeers = [\"127.0.0.1:30x\"]\n", 5,
+                    "got \"127.0.0.1:30x\""},
         BadExercise{"[network]\ngroup = \"\"\n", 4, "network.group: expected an address"},
         BadExercise{"[network]\nttl = 256\n", 4, "network.ttl: expected an integer in 0..255"},
         BadExercise{"[network]\nloop = \"yes\"\n", 4, "network.loop: expected true or false"},

@@ -1,6 +1,6 @@
-// Tests of config/text.hpp's input files and printable(): only regular files of a bounded size
-// are read, at once (a FIFO, a device or a symlink loop never blocks or runs on), and outside
-// text comes out escaped and cut.
+// Tests of config/text.hpp's input files, printable() and split_host_port(): only regular files
+// of a bounded size are read, at once (a FIFO, a device or a symlink loop never blocks or runs
+// on), outside text comes out escaped and cut, and "HOST:PORT" is split or refused.
 
 #include "config/text.hpp"
 
@@ -79,6 +79,29 @@ TEST(Printable, CutsLongTextAndSaysHowLongItWas) {
 
 TEST(Printable, InQuotesUsesIt) {
   EXPECT_EQ(in_quotes("\x1b]0;pwned\x07"), "'\\x1b]0;pwned\\x07'");
+}
+
+TEST(SplitHostPort, SplitsAtTheLastColon) {
+  const auto plain = split_host_port("127.0.0.1:3000");
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->host, "127.0.0.1");
+  EXPECT_EQ(plain->port, 3000);
+  const auto named = split_host_port("localhost:65535");
+  ASSERT_TRUE(named);
+  EXPECT_EQ(named->host, "localhost");
+  EXPECT_EQ(named->port, 65535);
+  const auto colons = split_host_port("a:b:1");
+  ASSERT_TRUE(colons);
+  EXPECT_EQ(colons->host, "a:b");
+  EXPECT_EQ(colons->port, 1);
+}
+
+TEST(SplitHostPort, RefusesNoPortAnEmptyHostAndPortsOutOfRange) {
+  for (const std::string_view bad :
+       {"", ":", "localhost", "localhost:", ":3000", "h:0", "h:65536", "h:4294967296", "h:-1",
+        "h:+80", "h:80x", "h: 80", "h:0x50", "h:8.0"}) {
+    EXPECT_EQ(split_host_port(bad), std::nullopt) << "'" << bad << "'";
+  }
 }
 
 }  // namespace

@@ -29,6 +29,7 @@
 #include "dynamics/units.hpp"
 #include "node/net/pcap.hpp"
 #include "node/net/transport.hpp"
+#include "node/net/unix_clock.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/timestamp.hpp"
 #include "tests/node/command.hpp"
@@ -42,7 +43,8 @@ using disnode::testing::own_group;
 using disnode::testing::own_port;
 using disnode::testing::run_disnode;
 
-constexpr double kSpacingTolS = 0.030;          // replay: arrival spacing vs recorded spacing
+constexpr double kGapTolFraction = 0.3;         // replay: arrival gap vs recorded gap / speed
+constexpr double kStopLateS = 1.0;              // a tool's end after its duration or a signal
 constexpr double kClockTolS = 0.050;            // record: kernel stamp vs the sender's clock
 constexpr double kLatLonTolDeg = 1e-8;          // inspect prints 9 decimals
 constexpr double kAltitudeTolM = 1e-3;          // inspect prints 4 decimals
@@ -70,12 +72,8 @@ std::string group_args(const std::string& group, int port) {
   return " --group " + group + " --port " + std::to_string(port) + " --interface 127.0.0.1";
 }
 
-double unix_now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-double unix_s_of(std::chrono::system_clock::time_point time) {
-  return std::chrono::duration<double>(time.time_since_epoch()).count();
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // A scratch directory of the test, removed at the end.
@@ -212,7 +210,7 @@ std::vector<std::pair<std::vector<std::byte>, double>> receive_all(Transport& tr
     transport.receive_all(
         [&](const Datagram& d) {
           received.emplace_back(std::vector<std::byte>(d.bytes.begin(), d.bytes.end()),
-                                unix_s_of(d.received_at));
+                                unix_s(d.received_at));
         },
         kToolDrainCap);
   }
@@ -325,60 +323,120 @@ TEST(Record, SigintWritesEverythingReceived) {
   EXPECT_EQ(n, kCount);
 }
 
+TEST(Record, StopsAtItsDuration) {
+  const ScratchDir dir;
+  const std::filesystem::path out = dir / "quiet.pcap";
+  Child record("record --out " + out.string() + " --duration 1.5" +
+               group_args(own_group(12), own_port(12)));
+  ASSERT_TRUE(record.wait_for("record: capturing")) << record.text();
+  const auto listening = std::chrono::steady_clock::now();
+
+  // the notice comes after the start, so the rest of the 1.5 s is a little less than all of it
+  ASSERT_EQ(record.finish(), 0) << record.text();
+  const double waited_s = seconds_since(listening);
+  EXPECT_GT(waited_s, 1.5 - 0.1);
+  EXPECT_LT(waited_s, 1.5 + kStopLateS);
+  EXPECT_NE(
+      record.text().find("record: wrote 0 datagrams (0 bytes) to " + out.string() + " in 1.50 s"),
+      std::string::npos)
+      << record.text();
+  PcapRecord r;
+  EXPECT_FALSE(PcapReader(out).next(r));
+}
+
 // ---------------------------------------------------------------------------------------------
 // replay
 
-// Writes count records spacing_s apart; returns their payloads.
-std::vector<std::vector<std::byte>> write_spaced(const std::filesystem::path& path,
-                                                 std::size_t count, double spacing_s) {
+// Writes one record at each offset, s after the first's time; returns their payloads.
+std::vector<std::vector<std::byte>> write_at(const std::filesystem::path& path,
+                                             const std::vector<double>& offsets_s) {
   const Ipv4Endpoint source{{127, 0, 0, 1}, 3000};
   const Ipv4Endpoint destination{{239, 1, 2, 3}, 3000};
   constexpr double kFirstRecordS = 1.7e9;
   PcapWriter writer(path);
   std::vector<std::vector<std::byte>> payloads;
-  for (std::size_t k = 0; k < count; ++k) {
+  for (std::size_t k = 0; k < offsets_s.size(); ++k) {
     payloads.push_back(numbered_payload(k + 1));
-    writer.write(kFirstRecordS + spacing_s * static_cast<double>(k), source, destination,
-                 payloads.back());
+    writer.write(kFirstRecordS + offsets_s[k], source, destination, payloads.back());
   }
   return payloads;
 }
 
-// Replays a file of records recorded_spacing_s apart at a speed; they must arrive in order,
-// recorded_spacing_s / speed apart.
-void check_replay(const std::string& group, int port, double recorded_spacing_s, double speed) {
-  constexpr std::size_t kCount = 5;
+// Writes count records spacing_s apart; returns their payloads.
+std::vector<std::vector<std::byte>> write_spaced(const std::filesystem::path& path,
+                                                 std::size_t count, double spacing_s) {
+  std::vector<double> offsets_s;
+  for (std::size_t k = 0; k < count; ++k) offsets_s.push_back(spacing_s * static_cast<double>(k));
+  return write_at(path, offsets_s);
+}
+
+// Replays a file of records at these offsets at a speed; they must arrive in order, each gap
+// between two arrivals the gap between their recorded times (as PcapReader reads them back) /
+// speed, within kGapTolFraction of it.
+void check_replay(const std::string& group, int port, const std::vector<double>& offsets_s,
+                  double speed) {
   const ScratchDir dir;
   const std::filesystem::path file = dir / "spaced.pcap";
-  const std::vector<std::vector<std::byte>> payloads =
-      write_spaced(file, kCount, recorded_spacing_s);
+  const std::vector<std::vector<std::byte>> payloads = write_at(file, offsets_s);
+  std::vector<double> recorded_s;
+  PcapReader reader(file);
+  for (PcapRecord r; reader.next(r);) recorded_s.push_back(r.time_s);
+  ASSERT_EQ(recorded_s.size(), payloads.size());
 
   // the listener is joined before replay starts; its kernel stamps are the arrival times
   Transport listener(multicast(group, port));
   const auto replay = run_disnode("replay " + file.string() + group_args(group, port) +
                                   " --ttl 0 --speed " + std::to_string(speed));
   ASSERT_EQ(replay.status, 0) << replay.output;
-  EXPECT_NE(replay.output.find("sent " + std::to_string(kCount) + " datagrams"), std::string::npos)
+  EXPECT_NE(replay.output.find("sent " + std::to_string(payloads.size()) + " datagrams"),
+            std::string::npos)
       << replay.output;
 
-  const auto received = receive_all(listener, kCount);
-  ASSERT_EQ(received.size(), kCount);
-  const double expected_spacing_s = recorded_spacing_s / speed;
-  for (std::size_t k = 0; k < kCount; ++k) {
+  const auto received = receive_all(listener, payloads.size());
+  ASSERT_EQ(received.size(), payloads.size());
+  for (std::size_t k = 0; k < payloads.size(); ++k) {
     EXPECT_EQ(received[k].first, payloads[k]) << "datagram " << k;
     if (k > 0) {
-      EXPECT_NEAR(received[k].second - received[k - 1].second, expected_spacing_s, kSpacingTolS)
+      const double expected_gap_s = (recorded_s[k] - recorded_s[k - 1]) / speed;
+      EXPECT_NEAR(received[k].second - received[k - 1].second, expected_gap_s,
+                  kGapTolFraction * expected_gap_s)
           << "between datagrams " << k - 1 << " and " << k;
     }
   }
 }
 
 TEST(Replay, KeepsPayloadsOrderAndSpacing) {
-  check_replay(own_group(3), own_port(3), 0.100, 1.0);
+  check_replay(own_group(3), own_port(3), {0, 0.1, 0.2, 0.3, 0.4}, 1.0);
 }
 
 TEST(Replay, SpeedDividesTheSpacing) {
-  check_replay(own_group(4), own_port(4), 0.200, 2.0);
+  check_replay(own_group(4), own_port(4), {0, 0.2, 0.4, 0.6, 0.8}, 2.0);
+}
+
+TEST(Replay, KeepsIrregularRecordedGaps) {
+  // gaps of 100, 350, 150 and 450 ms, the first record not at a whole second
+  check_replay(own_group(10), own_port(10), {0.25, 0.35, 0.70, 0.85, 1.30}, 1.0);
+}
+
+TEST(Replay, SigintEndsItWithItsCounts) {
+  const std::string group = own_group(11);
+  const int port = own_port(11);
+  const ScratchDir dir;
+  const std::filesystem::path file = dir / "slow.pcap";
+  write_spaced(file, 3, 10.0);
+
+  // the first record goes at once, the second would 10 s later: the signal comes between
+  Transport listener(multicast(group, port));
+  Child replay("replay " + file.string() + group_args(group, port) + " --ttl 0");
+  ASSERT_GT(replay.pid(), 0);
+  ASSERT_EQ(receive_all(listener, 1).size(), 1u);
+  const auto signalled = std::chrono::steady_clock::now();
+  ASSERT_EQ(::kill(replay.pid(), SIGINT), 0);
+
+  ASSERT_EQ(replay.finish(), 0) << replay.text();
+  EXPECT_LT(seconds_since(signalled), kStopLateS);
+  EXPECT_NE(replay.text().find("replay: sent 1 datagram ("), std::string::npos) << replay.text();
+  EXPECT_NE(replay.text().find("0 send errors"), std::string::npos) << replay.text();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -594,6 +652,31 @@ TEST(Inspect, TextLinesAndExerciseFilter) {
   EXPECT_NE(text.find(" 2 PDUs, 147 B, 1 entity, 1 malformed, 1 foreign, 0 dropped"),
             std::string::npos)
       << text;
+}
+
+TEST(Inspect, SigintEndsItWithItsTotal) {
+  const std::string group = own_group(13);
+  const int port = own_port(13);
+  Child inspect("inspect" + group_args(group, port));
+  ASSERT_TRUE(inspect.wait_for("inspect: listening")) << inspect.text();
+
+  // no duration: two datagrams shown, then only the signal ends it
+  Transport sender(multicast(group, port));
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_FALSE(sender.send(std::vector<std::byte>(3, std::byte{0})));
+    ASSERT_TRUE(inspect.wait_for("malformed: shorter than the 12-byte header")) << inspect.text();
+  }
+  const auto signalled = std::chrono::steady_clock::now();
+  ASSERT_EQ(::kill(inspect.pid(), SIGINT), 0);
+
+  ASSERT_EQ(inspect.finish(), 0) << inspect.text();
+  EXPECT_LT(seconds_since(signalled), kStopLateS);
+  ASSERT_FALSE(inspect.lines().empty());
+  const std::string& total = inspect.lines().back();
+  EXPECT_EQ(total.rfind("== ", 0), 0u) << inspect.text();
+  EXPECT_NE(total.find(" s: 2 PDUs, 6 B, 0 entities, 2 malformed, 0 foreign, 0 dropped"),
+            std::string::npos)
+      << inspect.text();
 }
 
 // ---------------------------------------------------------------------------------------------

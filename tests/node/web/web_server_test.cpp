@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <string>
 
 #include "config/exercise.hpp"
 #include "node/io/usage_error.hpp"
@@ -34,9 +35,16 @@ TEST(WebAddress, PortAloneIsLoopback) {
 }
 
 TEST(WebAddress, RefusesWhatIsNoAddressAndPort) {
-  for (const char* bad : {"", ":", "0", "65536", "127.0.0.1:", "127.0.0.1:0", "x:80", "80x",
-                          "1.2.3:80", "256.1.1.1:80", "::1:80", "127.0.0.1:-5"}) {
-    EXPECT_THROW(parsed(bad), UsageError) << bad;
+  for (const std::string bad : {"", ":", "0", "65536", "127.0.0.1:", "127.0.0.1:0", "x:80", "80x",
+                                "1.2.3:80", "256.1.1.1:80", "::1:80", "127.0.0.1:-5"}) {
+    try {
+      parsed(bad);
+      ADD_FAILURE() << "'" << bad << "' was taken";
+    } catch (const UsageError& e) {
+      EXPECT_EQ(
+          std::string(e.what()),
+          "--web: expected [ADDRESS:]PORT, an IPv4 address and a port 1..65535, got '" + bad + "'");
+    }
   }
 }
 
