@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include <boost/asio/steady_timer.hpp>
-#include <cstring>
 #include <thread>
 #include <vector>
 
@@ -35,17 +34,13 @@ TransportSettings own_multicast(int k) {
   return settings;
 }
 
-// Datagram k: four bytes holding k.
+// Datagram k (below 256): one byte holding k.
 std::vector<std::byte> numbered(std::uint32_t k) {
-  std::vector<std::byte> bytes(sizeof k);
-  std::memcpy(bytes.data(), &k, sizeof k);
-  return bytes;
+  return {static_cast<std::byte>(k)};
 }
 
 std::uint32_t number_of(const Datagram& datagram) {
-  std::uint32_t k = 0;
-  std::memcpy(&k, datagram.bytes.data(), sizeof k);
-  return k;
+  return std::to_integer<std::uint32_t>(datagram.bytes.front());
 }
 
 double seconds_since(Clock::time_point start) {
