@@ -65,6 +65,16 @@ endif()
 if(NOT DISNODE_SANITIZE)
   add_subdirectory(dynamics/flight_csv)
 endif()
+# bench_dynamics_x86-64-v3: the dynamics benchmarks on the AVX2 clone of the kernel, whatever the
+# CPU has beyond it (flight_csv's objects of that clone come before the library's archive)
+if(DISNODE_BENCHMARKS AND TARGET flight_kernel_x86-64-v3)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/dynamics/*.cpp)
+  add_executable(bench_dynamics_x86-64-v3 ${sources} $<TARGET_OBJECTS:flight_kernel_x86-64-v3>)
+  target_link_libraries(bench_dynamics_x86-64-v3 PRIVATE disnode::dynamics
+    benchmark::benchmark_main)
+  target_compile_definitions(bench_dynamics_x86-64-v3 PRIVATE
+    DISNODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DISNODE_BENCH_KERNEL_ARCH="x86-64-v3")
+endif()
 if(DISNODE_CORE_ONLY)
   return()
 endif()

@@ -6,15 +6,33 @@
 
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "dynamics/atmosphere.hpp"
 #include "dynamics/fleet.hpp"
 #include "dynamics/model.hpp"
 #include "dynamics/orientation.hpp"
+#include "tests/bench/dynamics/plain_c_step.hpp"
 #include "tests/dynamics/a4_spec.hpp"
 
 namespace disnode::dyn {
 namespace {
+
+// the kernel clone these figures are of, in the report's context (scripts/bench --compare):
+// bench_dynamics_x86-64-v3 is built with the AVX2 clone forced, bench_dynamics runs the one the
+// loader picks for this CPU (the target_clones of dynamics/lanes.hpp choose as these tests do)
+const bool kKernelContext = [] {
+#if defined(DISNODE_BENCH_KERNEL_ARCH)
+  benchmark::AddCustomContext("kernel_isa", DISNODE_BENCH_KERNEL_ARCH " (forced)");
+#elif defined(__x86_64__) && !defined(DISNODE_PORTABLE_KERNEL)
+  benchmark::AddCustomContext("kernel_isa", __builtin_cpu_supports("x86-64-v4")   ? "x86-64-v4"
+                                            : __builtin_cpu_supports("x86-64-v3") ? "x86-64-v3"
+                                                                                  : "default");
+#else
+  benchmark::AddCustomContext("kernel_isa", "portable");
+#endif
+  return true;
+}();
 
 // a fleet of trimmed A-4s at 120-140 m/s with a little aileron and rudder, so that every term
 // of the model is live and the air is looked up again as they descend
@@ -61,6 +79,35 @@ void BM_AircraftStep(benchmark::State& state) {
   fly_frames(state, a4_fleet(static_cast<int>(state.range(0)), 0), 1.0 / 180, 1);
 }
 BENCHMARK(BM_AircraftStep)->Arg(1)->Arg(1000);
+
+// the baseline of BM_AircraftStep: the same aircraft and frames, stepped by the plain C
+// transcription of the same equations (plain_c_step.hpp); scripts/bench --compare prints the
+// ratio of the two
+void BM_PlainCStep(benchmark::State& state) {
+  const int count = static_cast<int>(state.range(0));
+  const Fleet fleet = a4_fleet(count, 0);
+  AircraftSpec spec = test::a4_spec();
+  spec.timestep_factor = 0;
+  const plain_c::Airframe airframe = plain_c::plain_airframe(spec);
+  std::vector<plain_c::Aircraft> start;
+  for (int k = 0; k < count; ++k) {
+    start.push_back(plain_c::plain_aircraft(spec, fleet.state(k), fleet.controls(k)));
+  }
+  std::vector<plain_c::Aircraft> aircraft = start;
+  const double frame_s = 1.0 / 180;
+  const int frames_per_run = static_cast<int>(10 / frame_s);
+  int frame = 0;
+  for (auto _ : state) {
+    if (++frame == frames_per_run) {
+      aircraft = start;
+      frame = 0;
+    }
+    plain_c::plain_frame(airframe, aircraft.data(), count, frame_s);
+    benchmark::DoNotOptimize(aircraft[0].u);
+  }
+  state.SetItemsProcessed(state.iterations() * count);
+}
+BENCHMARK(BM_PlainCStep)->Arg(1)->Arg(1000);
 
 // the same per sub-step in 60 Hz frames with the default timestep_factor 0.02 /(m/s), which at
 // 120-140 m/s gives 3 sub-steps a frame (Fig. 16)
