@@ -24,6 +24,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #if defined(__x86_64__) && !defined(DISNODE_PORTABLE_KERNEL)
 #define DISNODE_X86_KERNEL 1
@@ -41,11 +42,15 @@
 namespace disnode::dyn {
 
 // Aircraft per Lanes value: 8 doubles fill an AVX-512 register (two AVX2 registers, four SSE2
-// ones on the baseline); measured faster than 4 on this project's machines (docs/performance.md).
+// ones on the baseline); measured faster than 4 with AVX-512 (docs/performance.md).
 inline constexpr int kLanes = 8;
 
 // One double per aircraft.
 using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+// Half as many: one AVX2 register. The x86-64-v3 clone flies a batch of kLanes as two of these,
+// since its sixteen registers hold only eight Lanes values and the kernel spilt to the stack.
+using HalfLanes = double __attribute__((vector_size(kLanes / 2 * sizeof(double))));
 
 // Two numbers of one aircraft side by side, in one SSE2 register.
 using Pair = double __attribute__((vector_size(2 * sizeof(double))));
@@ -57,17 +62,30 @@ using LaneMask = std::int64_t __attribute__((vector_size(kLanes * sizeof(double)
 template <class T>
 using MaskOf = decltype(T{} < T{});
 
-// Aircraft in one value of type T.
+// Aircraft in one value of type T (number or condition).
 template <class T>
 inline constexpr int kLaneCount = 1;
 template <>
 inline constexpr int kLaneCount<Lanes> = kLanes;
+template <>
+inline constexpr int kLaneCount<LaneMask> = kLanes;
+template <>
+inline constexpr int kLaneCount<HalfLanes> = kLanes / 2;
+template <>
+inline constexpr int kLaneCount<MaskOf<HalfLanes>> = kLanes / 2;
+
+// Lanes or HalfLanes, and their conditions.
+template <class V>
+concept LaneVector = std::is_same_v<V, Lanes> || std::is_same_v<V, HalfLanes>;
+template <class M>
+concept LaneCondition = std::is_same_v<M, LaneMask> || std::is_same_v<M, MaskOf<HalfLanes>>;
 
 [[gnu::always_inline]] inline double sqrt_of(double x) {
   return std::sqrt(x);
 }
-[[gnu::always_inline]] inline Lanes sqrt_of(Lanes x) {
-  for (int i = 0; i < kLanes; ++i) x[i] = std::sqrt(x[i]);  // one vsqrtpd: needs -fno-math-errno
+template <LaneVector V>
+[[gnu::always_inline]] inline V sqrt_of(V x) {
+  for (int i = 0; i < kLaneCount<V>; ++i) x[i] = std::sqrt(x[i]);  // one vsqrtpd: -fno-math-errno
   return x;
 }
 
@@ -83,15 +101,17 @@ inline constexpr int kLaneCount<Lanes> = kLanes;
 [[gnu::always_inline]] inline double abs_of(double x) {
   return std::abs(x);
 }
-[[gnu::always_inline]] inline Lanes abs_of(Lanes x) {
-  return reinterpret_cast<Lanes>(reinterpret_cast<LaneMask>(x) & INT64_MAX);  // clears the sign
+template <LaneVector V>
+[[gnu::always_inline]] inline V abs_of(V x) {
+  return reinterpret_cast<V>(reinterpret_cast<MaskOf<V>>(x) & INT64_MAX);  // clears the sign
 }
 
 // The larger of a and b; b where they are unordered (as std::max(a, b) with a NaN a).
 [[gnu::always_inline]] inline double max_of(double a, double b) {
   return a < b ? b : a;
 }
-[[gnu::always_inline]] inline Lanes max_of(Lanes a, Lanes b) {
+template <LaneVector V>
+[[gnu::always_inline]] inline V max_of(V a, V b) {
   return a < b ? b : a;
 }
 
@@ -99,16 +119,18 @@ inline constexpr int kLaneCount<Lanes> = kLanes;
 [[gnu::always_inline]] inline double select(bool condition, double a, double b) {
   return condition ? a : b;
 }
-[[gnu::always_inline]] inline Lanes select(LaneMask condition, Lanes a, Lanes b) {
+template <LaneVector V>
+[[gnu::always_inline]] inline V select(MaskOf<V> condition, V a, V b) {
   return condition ? a : b;
 }
 
 [[gnu::always_inline]] inline bool all_of(bool condition) {
   return condition;
 }
-[[gnu::always_inline]] inline bool all_of(LaneMask condition) {
+template <LaneCondition M>
+[[gnu::always_inline]] inline bool all_of(M condition) {
   bool all = true;
-  for (int i = 0; i < kLanes; ++i) all = all && condition[i] != 0;
+  for (int i = 0; i < kLaneCount<M>; ++i) all = all && condition[i] != 0;
   return all;
 }
 
@@ -116,13 +138,15 @@ inline constexpr int kLaneCount<Lanes> = kLanes;
 [[gnu::always_inline]] inline double lane(double x, int) {
   return x;
 }
-[[gnu::always_inline]] inline double lane(Lanes x, int i) {
+template <LaneVector V>
+[[gnu::always_inline]] inline double lane(V x, int i) {
   return x[i];
 }
 [[gnu::always_inline]] inline bool lane(bool condition, int) {
   return condition;
 }
-[[gnu::always_inline]] inline bool lane(LaneMask condition, int i) {
+template <LaneCondition M>
+[[gnu::always_inline]] inline bool lane(M condition, int i) {
   return condition[i] != 0;
 }
 
@@ -130,7 +154,8 @@ inline constexpr int kLaneCount<Lanes> = kLanes;
 [[gnu::always_inline]] inline void set_lane(double& x, int, double value) {
   x = value;
 }
-[[gnu::always_inline]] inline void set_lane(Lanes& x, int i, double value) {
+template <LaneVector V>
+[[gnu::always_inline]] inline void set_lane(V& x, int i, double value) {
   x[i] = value;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <string_view>
 #include <utility>
 
 #include "dynamics/model_kernel.hpp"
@@ -14,92 +15,122 @@ using namespace kernel;
 
 namespace {
 
-// a Lanes value of f(0) .. f(kLanes - 1), built in registers
-template <class F, std::size_t... I>
-[[gnu::always_inline]] inline Lanes lanes_of(F f, std::index_sequence<I...>) {
-  return Lanes{f(static_cast<int>(I))...};
+// a value of lane type L of f(0) .. f(kLaneCount<L> - 1), built in registers
+template <class L, class F, std::size_t... I>
+[[gnu::always_inline]] inline L lanes_of(F f, std::index_sequence<I...>) {
+  return L{f(static_cast<int>(I))...};
 }
-template <class F>
-[[gnu::always_inline]] inline Lanes lanes_of(F f) {
-  return lanes_of(f, std::make_index_sequence<kLanes>{});
+template <class L, class F>
+[[gnu::always_inline]] inline L lanes_of(F f) {
+  return lanes_of<L>(f, std::make_index_sequence<kLaneCount<L>>{});
 }
 
-// the lanes of a batch: aircraft i in lane i, the first aircraft again in the spare lanes
+// the lanes of a group of a batch: aircraft first + i in lane i, the batch's first aircraft again
+// in the spare lanes
+template <class L>
 struct BatchLanes {
-  Vars<Lanes> x;
-  Inputs<Lanes> in;
-  Lanes h, substeps;
+  Vars<L> x;
+  Inputs<L> in;
+  L h, substeps;
 };
 
-[[gnu::always_inline]] inline BatchLanes load(const LaneBatch& batch, double frame_dt_s) {
-  const auto from = [&](int i) { return i < batch.count ? i : 0; };
+template <class L>
+[[gnu::always_inline]] inline BatchLanes<L> load(const LaneBatch& batch, int first,
+                                                 double frame_dt_s) {
+  const auto from = [&](int i) { return first + i < batch.count ? first + i : 0; };
   const auto state = [&](int i) -> const State& { return *batch.states[from(i)]; };
   const auto in = [&](int i) -> const FrameInputs& { return *batch.inputs[from(i)]; };
-  BatchLanes b;
-  b.x[kU] = lanes_of([&](int i) { return state(i).velocity_body_mps[0]; });
-  b.x[kV] = lanes_of([&](int i) { return state(i).velocity_body_mps[1]; });
-  b.x[kW] = lanes_of([&](int i) { return state(i).velocity_body_mps[2]; });
-  b.x[kP] = lanes_of([&](int i) { return state(i).body_rates_rps[0]; });
-  b.x[kQ] = lanes_of([&](int i) { return state(i).body_rates_rps[1]; });
-  b.x[kR] = lanes_of([&](int i) { return state(i).body_rates_rps[2]; });
-  b.x[kNorth] = lanes_of([&](int i) { return state(i).position_ned_m[0]; });
-  b.x[kEast] = lanes_of([&](int i) { return state(i).position_ned_m[1]; });
-  b.x[kDown] = lanes_of([&](int i) { return state(i).position_ned_m[2]; });
-  b.x[kRpm] = lanes_of([&](int i) { return state(i).rpm; });
-  b.x[kQ0] = lanes_of([&](int i) { return state(i).attitude[0]; });
-  b.x[kQ1] = lanes_of([&](int i) { return state(i).attitude[1]; });
-  b.x[kQ2] = lanes_of([&](int i) { return state(i).attitude[2]; });
-  b.x[kQ3] = lanes_of([&](int i) { return state(i).attitude[3]; });
-  b.x[kPsi] = b.x[kTheta] = b.x[kPhi] = Lanes{};  // the quaternion method holds the Euler angles
-  b.in.density_kgpm3 = lanes_of([&](int i) { return in(i).density_kgpm3; });
-  b.in.half_rho_area = lanes_of([&](int i) { return in(i).half_rho_area; });
-  b.in.engine_output_per_rpm = lanes_of([&](int i) { return in(i).engine_output_per_rpm; });
-  b.in.lift_elevator = lanes_of([&](int i) { return in(i).lift_elevator; });
-  b.in.drag_elevator = lanes_of([&](int i) { return in(i).drag_elevator; });
-  b.in.side_rudder = lanes_of([&](int i) { return in(i).side_rudder; });
-  b.in.roll_controls = lanes_of([&](int i) { return in(i).roll_controls; });
-  b.in.pitch_elevator = lanes_of([&](int i) { return in(i).pitch_elevator; });
-  b.in.yaw_controls = lanes_of([&](int i) { return in(i).yaw_controls; });
-  b.in.rpm_desired = lanes_of([&](int i) { return in(i).rpm_desired; });
-  b.substeps = lanes_of([&](int i) { return static_cast<double>(batch.substeps[from(i)]); });
+  BatchLanes<L> b;
+  b.x[kU] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[0]; });
+  b.x[kV] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[1]; });
+  b.x[kW] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[2]; });
+  b.x[kP] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[0]; });
+  b.x[kQ] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[1]; });
+  b.x[kR] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[2]; });
+  b.x[kNorth] = lanes_of<L>([&](int i) { return state(i).position_ned_m[0]; });
+  b.x[kEast] = lanes_of<L>([&](int i) { return state(i).position_ned_m[1]; });
+  b.x[kDown] = lanes_of<L>([&](int i) { return state(i).position_ned_m[2]; });
+  b.x[kRpm] = lanes_of<L>([&](int i) { return state(i).rpm; });
+  b.x[kQ0] = lanes_of<L>([&](int i) { return state(i).attitude[0]; });
+  b.x[kQ1] = lanes_of<L>([&](int i) { return state(i).attitude[1]; });
+  b.x[kQ2] = lanes_of<L>([&](int i) { return state(i).attitude[2]; });
+  b.x[kQ3] = lanes_of<L>([&](int i) { return state(i).attitude[3]; });
+  b.x[kPsi] = b.x[kTheta] = b.x[kPhi] = L{};  // the quaternion method holds the Euler angles
+  b.in.density_kgpm3 = lanes_of<L>([&](int i) { return in(i).density_kgpm3; });
+  b.in.half_rho_area = lanes_of<L>([&](int i) { return in(i).half_rho_area; });
+  b.in.engine_output_per_rpm = lanes_of<L>([&](int i) { return in(i).engine_output_per_rpm; });
+  b.in.lift_elevator = lanes_of<L>([&](int i) { return in(i).lift_elevator; });
+  b.in.drag_elevator = lanes_of<L>([&](int i) { return in(i).drag_elevator; });
+  b.in.side_rudder = lanes_of<L>([&](int i) { return in(i).side_rudder; });
+  b.in.roll_controls = lanes_of<L>([&](int i) { return in(i).roll_controls; });
+  b.in.pitch_elevator = lanes_of<L>([&](int i) { return in(i).pitch_elevator; });
+  b.in.yaw_controls = lanes_of<L>([&](int i) { return in(i).yaw_controls; });
+  b.in.rpm_desired = lanes_of<L>([&](int i) { return in(i).rpm_desired; });
+  b.substeps = lanes_of<L>([&](int i) { return static_cast<double>(batch.substeps[from(i)]); });
   b.h = frame_dt_s / b.substeps;
   return b;
 }
 
-// the aircraft of a batch, out of their lanes
-[[gnu::always_inline]] inline void store(const Vars<Lanes>& x, const LaneBatch& batch) {
-  for (int i = 0; i < batch.count; ++i) {
-    store_lane<OrientationMethod::quaternion>(x, i, *batch.states[i]);
+// advance_frame() for the aircraft first .. first + kLaneCount<L> - 1 of a batch (those it has);
+// bit first + i of the result is set when aircraft first + i stopped
+template <class L>
+[[gnu::always_inline]] inline unsigned advance_group(const Airframe& airframe,
+                                                     const LaneBatch& batch, int first,
+                                                     bool renormalise, double frame_dt_s) {
+  using Mask = MaskOf<L>;
+  const int count = std::min(kLaneCount<L>, batch.count - first);
+  BatchLanes<L> b = load<L>(batch, first, frame_dt_s);
+  const auto [fewest, most] =
+      std::minmax_element(batch.substeps + first, batch.substeps + first + count);
+  Mask flying = ~Mask{};  // every lane: none has stopped at a non-finite step
+  for (int step = 0; step < *most; ++step) {
+    const Vars<L> next =
+        heun_stepped<OrientationMethod::quaternion>(airframe, b.in, renormalise, b.h, b.x);
+    const Mask finite = all_finite<OrientationMethod::quaternion>(next);
+    if (step < *fewest && all_of(finite)) {
+      b.x = next;
+      continue;
+    }
+    // a lane keeps its state once its aircraft has had all its sub-steps, or has stopped
+    const Mask stepping = (static_cast<double>(step) < b.substeps) & flying;
+    flying &= finite | ~stepping;
+    for_each_var([&](auto k) { b.x[k] = select(stepping & finite, next[k], b.x[k]); });
   }
+  unsigned stopped = 0;
+  for (int i = 0; i < count; ++i) {
+    store_lane<OrientationMethod::quaternion>(b.x, i, *batch.states[first + i]);
+    stopped |= lane(flying, i) ? 0u : 1u << (first + i);
+  }
+  return stopped;
+}
+
+// whether this clone flies a batch as two HalfLanes groups: the x86-64-v3 one, whose sixteen
+// registers hold half the Lanes values of AVX-512's thirty-two (docs/performance.md)
+[[gnu::always_inline]] inline bool in_half_lanes() {
+#if !DISNODE_X86_KERNEL
+  return false;
+#elif defined(DISNODE_KERNEL_ARCH)
+  return std::string_view(DISNODE_KERNEL_ARCH) == "x86-64-v3";
+#else
+  // the loader's pick among the clones, made from the same CPU model data
+  return !__builtin_cpu_supports("x86-64-v4") && __builtin_cpu_supports("x86-64-v3");
+#endif
 }
 
 }  // namespace
 
 // on x86-64 built for x86-64-v4 (AVX-512: 32 registers, so fewer spills), x86-64-v3 (AVX2) and
 // the baseline, the loader picking what the CPU has; elsewhere once (dynamics/lanes.hpp).
-// Without contraction all give the same bits.
+// Without contraction all give the same bits, and so do one Lanes group and two HalfLanes ones:
+// every lane's arithmetic is its own.
 [[DISNODE_KERNEL_TARGETS]] unsigned advance_frame(const Airframe& airframe, const LaneBatch& batch,
                                                   bool renormalise, double frame_dt_s) {
   assert(batch.count >= 1 && batch.count <= kLanes);
-  BatchLanes b = load(batch, frame_dt_s);
-  const auto [fewest, most] = std::minmax_element(batch.substeps, batch.substeps + batch.count);
-  LaneMask flying = ~LaneMask{};  // every lane: none has stopped at a non-finite step
-  for (int step = 0; step < *most; ++step) {
-    const Vars<Lanes> next =
-        heun_stepped<OrientationMethod::quaternion>(airframe, b.in, renormalise, b.h, b.x);
-    const LaneMask finite = all_finite<OrientationMethod::quaternion>(next);
-    if (step < *fewest && all_of(finite)) {
-      b.x = next;
-      continue;
-    }
-    // a lane keeps its state once its aircraft has had all its sub-steps, or has stopped
-    const LaneMask stepping = (static_cast<double>(step) < b.substeps) & flying;
-    flying &= finite | ~stepping;
-    for_each_var([&](auto k) { b.x[k] = select(stepping & finite, next[k], b.x[k]); });
-  }
-  store(b.x, batch);
+  if (!in_half_lanes()) return advance_group<Lanes>(airframe, batch, 0, renormalise, frame_dt_s);
   unsigned stopped = 0;
-  for (int i = 0; i < batch.count; ++i) stopped |= lane(flying, i) ? 0u : 1u << i;
+  for (int first = 0; first < batch.count; first += kLanes / 2) {
+    stopped |= advance_group<HalfLanes>(airframe, batch, first, renormalise, frame_dt_s);
+  }
   return stopped;
 }
 
