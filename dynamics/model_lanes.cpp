@@ -122,9 +122,11 @@ template <class L>
 // on x86-64 built for x86-64-v4 (AVX-512: 32 registers, so fewer spills), x86-64-v3 (AVX2) and
 // the baseline, the loader picking what the CPU has; elsewhere once (dynamics/lanes.hpp).
 // Without contraction all give the same bits, and so do one Lanes group and two HalfLanes ones:
-// every lane's arithmetic is its own.
-[[DISNODE_KERNEL_TARGETS]] unsigned advance_frame(const Airframe& airframe, const LaneBatch& batch,
-                                                  bool renormalise, double frame_dt_s) {
+// every lane's arithmetic is its own. Flattened, so that every lambda of load() is inlined too.
+[[DISNODE_KERNEL_TARGETS, gnu::flatten]] unsigned advance_frame(const Airframe& airframe,
+                                                                const LaneBatch& batch,
+                                                                bool renormalise,
+                                                                double frame_dt_s) {
   assert(batch.count >= 1 && batch.count <= kLanes);
   if (!in_half_lanes()) return advance_group<Lanes>(airframe, batch, 0, renormalise, frame_dt_s);
   unsigned stopped = 0;
