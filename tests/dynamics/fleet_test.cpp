@@ -523,5 +523,28 @@ TEST(Ground, TheGroundIsWhereTheOptionsSay) {
   EXPECT_EQ(fleet.snapshot(0).position_ned_m.z(), 200.0);
 }
 
+TEST(Fleet, ANonFiniteStepInABatchFreezesThatAircraftAlone) {
+  // eight A-4s in one batch; the sixth (in the second half of the lanes, where a clone flies
+  // the batch in two groups) starts with a roll rate whose square overflows
+  Fleet fleet({.ground_down_m = kNoGround});
+  for (int k = 0; k < 8; ++k) {
+    InitialState init = test::a4_cruise();
+    init.id = k;
+    init.position_ned_m = {100.0 * k, 0, -1000};
+    if (k == 5) {
+      init.trim = false;
+      init.body_rates_rps = {1e200, 0, 0};
+    }
+    fleet.add(test::a4_spec(), init);
+  }
+  const std::vector<double> before = numbers_of(fleet.state(5));
+  fleet.advance(kFrameS);
+  for (std::size_t k = 0; k < 8; ++k) {
+    EXPECT_EQ(fleet.freeze_reason(k) != nullptr, k == 5) << k;
+    EXPECT_TRUE(is_finite(fleet.state(k))) << k;
+  }
+  EXPECT_TRUE(bit_identical(numbers_of(fleet.state(5)), before));
+}
+
 }  // namespace
 }  // namespace disnode::dyn
