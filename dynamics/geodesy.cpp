@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "dynamics/units.hpp"
+
 namespace disnode::dyn {
 
 namespace {
@@ -31,6 +33,10 @@ Eigen::Quaterniond to_quaterniond(const Quaternion& q) {
 }
 
 }  // namespace
+
+Geodetic geodetic_from_deg(double latitude_deg, double longitude_deg, double altitude_m) {
+  return {latitude_deg * kRadPerDeg, longitude_deg * kRadPerDeg, altitude_m};
+}
 
 Eigen::Vector3d geodetic_to_ecef(const Geodetic& position) {
   using namespace wgs84;

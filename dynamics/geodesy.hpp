@@ -36,6 +36,10 @@ struct Geodetic {
   double altitude_m = 0;
 };
 
+// A geodetic position of a latitude and longitude in degrees (the exercise file's units), each
+// times kRadPerDeg, and a height above the ellipsoid (m).
+Geodetic geodetic_from_deg(double latitude_deg, double longitude_deg, double altitude_m);
+
 // The ECEF point of a geodetic position.
 Eigen::Vector3d geodetic_to_ecef(const Geodetic& position);
 

@@ -42,12 +42,6 @@ config::NetworkSettings with_overrides(config::NetworkSettings n, const NodeOpti
   return n;
 }
 
-dyn::TangentPlane plane_of(const config::GeodeticOrigin& o) {
-  return dyn::TangentPlane(dyn::Geodetic{.latitude_rad = o.latitude_deg / kDegPerRad,
-                                         .longitude_rad = o.longitude_deg / kDegPerRad,
-                                         .altitude_m = o.altitude_m});
-}
-
 // the statistics of both sample sets together
 dis::DrErrorStats combined(dis::DrErrorStats a, const dis::DrErrorStats& b) {
   a.samples += b.samples;
@@ -64,7 +58,8 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
            const NodeOptions& options)
     : network_(with_overrides(exercise.network, options)),
       frame_step_s_(1.0 / options.rate_hz),
-      plane_(plane_of(exercise.origin)),
+      plane_(dyn::geodetic_from_deg(exercise.origin.latitude_deg, exercise.origin.longitude_deg,
+                                    exercise.origin.altitude_m)),
       flight_(exercise, dyn::OrientationMethod::quaternion),
       announcer_(make_announcer(flight_, network_, pdu::TimeReference::absolute)),
       transport_(io, transport_settings(network_)),

@@ -4,7 +4,6 @@
 #include <string>
 
 #include "config/exercise.hpp"
-#include "dynamics/units.hpp"
 #include "node/io/usage_error.hpp"
 #include "node/live/local_flight.hpp"
 #include "node/live/world_view.hpp"
@@ -41,10 +40,8 @@ render::WorldSnapshot world_at(const config::Exercise& exercise, render::View vi
     throw UsageError("--view " + std::string(render::view_name(view)) +
                      " needs an aircraft to look at; this exercise has none");
   }
-  const dyn::TangentPlane plane(
-      dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
-                    .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
-                    .altitude_m = exercise.origin.altitude_m});
+  const dyn::TangentPlane plane(dyn::geodetic_from_deg(
+      exercise.origin.latitude_deg, exercise.origin.longitude_deg, exercise.origin.altitude_m));
   WorldView world_view(view, trail_s);
 
   // fly up to the frame's time, keeping the trails

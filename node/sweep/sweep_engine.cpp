@@ -6,7 +6,6 @@
 
 #include "dis/dis_mapping.hpp"
 #include "dynamics/lanes.hpp"
-#include "dynamics/units.hpp"
 
 namespace disnode::node {
 
@@ -23,9 +22,8 @@ config::NetworkSettings with_policy(config::NetworkSettings network, const dyn::
 
 TruthFlight::TruthFlight(const config::Exercise& exercise, double rate_hz)
     : flight_(exercise, dyn::OrientationMethod::quaternion),
-      plane_(dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
-                           .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
-                           .altitude_m = exercise.origin.altitude_m}),
+      plane_(dyn::geodetic_from_deg(exercise.origin.latitude_deg, exercise.origin.longitude_deg,
+                                    exercise.origin.altitude_m)),
       frame_step_s_(1.0 / rate_hz) {}
 
 void TruthFlight::fly(std::size_t frames, TruthBlock& block) {

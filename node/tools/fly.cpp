@@ -51,10 +51,8 @@ class PduRecorder {
  public:
   PduRecorder(const config::Exercise& exercise, const LocalFlight& flight,
               const std::filesystem::path& path, std::optional<int> dis_version)
-      : plane_(dyn::TangentPlane(
-            dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
-                          .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
-                          .altitude_m = exercise.origin.altitude_m})),
+      : plane_(dyn::geodetic_from_deg(exercise.origin.latitude_deg, exercise.origin.longitude_deg,
+                                      exercise.origin.altitude_m)),
         announcer_(make_announcer(flight, with_version(exercise.network, dis_version),
                                   pdu::TimeReference::relative)),
         writer_(path) {}

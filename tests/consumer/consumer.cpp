@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <numbers>
 #include <span>
 #include <vector>
 
@@ -74,10 +73,8 @@ void check_flight(const std::filesystem::path& share) {
   const config::AircraftSetup& setup = exercise.aircraft.at(0);
   dyn::Fleet fleet;
   fleet.add(exercise.find_specification(setup.initial.type)->spec, setup.initial);
-  const dyn::TangentPlane plane(
-      dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * std::numbers::pi / 180,
-                    .longitude_rad = exercise.origin.longitude_deg * std::numbers::pi / 180,
-                    .altitude_m = exercise.origin.altitude_m});
+  const dyn::TangentPlane plane(dyn::geodetic_from_deg(
+      exercise.origin.latitude_deg, exercise.origin.longitude_deg, exercise.origin.altitude_m));
 
   const dis::LocalEntity me{.entity_id = {1, 1, 1},
                             .entity_type = setup.entity_type,

@@ -293,6 +293,43 @@ TEST(GeodesyTangentPlane, RoundTripsOfPointsVectorsAttitudes) {
   }
 }
 
+// an exercise origin in degrees, over a grid of the globe: straight down is the geodetic point
+// lower by as much, north and east are the geometric axes, and points within 100 km go there and
+// back to within 1e-9 m
+TEST(GeodesyTangentPlane, ExerciseOriginInDegreesAgreesWithClosedForms) {
+  constexpr double kClosedFormTolM = 1e-8;  // a few ulps of an ECEF coordinate (~6.4e6 m)
+  constexpr double kGridRoundTripTolM = 1e-9;
+  for (double lat_deg = -89.0; lat_deg <= 89.0; lat_deg += 7.3) {
+    for (double lon_deg = -180.0; lon_deg <= 180.0; lon_deg += 17.1) {
+      const Geodetic origin = geodetic_from_deg(lat_deg, lon_deg, 250.0);
+      ASSERT_EQ(origin.latitude_rad, lat_deg * std::numbers::pi / 180.0);
+      ASSERT_EQ(origin.longitude_rad, lon_deg * std::numbers::pi / 180.0);
+      const TangentPlane plane(origin);
+
+      const double down_m = 1234.5;
+      const Eigen::Vector3d below =
+          geodetic_to_ecef({origin.latitude_rad, origin.longitude_rad, origin.altitude_m - down_m});
+      EXPECT_LT((plane.ecef_from_ned({0, 0, down_m}) - below).norm(), kClosedFormTolM)
+          << lat_deg << ", " << lon_deg;
+
+      const Eigen::Matrix3d axes = geometric_ned_axes(origin.latitude_rad, origin.longitude_rad);
+      const Eigen::Vector3d north_east(3000.0, -4000.0, 0.0);
+      EXPECT_LT((plane.ecef_from_ned(north_east) -
+                 (geodetic_to_ecef(origin) + axes.transpose() * north_east))
+                    .norm(),
+                kClosedFormTolM)
+          << lat_deg << ", " << lon_deg;
+
+      for (const Eigen::Vector3d& ned :
+           {Eigen::Vector3d(1e5, -2e4, 3e3), Eigen::Vector3d(-7e4, 9e4, -1e4),
+            Eigen::Vector3d(0.25, 0.5, -0.125)}) {
+        EXPECT_LT((plane.ned_from_ecef(plane.ecef_from_ned(ned)) - ned).norm(), kGridRoundTripTolM)
+            << lat_deg << ", " << lon_deg;
+      }
+    }
+  }
+}
+
 TEST(GeodesyTangentPlane, AttitudeAtTheOriginAgreesWithLocalConversion) {
   const TangentPlane plane(kNps);
   const EulerAngles hpr{20 * kRadPerDeg, 10 * kRadPerDeg, 5 * kRadPerDeg};
