@@ -27,11 +27,6 @@ EulerAngles euler_near_lock_safe(Eigen::Matrix3d c) {
   return euler_from_dcm(c);
 }
 
-// orientation.hpp's scalar-first Vector4d as an Eigen quaternion
-Eigen::Quaterniond to_quaterniond(const Quaternion& q) {
-  return {q[0], q[1], q[2], q[3]};
-}
-
 }  // namespace
 
 Geodetic geodetic_from_deg(double latitude_deg, double longitude_deg, double altitude_m) {
@@ -99,12 +94,13 @@ EulerAngles dis_orientation_from_ecef_attitude(const Eigen::Quaterniond& body_to
 }
 
 Eigen::Quaterniond ecef_attitude_from_dis_orientation(const EulerAngles& psi_theta_phi) {
-  return to_quaterniond(quaternion_from_euler(psi_theta_phi));
+  return eigen_quaternion(quaternion_from_euler(psi_theta_phi));
 }
 
 EulerAngles dis_orientation_from_local(const EulerAngles& heading_pitch_roll, double latitude_rad,
                                        double longitude_rad) {
-  const Eigen::Quaterniond body_to_ned = to_quaterniond(quaternion_from_euler(heading_pitch_roll));
+  const Eigen::Quaterniond body_to_ned =
+      eigen_quaternion(quaternion_from_euler(heading_pitch_roll));
   return dis_orientation_from_ecef_attitude(ned_to_ecef_rotation(latitude_rad, longitude_rad) *
                                             body_to_ned);
 }

@@ -58,6 +58,10 @@ EulerAngles euler_from_dcm(const Eigen::Matrix3d& c) {
   return e;
 }
 
+EulerAngles euler_from_quaternion(const Eigen::Quaterniond& q) {
+  return euler_from_dcm(q.toRotationMatrix());
+}
+
 EulerAngles euler_from_dcm_acos(const Eigen::Matrix3d& c) {
   EulerAngles e;
   e.theta_rad = std::asin(-std::clamp(c(2, 0), -1.0, 1.0));  // (8.14)

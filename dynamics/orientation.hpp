@@ -15,6 +15,7 @@
 // psi and reports phi = 0 (the atan2 form) -- the paper's acos form is undefined there.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 
@@ -27,6 +28,11 @@ struct EulerAngles {
 
 // Body-to-NED unit quaternion, scalar first.
 using Quaternion = Eigen::Vector4d;
+
+// The Eigen quaternion (w, x, y, z) of a scalar-first Quaternion, the same rotation.
+inline Eigen::Quaterniond eigen_quaternion(const Quaternion& q) {
+  return {q[0], q[1], q[2], q[3]};
+}
 
 // Hamilton product a * b of two scalar-first quaternions.
 inline Quaternion quaternion_product(const Quaternion& a, const Quaternion& b) {
@@ -89,6 +95,9 @@ Quaternion quaternion_from_euler(const EulerAngles& e);
 // psi = atan2(a2, a1), phi = atan2(b3, c3) (8.14-8.17 in the better-conditioned forms of
 // model.md); unchanged if C is scaled, as (8.10) scales it by |q|^2.
 EulerAngles euler_from_dcm(const Eigen::Matrix3d& c);
+
+// Euler angles of a unit body-to-reference quaternion: euler_from_dcm() of its matrix.
+EulerAngles euler_from_quaternion(const Eigen::Quaterniond& q);
 
 // Euler angles of a body-to-NED matrix in the paper's acos form (8.14-8.17); undefined at
 // theta = +-90 deg, where cos(theta) = 0.

@@ -39,11 +39,10 @@ dyn::EntityTruth ecef_truth(const NedState& state, const dyn::TangentPlane& plan
 
 dyn::EntityTruth ecef_truth(const dyn::Snapshot& aircraft, const dyn::TangentPlane& plane,
                             double time_s) {
-  const dyn::Quaternion& q = aircraft.attitude;
   return ecef_truth(NedState{.position_ned_m = aircraft.position_ned_m,
                              .velocity_ned_mps = aircraft.velocity_ned_mps,
                              .acceleration_ned_mps2 = aircraft.acceleration_ned_mps2,
-                             .body_to_ned = Eigen::Quaterniond(q[0], q[1], q[2], q[3]),
+                             .body_to_ned = dyn::eigen_quaternion(aircraft.attitude),
                              .body_rates_rps = aircraft.body_rates_rps},
                     plane, time_s);
 }

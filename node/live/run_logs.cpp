@@ -90,8 +90,8 @@ class RunLogs::Files {
         continue;
       }
       const Eigen::Vector3d ned = plane_.ned_from_ecef(row.location_ecef_m);
-      const dyn::EulerAngles euler = dyn::euler_from_dcm(
-          plane_.ned_attitude_from_ecef(row.orientation_ecef).toRotationMatrix());
+      const dyn::EulerAngles euler =
+          dyn::euler_from_quaternion(plane_.ned_attitude_from_ecef(row.orientation_ecef));
       remote_.field_fixed6(row.unix_s);
       remote_.field(row.id.site);
       remote_.field(row.id.application);

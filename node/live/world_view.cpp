@@ -80,8 +80,7 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
          .shape = shape_of(setup.entity_type),
          .force_id = setup.force_id,
          .position_ned_m = s.position_ned_m,
-         .attitude_body_to_ned =
-             Eigen::Quaterniond(s.attitude[0], s.attitude[1], s.attitude[2], s.attitude[3]),
+         .attitude_body_to_ned = dyn::eigen_quaternion(s.attitude),
          .trail_ned_m = {}},
         time_s);
   }

@@ -83,7 +83,7 @@ Json entities_json(const SeatWorld& world, const dyn::TangentPlane& plane,
     const render::EntitySnapshot& s = world.world.entities[k];
     const EntityFacts& f = world.facts[k];
     const dyn::Geodetic g = dyn::ecef_to_geodetic(plane.ecef_from_ned(s.position_ned_m));
-    const dyn::EulerAngles a = dyn::euler_from_dcm(s.attitude_body_to_ned.toRotationMatrix());
+    const dyn::EulerAngles a = dyn::euler_from_quaternion(s.attitude_body_to_ned);
     Json e = {
         {"id", id_json(f.id)},
         {"marking", json_bytes(f.marking)},

@@ -127,6 +127,54 @@ TEST(Orientation, ExtractionAtTheVerticalKeepsTheAttitude) {
   EXPECT_LT((dcm_from_euler(e) - c).cwiseAbs().maxCoeff(), 1e-7);
 }
 
+// Eigen's AngleAxis composition Rz(psi) Ry(theta) Rx(phi) as the independent oracle of the
+// quaternion <-> Euler conversions
+Eigen::Quaterniond angle_axis_composition(const EulerAngles& e) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(e.psi_rad, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(e.theta_rad, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(e.phi_rad, Eigen::Vector3d::UnitX()));
+}
+
+TEST(Orientation, QuaternionEulerConversionsAgreeWithEigenAngleAxis) {
+  constexpr double kQuatTol = 1e-15;  // angular distance (rad) of two unit quaternions
+  std::mt19937_64 rng(21);
+  for (int i = 0; i < 500; ++i) {
+    const EulerAngles e = random_euler(rng);
+    const Eigen::Quaterniond oracle = angle_axis_composition(e);
+    // the same rotation either way, whatever the sign
+    const Eigen::Quaterniond q = eigen_quaternion(quaternion_from_euler(e));
+    EXPECT_NEAR(q.norm(), 1.0, kQuatTol);
+    EXPECT_LT(q.angularDistance(oracle), 1e-14);
+    // scalar first: the Vector4d's first element is Eigen's w
+    const Quaternion v = quaternion_from_euler(e);
+    EXPECT_EQ(q.w(), v[0]);
+    EXPECT_EQ(q.x(), v[1]);
+    EXPECT_EQ(q.z(), v[3]);
+    // and back to the angles
+    const EulerAngles back = euler_from_quaternion(oracle);
+    EXPECT_NEAR(angle_diff(back.psi_rad, e.psi_rad), 0.0, kAngleTol);
+    EXPECT_NEAR(back.theta_rad, e.theta_rad, kAngleTol);
+    EXPECT_NEAR(angle_diff(back.phi_rad, e.phi_rad), 0.0, kAngleTol);
+    // a body vector rotates the same by the Vector4d's matrix and by the oracle
+    const Eigen::Vector3d nose(1.0, 0.25, -0.5);
+    EXPECT_LT((dcm_from_quaternion(v) * nose - oracle * nose).norm(), kMatrixTol);
+  }
+
+  // identity, a tiny angle, and the vertical (all yaw in psi, phi = 0)
+  const EulerAngles level = euler_from_quaternion(Eigen::Quaterniond::Identity());
+  EXPECT_EQ(level.psi_rad, 0.0);
+  EXPECT_EQ(level.theta_rad, 0.0);
+  EXPECT_EQ(level.phi_rad, 0.0);
+  const EulerAngles tiny = euler_from_quaternion(angle_axis_composition({1e-9, -2e-9, 3e-9}));
+  EXPECT_NEAR(tiny.psi_rad, 1e-9, 1e-20);
+  EXPECT_NEAR(tiny.theta_rad, -2e-9, 1e-20);
+  EXPECT_NEAR(tiny.phi_rad, 3e-9, 1e-20);
+  const Eigen::Quaterniond up = angle_axis_composition({0.7, std::numbers::pi / 2, 0.0});
+  const EulerAngles vertical = euler_from_quaternion(up);
+  EXPECT_NEAR(vertical.theta_rad, std::numbers::pi / 2, 1e-7);
+  EXPECT_LT(angle_axis_composition(vertical).angularDistance(up), 1e-7);
+}
+
 TEST(Orientation, CanonicalFoldsPitchPastTheVertical) {
   const EulerAngles past{0.2, 100 * kRadPerDeg, -0.3};
   const EulerAngles folded = canonical(past);
