@@ -637,19 +637,8 @@ const Specification* Exercise::find_specification(int type) const {
 }
 
 std::optional<dyn::DrAlgorithm> parse_dr_algorithm(std::string_view name) {
-  constexpr std::array<std::pair<std::string_view, dyn::DrAlgorithm>, 9> kNames = {{
-      {"static", dyn::DrAlgorithm::static_},
-      {"fpw", dyn::DrAlgorithm::fpw},
-      {"rpw", dyn::DrAlgorithm::rpw},
-      {"rvw", dyn::DrAlgorithm::rvw},
-      {"fvw", dyn::DrAlgorithm::fvw},
-      {"fpb", dyn::DrAlgorithm::fpb},
-      {"rpb", dyn::DrAlgorithm::rpb},
-      {"rvb", dyn::DrAlgorithm::rvb},
-      {"fvb", dyn::DrAlgorithm::fvb},
-  }};
-  for (const auto& [text, algorithm] : kNames) {
-    if (equals_ignoring_case(name, text)) return algorithm;
+  for (const dyn::DrAlgorithm algorithm : dyn::kDrAlgorithms) {
+    if (equals_ignoring_case(name, dyn::to_string(algorithm))) return algorithm;
   }
   return std::nullopt;
 }

@@ -14,6 +14,7 @@
 // seen in the body frame, d(v_b)/dt, NOT the inertial acceleration in body axes (which is
 // d(v_b)/dt + omega x v_b). A steady turn has a_b = 0. See docs/dead-reckoning.md.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -36,6 +37,11 @@ enum class DrAlgorithm : std::uint8_t {
   rvb = 8,      // rotating, constant acceleration, body frame
   fvb = 9,      // fixed, constant acceleration, body frame
 };
+
+// Every algorithm, in wire order: to_string() names each.
+inline constexpr std::array<DrAlgorithm, 9> kDrAlgorithms = {
+    DrAlgorithm::static_, DrAlgorithm::fpw, DrAlgorithm::rpw, DrAlgorithm::rvw, DrAlgorithm::fvw,
+    DrAlgorithm::fpb,     DrAlgorithm::rpb, DrAlgorithm::rvb, DrAlgorithm::fvb};
 
 // Below this beta = |omega| dt (rad) the DR coefficients come from their Taylor series.
 inline constexpr double kDrSeriesSwitch = 0.5;

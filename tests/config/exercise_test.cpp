@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <string>
 
 #include "config/controls.hpp"
@@ -499,6 +501,24 @@ TEST_F(ExerciseTest, TopLevelKindsChecked) {
 }
 
 // every shipped aircraft file and exercise loads, without warnings
+// the nine names of the standard (IEEE 1278.1 Table 46, as the wire numbers them), in any case
+TEST(DrAlgorithmNames, ParsedInAnyCaseBackToTheirWireNumbers) {
+  const std::array<std::string, 9> standard = {"STATIC", "FPW", "RPW", "RVW", "FVW",
+                                               "FPB",    "RPB", "RVB", "FVB"};
+  for (std::size_t k = 0; k < standard.size(); ++k) {
+    const auto wire = static_cast<dyn::DrAlgorithm>(k + 1);
+    EXPECT_EQ(dyn::to_string(wire), standard[k]);
+    EXPECT_EQ(parse_dr_algorithm(standard[k]), wire);
+    std::string lower = standard[k];
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    EXPECT_EQ(parse_dr_algorithm(lower), wire);
+  }
+  EXPECT_EQ(parse_dr_algorithm("RVBX"), std::nullopt);
+  EXPECT_EQ(parse_dr_algorithm(""), std::nullopt);
+  EXPECT_EQ(parse_dr_algorithm("unknown"), std::nullopt);
+}
+
 TEST(ShippedFilesTest, AllLoad) {
   const std::filesystem::path root = DISNODE_SOURCE_DIR;
   int count = 0;
