@@ -40,4 +40,4 @@ if(DISNODE_SANITIZE STREQUAL "thread")
                -fno-sanitize=thread)
 endif()
 # the vector kernel and what carries its types stay out of the installed headers
-disnode_install(dynamics INTERNAL lanes.hpp engine.hpp model_kernel.hpp model_lanes.hpp)
+disnode_install(dynamics INTERNAL lanes.hpp engine.hpp model_kernel.hpp model_lanes.hpp format.hpp)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "dynamics/format.hpp"
 #include "dynamics/units.hpp"
 
 namespace disnode::render {
@@ -40,12 +41,6 @@ double delta_deg(double a_deg, double b_deg) {
   double d = wrap_deg(a_deg - b_deg);
   if (d > 180.0) d -= 360.0;
   return d;
-}
-
-std::string format(const char* pattern, double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, pattern, value);
-  return text;
 }
 
 std::string format_int(const char* pattern, long value) {
@@ -260,7 +255,7 @@ void build_hud(const HudValues& values, const HudScale& scale, OverlayBatch& bat
 
   // load factor under the airspeed tape
   const Canvas screen = Canvas::screen();
-  batch.text(screen, format("G %.1f", hud.load_factor_g), pen.cx - pen.px(kTapeOffset),
+  batch.text(screen, format_number("G %.1f", hud.load_factor_g), pen.cx - pen.px(kTapeOffset),
              pen.cy + pen.px(kTapeHalfLength + 30), Align::centre, pen.colour);
 }
 

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "config/text.hpp"
+#include "dynamics/format.hpp"
 #include "node/io/usage_error.hpp"
 
 namespace disnode::node {
@@ -86,12 +87,6 @@ std::string table(const std::vector<std::vector<std::string>>& rows) {
     out += line + "\n";
   }
   return out;
-}
-
-std::string format(const char* fmt, double x) {
-  char text[64];
-  std::snprintf(text, sizeof text, fmt, x);
-  return text;
 }
 
 // one local aircraft of one node
@@ -180,7 +175,7 @@ Report make_report(const std::vector<NodeSummary>& nodes) {
   }
   report.text = "\ndisnode report: " + counted(nodes.size(), "node", "nodes") + ", " +
                 counted(aircraft.size(), "aircraft", "aircraft") + ", " +
-                format("%.0f", duration_s) + " s\n\n" + table(rows);
+                format_number("%.0f", duration_s) + " s\n\n" + table(rows);
 
   // per aircraft: its owner's send rate, and the error its viewers measured
   rows = {{"aircraft", "owner", "PDUs/s", "position RMS", "max", "orientation RMS", "max",
@@ -189,7 +184,7 @@ Report make_report(const std::vector<NodeSummary>& nodes) {
     const double owner_s = summaries[a.owner].number("duration_s");
     std::vector<std::string> row{
         a.marking, nodes[a.owner].name,
-        format("%.2f", owner_s > 0 ? static_cast<double>(a.pdus_sent) / owner_s : 0.0)};
+        format_number("%.2f", owner_s > 0 ? static_cast<double>(a.pdus_sent) / owner_s : 0.0)};
     std::uint64_t samples = 0;
     double position_ss = 0, orientation_ss = 0, position_max = 0, orientation_max = 0;
     bool overflowed = false;
@@ -214,10 +209,10 @@ Report make_report(const std::vector<NodeSummary>& nodes) {
       row.insert(row.end(), {none, none, none, none, "0"});
     } else {
       const double n = static_cast<double>(samples);
-      row.insert(row.end(),
-                 {format("%.3f m", std::sqrt(position_ss / n)), format("%.3f m", position_max),
-                  format("%.2f deg", std::sqrt(orientation_ss / n)),
-                  format("%.2f deg", orientation_max), std::to_string(samples)});
+      row.insert(row.end(), {format_number("%.3f m", std::sqrt(position_ss / n)),
+                             format_number("%.3f m", position_max),
+                             format_number("%.2f deg", std::sqrt(orientation_ss / n)),
+                             format_number("%.2f deg", orientation_max), std::to_string(samples)});
     }
     rows.push_back(row);
   }

@@ -7,6 +7,7 @@
 
 #include "config/aircraft_file.hpp"
 #include "config/exercise.hpp"
+#include "dynamics/format.hpp"
 #include "dynamics/units.hpp"
 #include "node/io/usage_error.hpp"
 
@@ -170,13 +171,9 @@ class Table {
   std::size_t columns_;
 };
 
-std::string format(const char* fmt, double x) {
-  char text[64];
-  std::snprintf(text, sizeof text, fmt, x);
-  return text;
-}
-std::string format(const char* fmt, const std::optional<double>& x) {
-  return x ? format(fmt, *x) : "-";
+// a figure the analysis may not have, "-" without it
+std::string format_figure(const char* fmt, const std::optional<double>& x) {
+  return x ? format_number(fmt, *x) : "-";
 }
 
 // the trim rows of a table, one cell per aircraft
@@ -188,31 +185,31 @@ void trim_rows(Table& table, const std::vector<TrimmedAircraft>& aircraft) {
   };
   const auto value_and_margin = [&](const char* fmt, const char* key, double scale) {
     return cells([=](const TrimmedAircraft&, const Json& j) {
-      return format(fmt, j[key].get<double>() * scale) + " (" +
-             format(fmt, j["margins"][key].get<double>() * scale) + ")";
+      return format_number(fmt, j[key].get<double>() * scale) + " (" +
+             format_number(fmt, j["margins"][key].get<double>() * scale) + ")";
     });
   };
   table.row("airspeed m/s", cells([](const TrimmedAircraft& a, const Json&) {
-              return format("%.1f", a.airspeed_mps);
+              return format_number("%.1f", a.airspeed_mps);
             }));
   table.row("altitude m", cells([](const TrimmedAircraft& a, const Json&) {
-              return format("%.0f", a.altitude_m);
+              return format_number("%.0f", a.altitude_m);
             }));
   table.row("flight path deg", cells([](const TrimmedAircraft& a, const Json&) {
-              return format("%.2f", a.flight_path_rad * kDegPerRad);
+              return format_number("%.2f", a.flight_path_rad * kDegPerRad);
             }));
   table.row("alpha deg (margin)", value_and_margin("%.2f", "alpha_deg", 1));
   table.row("pitch deg", cells([](const TrimmedAircraft&, const Json& j) {
-              return format("%.2f", j["pitch_deg"].get<double>());
+              return format_number("%.2f", j["pitch_deg"].get<double>());
             }));
   table.row("elevator deg (margin)", value_and_margin("%.2f", "elevator_deg", 1));
   table.row("elevator stick", cells([](const TrimmedAircraft&, const Json& j) {
-              return format("%.3f", j["elevator_stick"].get<double>());
+              return format_number("%.3f", j["elevator_stick"].get<double>());
             }));
   table.row("throttle (margin)", value_and_margin("%.3f", "throttle", 1));
   table.row("thrust kN (margin)", value_and_margin("%.2f", "thrust_n", 1e-3));
   table.row("rpm", cells([](const TrimmedAircraft&, const Json& j) {
-              return format("%.0f", j["rpm"].get<double>());
+              return format_number("%.0f", j["rpm"].get<double>());
             }));
 }
 
@@ -229,8 +226,8 @@ void name_rows(Table& table, const std::vector<TrimmedAircraft>& aircraft) {
 
 // an eigenvalue as text, "-1.169 +3.217i"
 std::string eigenvalue_text(std::complex<double> lambda) {
-  if (lambda.imag() == 0) return format("%.4g", lambda.real());
-  return format("%.4g", lambda.real()) + format(" %+.4gi", lambda.imag());
+  if (lambda.imag() == 0) return format_number("%.4g", lambda.real());
+  return format_number("%.4g", lambda.real()) + format_number(" %+.4gi", lambda.imag());
 }
 
 // prints A and B of one aircraft with the names of their rows and columns
@@ -391,10 +388,11 @@ int modes(const ModesOptions& options) {
     for (const dyn::ModeAnalysis& m : analyses) out.push_back(f(m));
     return out;
   };
-  table.row("step change (h vs h/2)",
-            per_aircraft([](const dyn::ModeAnalysis& m) { return format("%.1e", m.step_change); }));
+  table.row("step change (h vs h/2)", per_aircraft([](const dyn::ModeAnalysis& m) {
+              return format_number("%.1e", m.step_change);
+            }));
   table.row("lon/lat coupling", per_aircraft([](const dyn::ModeAnalysis& m) {
-              return format("%.1e", m.coupling) +
+              return format_number("%.1e", m.coupling) +
                      (m.coupling < kNegligibleCoupling ? " (split)" : " (coupled)");
             }));
   for (const char* name : dyn::kModeNames) {
@@ -409,17 +407,21 @@ int modes(const ModesOptions& options) {
     std::printf("\n");
     table.row(std::string(name) + ": eigenvalue 1/s",
               figure([](const dyn::Mode& m) { return eigenvalue_text(m.eigenvalue); }));
-    table.row("  omega_n rad/s",
-              figure([](const dyn::Mode& m) { return format("%.4g", m.figures.omega_n_radps); }));
-    table.row("  zeta", figure([](const dyn::Mode& m) { return format("%.4g", m.figures.zeta); }));
+    table.row("  omega_n rad/s", figure([](const dyn::Mode& m) {
+                return format_figure("%.4g", m.figures.omega_n_radps);
+              }));
+    table.row("  zeta",
+              figure([](const dyn::Mode& m) { return format_figure("%.4g", m.figures.zeta); }));
     table.row("  period s",
-              figure([](const dyn::Mode& m) { return format("%.4g", m.figures.period_s); }));
-    table.row("  time constant s",
-              figure([](const dyn::Mode& m) { return format("%.4g", m.figures.time_constant_s); }));
-    table.row("  time to half s",
-              figure([](const dyn::Mode& m) { return format("%.4g", m.figures.time_to_half_s); }));
+              figure([](const dyn::Mode& m) { return format_figure("%.4g", m.figures.period_s); }));
+    table.row("  time constant s", figure([](const dyn::Mode& m) {
+                return format_figure("%.4g", m.figures.time_constant_s);
+              }));
+    table.row("  time to half s", figure([](const dyn::Mode& m) {
+                return format_figure("%.4g", m.figures.time_to_half_s);
+              }));
     table.row("  time to double s", figure([](const dyn::Mode& m) {
-                return format("%.4g", m.figures.time_to_double_s);
+                return format_figure("%.4g", m.figures.time_to_double_s);
               }));
   }
   std::printf(
