@@ -92,6 +92,11 @@ void LocalFlight::apply_controls(double t_s) {
   }
 }
 
+void LocalFlight::next_frame(double dt_s, double t_s) {
+  fleet_.advance(dt_s);
+  apply_controls(t_s);
+}
+
 void LocalFlight::set_live_controls(std::size_t i, std::optional<dyn::Controls> controls) {
   // back from live controls without a schedule: the trim, not the stick's last position
   if (live_controls_[i] && !controls) fleet_.set_controls(i, trim_controls_[i]);

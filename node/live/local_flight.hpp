@@ -79,6 +79,12 @@ class LocalFlight {
   // the test inputs; an aircraft with live controls takes those instead.
   void apply_controls(double t_s);
 
+  // The step from one frame to the next, as every frame loop takes it (`fly`, `run`, the sweep,
+  // `snapshot`): every aircraft advanced by dt_s, then the controls for the step after it set
+  // for the new frame's time t_s, as apply_controls(t_s). The first frame is the initial state:
+  // apply_controls() alone.
+  void next_frame(double dt_s, double t_s);
+
   // Live controls (a stick at the web seat) for piloted aircraft i, in place of its schedule
   // until cleared with nullopt: then it flies its schedule again, or holds its trim.
   void set_live_controls(std::size_t i, std::optional<dyn::Controls> controls);

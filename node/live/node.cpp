@@ -87,16 +87,16 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
 }
 
 void Node::frame(double unix_s, std::uint64_t frames) {
-  // local aircraft: through the frames skipped, if any, then on to this one
+  // local aircraft: through the frames skipped, if any, then on to this one, each step taking
+  // the controls of the time it starts at
   if (!started_) {
     start_unix_s_ = unix_s;
     started_ = true;
+    flight_.apply_controls(flight_.fleet().time_s());
   } else {
-    for (std::uint64_t k = 1; k < frames; ++k) {
-      flight_.apply_controls(flight_.fleet().time_s());
-      flight_.fleet().advance(frame_step_s_);
+    for (std::uint64_t k = 0; k < frames; ++k) {
+      flight_.next_frame(frame_step_s_, flight_.fleet().time_s() + frame_step_s_);
     }
-    flight_.fleet().advance(frame_step_s_);
   }
   const double sim_t_s = flight_.fleet().time_s();
   note_ground_contacts(unix_s);
@@ -110,8 +110,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   // what the network brought since the last look
   take_waiting();
 
-  // local aircraft: controls for the coming step, then tell the others what changed
-  flight_.apply_controls(sim_t_s);
+  // local aircraft: tell the others what changed
   const dyn::Fleet& fleet = flight_.fleet();
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const dyn::Snapshot s = fleet.snapshot(i);

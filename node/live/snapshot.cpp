@@ -47,12 +47,12 @@ render::WorldSnapshot world_at(const config::Exercise& exercise, render::View vi
   // fly up to the frame's time, keeping the trails
   const double dt_s = 1.0 / rate_hz;
   const long frames = std::lround(at_s / dt_s);
+  flight.apply_controls(0.0);
   for (long k = 0;; ++k) {
     const double t_s = static_cast<double>(k) * dt_s;
-    flight.apply_controls(t_s);
     const render::WorldSnapshot& world = world_view.update(t_s, flight, nullptr, plane);
     if (k == frames) return world;
-    flight.fleet().advance(dt_s);
+    flight.next_frame(dt_s, static_cast<double>(k + 1) * dt_s);
   }
 }
 

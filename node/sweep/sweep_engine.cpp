@@ -37,8 +37,11 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
   for (std::size_t k = 0; k < frames; ++k, ++next_frame_) {
     // as `disnode fly`: frame 0 is the initial state; controls, then the state, then a step
     const double t_s = static_cast<double>(next_frame_) * frame_step_s_;
-    if (next_frame_ > 0) fleet.advance(frame_step_s_);
-    flight_.apply_controls(t_s);
+    if (next_frame_ > 0) {
+      flight_.next_frame(frame_step_s_, t_s);
+    } else {
+      flight_.apply_controls(t_s);
+    }
     block.time_s[k] = t_s;
     for (std::size_t i = 0; i < fleet.size(); ++i) {
       const dyn::EntityTruth truth = dis::ecef_truth(fleet.snapshot(i), plane_, t_s);

@@ -139,9 +139,9 @@ std::vector<std::string> OfflineFlight::run(const FlightRowSink& row) {
   if (options_.pdus) pdus.emplace(exercise_, flight_, *options_.pdus, options_.dis_version);
 
   // one row per aircraft per frame, the initial state first
+  flight_.apply_controls(0.0);
   for (long frame = 0;; ++frame) {
     const double t_s = static_cast<double>(frame) * dt_s;
-    flight_.apply_controls(t_s);
     for (const std::size_t i : flight_.new_ground_contacts()) {
       report_ground_contact(flight_.setup(i).initial.id, fleet.ground_contact(i));
       if (pdus && fleet.ground_contact(i).touchdown == dyn::Touchdown::crashed) {
@@ -162,7 +162,7 @@ std::vector<std::string> OfflineFlight::run(const FlightRowSink& row) {
     }
     progress.update(t_s);
     if (frame == frames_) break;
-    fleet.advance(dt_s);
+    flight_.next_frame(dt_s, static_cast<double>(frame + 1) * dt_s);
   }
   if (pdus) pdus->flush();
 
