@@ -302,8 +302,9 @@ TEST(GeodesyTangentPlane, ExerciseOriginInDegreesAgreesWithClosedForms) {
   for (double lat_deg = -89.0; lat_deg <= 89.0; lat_deg += 7.3) {
     for (double lon_deg = -180.0; lon_deg <= 180.0; lon_deg += 17.1) {
       const Geodetic origin = geodetic_from_deg(lat_deg, lon_deg, 250.0);
-      ASSERT_EQ(origin.latitude_rad, lat_deg * std::numbers::pi / 180.0);
-      ASSERT_EQ(origin.longitude_rad, lon_deg * std::numbers::pi / 180.0);
+      // the multiplying form, degrees times (pi / 180)
+      ASSERT_EQ(origin.latitude_rad, lat_deg * (std::numbers::pi / 180.0));
+      ASSERT_EQ(origin.longitude_rad, lon_deg * (std::numbers::pi / 180.0));
       const TangentPlane plane(origin);
 
       const double down_m = 1234.5;

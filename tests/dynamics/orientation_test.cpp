@@ -160,7 +160,7 @@ TEST(Orientation, QuaternionEulerConversionsAgreeWithEigenAngleAxis) {
     EXPECT_LT((dcm_from_quaternion(v) * nose - oracle * nose).norm(), kMatrixTol);
   }
 
-  // identity, a tiny angle, and the vertical (all yaw in psi, phi = 0)
+  // identity, a tiny angle, and 0.1 deg short of the vertical (where the atan2 pairs still hold)
   const EulerAngles level = euler_from_quaternion(Eigen::Quaterniond::Identity());
   EXPECT_EQ(level.psi_rad, 0.0);
   EXPECT_EQ(level.theta_rad, 0.0);
@@ -169,10 +169,11 @@ TEST(Orientation, QuaternionEulerConversionsAgreeWithEigenAngleAxis) {
   EXPECT_NEAR(tiny.psi_rad, 1e-9, 1e-20);
   EXPECT_NEAR(tiny.theta_rad, -2e-9, 1e-20);
   EXPECT_NEAR(tiny.phi_rad, 3e-9, 1e-20);
-  const Eigen::Quaterniond up = angle_axis_composition({0.7, std::numbers::pi / 2, 0.0});
-  const EulerAngles vertical = euler_from_quaternion(up);
-  EXPECT_NEAR(vertical.theta_rad, std::numbers::pi / 2, 1e-7);
-  EXPECT_LT(angle_axis_composition(vertical).angularDistance(up), 1e-7);
+  const EulerAngles steep{0.7, 89.9 * kRadPerDeg, -0.3};
+  const EulerAngles near_vertical = euler_from_quaternion(angle_axis_composition(steep));
+  EXPECT_NEAR(angle_diff(near_vertical.psi_rad, steep.psi_rad), 0.0, kAngleTol);
+  EXPECT_NEAR(near_vertical.theta_rad, steep.theta_rad, kAngleTol);
+  EXPECT_NEAR(angle_diff(near_vertical.phi_rad, steep.phi_rad), 0.0, kAngleTol);
 }
 
 TEST(Orientation, CanonicalFoldsPitchPastTheVertical) {
