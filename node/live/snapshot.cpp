@@ -4,7 +4,6 @@
 #include <string>
 
 #include "config/exercise.hpp"
-#include "dynamics/units.hpp"
 #include "node/io/usage_error.hpp"
 #include "node/live/local_flight.hpp"
 #include "node/live/world_view.hpp"
@@ -41,21 +40,19 @@ render::WorldSnapshot world_at(const config::Exercise& exercise, render::View vi
     throw UsageError("--view " + std::string(render::view_name(view)) +
                      " needs an aircraft to look at; this exercise has none");
   }
-  const dyn::TangentPlane plane(
-      dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
-                    .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
-                    .altitude_m = exercise.origin.altitude_m});
+  const dyn::TangentPlane plane(dyn::geodetic_from_deg(
+      exercise.origin.latitude_deg, exercise.origin.longitude_deg, exercise.origin.altitude_m));
   WorldView world_view(view, trail_s);
 
   // fly up to the frame's time, keeping the trails
   const double dt_s = 1.0 / rate_hz;
   const long frames = std::lround(at_s / dt_s);
+  flight.apply_controls(0.0);
   for (long k = 0;; ++k) {
     const double t_s = static_cast<double>(k) * dt_s;
-    flight.apply_controls(t_s);
     const render::WorldSnapshot& world = world_view.update(t_s, flight, nullptr, plane);
     if (k == frames) return world;
-    flight.fleet().advance(dt_s);
+    flight.next_frame(dt_s, static_cast<double>(k + 1) * dt_s);
   }
 }
 

@@ -6,7 +6,6 @@
 
 #include "dis/dis_mapping.hpp"
 #include "dynamics/lanes.hpp"
-#include "dynamics/units.hpp"
 
 namespace disnode::node {
 
@@ -23,9 +22,8 @@ config::NetworkSettings with_policy(config::NetworkSettings network, const dyn::
 
 TruthFlight::TruthFlight(const config::Exercise& exercise, double rate_hz)
     : flight_(exercise, dyn::OrientationMethod::quaternion),
-      plane_(dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
-                           .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
-                           .altitude_m = exercise.origin.altitude_m}),
+      plane_(dyn::geodetic_from_deg(exercise.origin.latitude_deg, exercise.origin.longitude_deg,
+                                    exercise.origin.altitude_m)),
       frame_step_s_(1.0 / rate_hz) {}
 
 void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
@@ -39,8 +37,11 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
   for (std::size_t k = 0; k < frames; ++k, ++next_frame_) {
     // as `disnode fly`: frame 0 is the initial state; controls, then the state, then a step
     const double t_s = static_cast<double>(next_frame_) * frame_step_s_;
-    if (next_frame_ > 0) fleet.advance(frame_step_s_);
-    flight_.apply_controls(t_s);
+    if (next_frame_ > 0) {
+      flight_.next_frame(frame_step_s_, t_s);
+    } else {
+      flight_.apply_controls(t_s);
+    }
     block.time_s[k] = t_s;
     for (std::size_t i = 0; i < fleet.size(); ++i) {
       const dyn::EntityTruth truth = dis::ecef_truth(fleet.snapshot(i), plane_, t_s);

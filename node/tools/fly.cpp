@@ -51,10 +51,8 @@ class PduRecorder {
  public:
   PduRecorder(const config::Exercise& exercise, const LocalFlight& flight,
               const std::filesystem::path& path, std::optional<int> dis_version)
-      : plane_(dyn::TangentPlane(
-            dyn::Geodetic{.latitude_rad = exercise.origin.latitude_deg * kRadPerDeg,
-                          .longitude_rad = exercise.origin.longitude_deg * kRadPerDeg,
-                          .altitude_m = exercise.origin.altitude_m})),
+      : plane_(dyn::geodetic_from_deg(exercise.origin.latitude_deg, exercise.origin.longitude_deg,
+                                      exercise.origin.altitude_m)),
         announcer_(make_announcer(flight, with_version(exercise.network, dis_version),
                                   pdu::TimeReference::relative)),
         writer_(path) {}
@@ -141,9 +139,9 @@ std::vector<std::string> OfflineFlight::run(const FlightRowSink& row) {
   if (options_.pdus) pdus.emplace(exercise_, flight_, *options_.pdus, options_.dis_version);
 
   // one row per aircraft per frame, the initial state first
+  flight_.apply_controls(0.0);
   for (long frame = 0;; ++frame) {
     const double t_s = static_cast<double>(frame) * dt_s;
-    flight_.apply_controls(t_s);
     for (const std::size_t i : flight_.new_ground_contacts()) {
       report_ground_contact(flight_.setup(i).initial.id, fleet.ground_contact(i));
       if (pdus && fleet.ground_contact(i).touchdown == dyn::Touchdown::crashed) {
@@ -164,7 +162,7 @@ std::vector<std::string> OfflineFlight::run(const FlightRowSink& row) {
     }
     progress.update(t_s);
     if (frame == frames_) break;
-    fleet.advance(dt_s);
+    flight_.next_frame(dt_s, static_cast<double>(frame + 1) * dt_s);
   }
   if (pdus) pdus->flush();
 
