@@ -21,7 +21,7 @@
 #include "node/cli/option_checks.hpp"
 #include "node/cli/run.hpp"
 #include "node/live/snapshot.hpp"
-#include "node/net/transport.hpp"
+#include "node/net/transport_settings.hpp"
 #include "node/sweep/sweep.hpp"
 #include "node/tools/fly.hpp"
 #include "node/tools/inspect.hpp"

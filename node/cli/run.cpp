@@ -16,7 +16,9 @@
 
 #include "config/text.hpp"
 #include "dynamics/error.hpp"
+#include "node/live/node.hpp"
 #include "node/live/snapshot.hpp"
+#include "node/web/web_server.hpp"
 
 namespace disnode::node {
 

@@ -6,8 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "node/live/node.hpp"
-#include "node/web/web_server.hpp"
+#include "node/io/json_text.hpp"
+#include "node/live/node_options.hpp"
+#include "node/live/render_output.hpp"
+#include "node/web/web_options.hpp"
+#include "render/snapshot.hpp"
 
 namespace disnode::node {
 

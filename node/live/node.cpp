@@ -478,4 +478,31 @@ void Node::write_summary(const std::filesystem::path& path, double unix_s) const
   if (!out) throw RunError(path.string() + ": cannot write the summary");
 }
 
+std::vector<SeatAircraft> Node::aircraft() const {
+  std::vector<SeatAircraft> list;
+  for (std::size_t i = 0; i < flight_.fleet().size(); ++i) {
+    const dyn::InitialState& initial = flight_.setup(i).initial;
+    list.push_back({.id = announcer_.pdu(i).entity_id,
+                    .scene_id = static_cast<std::uint64_t>(initial.id),
+                    .piloted = initial.status == dyn::FlightStatus::piloted});
+  }
+  return list;
+}
+
+void Node::fly(std::size_t i, const PilotInput& input) {
+  const dyn::Controls now = flight_.fleet().controls(i);
+  flight_.set_live_controls(i, dyn::Controls{.elevator = input.elevator,
+                                             .aileron = input.aileron,
+                                             .rudder = input.rudder,
+                                             .throttle = input.throttle.value_or(now.throttle)});
+}
+
+void Node::release(std::size_t i) {
+  flight_.set_live_controls(i, std::nullopt);
+}
+
+WorldSnapshot Node::snapshot(double unix_s) {
+  return seat_view_.take(flight_.fleet().time_s(), unix_s, flight_, announcer_, table_, plane_);
+}
+
 }  // namespace disnode::node

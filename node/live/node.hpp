@@ -22,23 +22,15 @@
 #include "node/io/json_text.hpp"
 #include "node/live/local_flight.hpp"
 #include "node/live/log_throttle.hpp"
+#include "node/live/node_options.hpp"
 #include "node/live/render_output.hpp"
 #include "node/live/run_logs.hpp"
+#include "node/live/seat_link.hpp"
 #include "node/live/world_view.hpp"
 #include "node/net/transport.hpp"
 #include "pdu/entity_state.hpp"
 
 namespace disnode::node {
-
-// Settings of a node beyond its exercise file.
-struct NodeOptions {
-  double rate_hz = 60.0;                                  // frame rate
-  std::optional<std::filesystem::path> log_dir;           // --log DIR
-  std::uint64_t log_limit_bytes = kDefaultLogLimitBytes;  // --log-limit: the CSV files in all
-  std::optional<std::uint16_t> site;                      // replaces [network] site
-  std::optional<std::uint16_t> application;               // replaces [network] application
-  std::optional<RenderOptions> render;                    // --render DIR and its settings
-};
 
 // Most datagrams one frame takes off the socket; the rest wait for the next frame.
 inline constexpr std::size_t kMaxDatagramsPerFrame = 20000;
@@ -76,14 +68,7 @@ struct RemoteRecord {
   dis::DrErrorStats earlier_error;
 };
 
-// A part of the remote entities' history, in its order (by entity ID): `limit` records from
-// the `offset`-th.
-struct HistoryRange {
-  std::size_t offset = 0;
-  std::size_t limit = std::numeric_limits<std::size_t>::max();
-};
-
-class Node {
+class Node : public SeatLink {
  public:
   // Sets up the local aircraft, the socket (on the event loop `io`) and the logs. Throws an
   // InputError (config::ParseError, dyn::TrimError, TransportError, UsageError) on bad input.
@@ -115,16 +100,23 @@ class Node {
 
   // What summary.json holds, as of UNIX time unix_s (live for the web seat); "log" only with logs.
   // "remote" holds the records of `remote` only (the web seat's pages of the history).
-  Json summary(double unix_s, HistoryRange remote = {}) const;
+  Json summary(double unix_s, HistoryRange remote = {}) const override;
   // Remote entities in the history (summary's "remote", whole).
-  std::size_t history_size() const { return history_.size(); }
+  std::size_t history_size() const override { return history_.size(); }
+
+  // --- the seat's view of the node (SeatLink) ---
+  std::vector<SeatAircraft> aircraft() const override;
+  void fly(std::size_t i, const PilotInput& input) override;
+  void release(std::size_t i) override;
+  std::uint64_t frames() const override { return counters_.frames; }
+  WorldSnapshot snapshot(double unix_s) override;
 
   const NodeCounters& counters() const { return counters_; }
   const dis::EntityTable& entities() const { return table_; }
   const LocalFlight& flight() const { return flight_; }
   LocalFlight& flight() { return flight_; }
   const dis::Announcer& announcer() const { return announcer_; }
-  const dyn::TangentPlane& plane() const { return plane_; }
+  const dyn::TangentPlane& plane() const override { return plane_; }
   Transport& transport() { return transport_; }
   // Frame period, s.
   double frame_step_s() const { return frame_step_s_; }
@@ -148,7 +140,8 @@ class Node {
   dis::EntityTable table_;
   std::unique_ptr<RunLogs> logs_;
   std::unique_ptr<RenderWorker> render_;
-  std::optional<WorldView> world_view_;
+  std::optional<WorldView> world_view_;         // --render's
+  WorldView seat_view_{render::View::cockpit};  // the seat's snapshots (its pages pick the view)
   double render_period_s_ = 0, next_render_s_ = 0;
   NodeCounters counters_;
   std::uint64_t dropped_logged_ = 0;

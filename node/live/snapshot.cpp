@@ -18,6 +18,10 @@ void check_view(render::View view, const LocalFlight& flight) {
   for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
     piloted = piloted || flight.setup(i).initial.status == dyn::FlightStatus::piloted;
   }
+  check_view(view, piloted);
+}
+
+void check_view(render::View view, bool piloted) {
   if (view == render::View::cockpit && !piloted) {
     throw UsageError(
         "--view cockpit needs a piloted aircraft (status 0) among this node's "

@@ -35,16 +35,11 @@ int snapshot(const SnapshotOptions& options);
 render::WorldSnapshot world_at(const config::Exercise& exercise, render::View view, double at_s,
                                double trail_s, double rate_hz);
 
-// What the node sees of the exercise, flown offline at rate_hz, at simulated time at_s (the
-// nearest frame): its aircraft, with trail_s of trail (0: none), framed for view. Throws
-// UsageError when the view cannot be drawn from these aircraft (check_view, or none at all
-// outside the map).
-render::WorldSnapshot world_at(const config::Exercise& exercise, render::View view, double at_s,
-                               double trail_s, double rate_hz);
-
 // Throws UsageError when `view` cannot be drawn from these aircraft: the cockpit needs a
 // piloted one, the other views at least one.
 void check_view(render::View view, const LocalFlight& flight);
+// The same for aircraft of which `piloted` says whether one is piloted.
+void check_view(render::View view, bool piloted);
 
 // The view of a command line that names none: the cockpit where a local aircraft is piloted,
 // else the chase view where there is a local aircraft, else the map.

@@ -1,5 +1,7 @@
 #include "node/live/world_view.hpp"
 
+#include <cassert>
+
 #include "dynamics/atmosphere.hpp"
 #include "dynamics/orientation.hpp"
 
@@ -103,13 +105,53 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
   return world_;
 }
 
-render::WorldSnapshot WorldView::take(double time_s, const LocalFlight& flight,
-                                      const dis::EntityTable* remote,
-                                      const dyn::TangentPlane& plane) {
-  update(time_s, flight, remote, plane);
-  render::WorldSnapshot world = std::move(world_);
-  world_.camera = world.camera;  // the view chosen at the start stays for the next ones
-  return world;
+WorldSnapshot WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
+                              const dis::Announcer& announcer, const dis::EntityTable& remote,
+                              const dyn::TangentPlane& plane) {
+  update(time_s, flight, &remote, plane);
+  WorldSnapshot w{.unix_s = unix_s, .scene = std::move(world_), .facts = {}};
+  world_.camera = w.scene.camera;  // the view chosen at the start stays for the next ones
+  w.facts.reserve(w.scene.entities.size());
+
+  // the same entities in the same order as update(): local aircraft, then remote ones
+  const dyn::Fleet& fleet = flight.fleet();
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const pdu::EntityState& pdu = announcer.pdu(i);
+    const bool piloted = flight.setup(i).initial.status == dyn::FlightStatus::piloted;
+    EntityFacts& f =
+        w.facts.emplace_back(EntityFacts{.id = pdu.entity_id,
+                                         .marking = std::string(pdu.marking.text()),
+                                         .entity_type = pdu.entity_type,
+                                         .dr_algorithm = pdu.dead_reckoning.algorithm,
+                                         .local = true,
+                                         .piloted = piloted,
+                                         .speed_mps = fleet.snapshot(i).velocity_body_mps.norm(),
+                                         .pdus = announcer.sent(i),
+                                         .last_heard_unix_s = unix_s,
+                                         .controls = std::nullopt,
+                                         .trim = std::nullopt,
+                                         .live = false});
+    if (piloted) {
+      f.controls = fleet.controls(i);
+      f.trim = flight.trim_controls(i);
+    }
+  }
+  for (const dis::RemoteEntity& r : remote.entities()) {
+    w.facts.push_back({.id = r.id,
+                       .marking = std::string(r.marking.text()),
+                       .entity_type = r.entity_type,
+                       .dr_algorithm = static_cast<std::uint8_t>(r.report.algorithm),
+                       .local = false,
+                       .piloted = false,
+                       .speed_mps = r.report.velocity_mps.norm(),
+                       .pdus = r.pdus,
+                       .last_heard_unix_s = r.last_heard_unix_s,
+                       .controls = std::nullopt,
+                       .trim = std::nullopt,
+                       .live = false});
+  }
+  assert(w.facts.size() == w.scene.entities.size());
+  return w;
 }
 
 void WorldView::add(std::uint64_t id, const render::EntitySnapshot& entity, double time_s) {

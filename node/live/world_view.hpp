@@ -7,9 +7,11 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dis/announcer.hpp"
 #include "dis/entity_table.hpp"
 #include "dynamics/geodesy.hpp"
 #include "node/live/local_flight.hpp"
+#include "node/live/world_snapshot.hpp"
 #include "pdu/entity_type.hpp"
 #include "render/snapshot.hpp"
 
@@ -34,9 +36,12 @@ class WorldView {
   const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
                                       const dis::EntityTable* remote,
                                       const dyn::TangentPlane& plane);
-  // The same, handed over rather than kept (no copy of every entity): the web seat's snapshot.
-  render::WorldSnapshot take(double time_s, const LocalFlight& flight,
-                             const dis::EntityTable* remote, const dyn::TangentPlane& plane);
+  // The world now as one snapshot stamped unix_s: update()'s scene, handed over rather than
+  // kept (no copy of every entity), and each entity's facts, the local aircraft's from the PDUs
+  // and counts of `announcer`: the web seat's snapshot.
+  WorldSnapshot take(double time_s, double unix_s, const LocalFlight& flight,
+                     const dis::Announcer& announcer, const dis::EntityTable& remote,
+                     const dyn::TangentPlane& plane);
 
  private:
   void add(std::uint64_t id, const render::EntitySnapshot& entity, double time_s);

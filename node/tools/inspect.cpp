@@ -18,6 +18,7 @@
 #include "node/net/listen.hpp"
 #include "node/net/pcap.hpp"
 #include "node/net/stop_signal.hpp"
+#include "node/net/transport.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/timestamp.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <optional>
 
-#include "node/net/transport.hpp"
+#include "node/net/transport_settings.hpp"
 
 namespace disnode::node {
 

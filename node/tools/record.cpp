@@ -9,6 +9,7 @@
 #include "node/net/listen.hpp"
 #include "node/net/pcap.hpp"
 #include "node/net/stop_signal.hpp"
+#include "node/net/transport.hpp"
 
 namespace disnode::node {
 

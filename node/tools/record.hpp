@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "node/net/transport.hpp"
+#include "node/net/transport_settings.hpp"
 
 namespace disnode::node {
 

@@ -7,6 +7,7 @@
 #include "config/text.hpp"
 #include "node/net/pcap.hpp"
 #include "node/net/stop_signal.hpp"
+#include "node/net/transport.hpp"
 
 namespace disnode::node {
 

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "node/net/transport.hpp"
+#include "node/net/transport_settings.hpp"
 
 namespace disnode::node {
 

@@ -22,7 +22,6 @@
 #include "dynamics/orientation.hpp"
 #include "dynamics/units.hpp"
 #include "node/io/usage_error.hpp"
-#include "node/live/node.hpp"
 #include "node/live/snapshot.hpp"
 #include "node/web/web_page/index.html.hpp"
 #include "node/web/web_page/map.js.hpp"
@@ -45,7 +44,6 @@ constexpr auto kUpdatePeriod = std::chrono::milliseconds(100);  // entities to t
 constexpr double kFreshWorldS = 0.05;  // a snapshot this young serves again (frame and update)
 constexpr std::uint32_t kMaxRequestBytes = 8192;  // head and body together
 constexpr int kJpegQuality = 80;
-constexpr std::string_view kTokenCookie = "disnode_token";
 constexpr int kSendBufferBytes = 256 * 1024;  // per WebSocket: about half a second of frames
 constexpr double kMaxAcceptBackoffS = 1.0;    // waiting to accept again, when descriptors ran out
 
@@ -56,46 +54,6 @@ double unix_now_s() {
 std::chrono::steady_clock::duration seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(s));
-}
-
-// the value of `name` in "a=1&b=2" (no percent-decoding: tokens are plain), or nothing
-std::optional<std::string_view> field_value(std::string_view text, std::string_view name,
-                                            char separator) {
-  while (!text.empty()) {
-    const std::size_t end = std::min(text.find(separator), text.size());
-    std::string_view field = text.substr(0, end);
-    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
-    if (field.size() > name.size() && field.substr(0, name.size()) == name &&
-        field[name.size()] == '=') {
-      return field.substr(name.size() + 1);
-    }
-    text.remove_prefix(std::min(end + 1, text.size()));
-  }
-  return std::nullopt;
-}
-
-std::string_view path_of(std::string_view target) {
-  return target.substr(0, target.find('?'));
-}
-
-std::string_view query_of(std::string_view target) {
-  const std::size_t q = target.find('?');
-  return q == std::string_view::npos ? std::string_view{} : target.substr(q + 1);
-}
-
-bool equal_ignoring_case(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) ==
-                  std::tolower(static_cast<unsigned char>(y));
-         });
-}
-
-// the same bytes, in a time that does not depend on where they first differ
-bool same_secret(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  unsigned char differ = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) differ |= static_cast<unsigned char>(a[i] ^ b[i]);
-  return differ == 0;
 }
 
 // RGBA frame to JPEG bytes
@@ -113,6 +71,12 @@ std::string jpeg_of(const render::Image& image) {
   tjDestroy(handle);
   if (status != 0) throw RunError("libjpeg-turbo: " + failure);
   return bytes;
+}
+
+// whether one of the aircraft is piloted (the cockpit view needs one)
+bool any_piloted(const std::vector<SeatAircraft>& aircraft) {
+  return std::any_of(aircraft.begin(), aircraft.end(),
+                     [](const SeatAircraft& a) { return a.piloted; });
 }
 
 // a count from a query, at most `high`: the default when absent, nothing when not a number
@@ -405,118 +369,19 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   bool waiting_ = true, evicted_ = false;
 };
 
-void parse_web_address(const std::string& text, WebOptions& options) {
-  const std::size_t colon = text.rfind(':');
-  const std::string address = colon == std::string::npos ? "127.0.0.1" : text.substr(0, colon);
-  const std::string port = colon == std::string::npos ? text : text.substr(colon + 1);
-  unsigned value = 0;
-  const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), value);
-  boost::system::error_code address_ec;
-  asio::ip::make_address_v4(address, address_ec);
-  if (ec != std::errc{} || end != port.data() + port.size() || value < 1 || value > 65535 ||
-      address_ec) {
-    throw UsageError("--web: expected [ADDRESS:]PORT, an IPv4 address and a port 1..65535, got " +
-                     config::in_quotes(text));
-  }
-  options.address = address;
-  options.port = static_cast<std::uint16_t>(value);
-}
-
-void check_web_access(const WebOptions& options) {
-  // anyone on the network could fly the aircraft: beyond this machine, only with a token
-  if (options.address != "127.0.0.1" && !options.token) {
-    throw UsageError("--web " + options.address + ":" + std::to_string(options.port) +
-                     ": serving beyond 127.0.0.1 needs --web-token TOKEN");
-  }
-  if (options.token && options.token->empty()) throw UsageError("--web-token: an empty token");
-}
-
-std::optional<std::string> web_token_from(const std::optional<std::string>& token,
-                                          const std::optional<std::filesystem::path>& token_file,
-                                          const char* environment) {
-  if (token && token_file) throw UsageError("--web-token and --web-token-file: give one of them");
-  if (token) return token;
-  if (token_file) {
-    const std::string name = "--web-token-file " + config::in_quotes(token_file->string());
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(*token_file, ec)) {
-      throw UsageError(name + ": expected a regular file holding the token");
-    }
-    const std::uintmax_t size = std::filesystem::file_size(*token_file, ec);
-    if (ec || size > kMaxTokenFileBytes) {
-      throw UsageError(name + ": expected at most " + std::to_string(kMaxTokenFileBytes) +
-                       " bytes");
-    }
-    std::ifstream in(*token_file, std::ios::binary);
-    std::string line;
-    std::getline(in, line);
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    if (!in && !in.eof()) throw UsageError(name + ": cannot read it");
-    if (line.empty()) throw UsageError(name + ": expected the token on its first line");
-    return line;
-  }
-  if (environment != nullptr) {
-    if (*environment == '\0') throw UsageError("DISNODE_WEB_TOKEN: an empty token");
-    return std::string(environment);
-  }
-  return std::nullopt;
-}
-
-bool bearer_carries(std::string_view authorization, std::string_view token) {
-  constexpr std::string_view kScheme = "bearer";
-  if (authorization.size() <= kScheme.size() ||
-      !equal_ignoring_case(authorization.substr(0, kScheme.size()), kScheme) ||
-      authorization[kScheme.size()] != ' ') {
-    return false;
-  }
-  std::string_view given = authorization.substr(kScheme.size());
-  while (!given.empty() && given.front() == ' ') given.remove_prefix(1);
-  while (!given.empty() && given.back() == ' ') given.remove_suffix(1);
-  return same_secret(given, token);
-}
-
-bool host_accepted(std::string_view host, std::string_view local_address, std::uint16_t port,
-                   const std::vector<std::string>& names) {
-  // "name" or "name:port", the port this server's
-  std::string_view name = host;
-  if (const std::size_t colon = host.rfind(':'); colon != std::string_view::npos) {
-    name = host.substr(0, colon);
-    if (host.substr(colon + 1) != std::to_string(port)) return false;
-  }
-  if (name.empty()) return false;
-  if (equal_ignoring_case(name, local_address) || equal_ignoring_case(name, "localhost")) {
-    return true;
-  }
-  return std::any_of(names.begin(), names.end(),
-                     [&](const std::string& n) { return equal_ignoring_case(name, n); });
-}
-
-bool origin_accepted(std::string_view origin, bool given, std::string_view local_address,
-                     std::uint16_t port, const std::vector<std::string>& names,
-                     const std::vector<std::string>& origins) {
-  if (!given) return true;
-  if (std::find(origins.begin(), origins.end(), origin) != origins.end()) return true;
-  constexpr std::string_view kHttp = "http://";
-  if (origin.size() <= kHttp.size() || !equal_ignoring_case(origin.substr(0, kHttp.size()), kHttp))
-    return false;
-  const std::string_view host = origin.substr(kHttp.size());
-  return host.find('/') == std::string_view::npos &&
-         host_accepted(host, local_address, port, names);
-}
-
-WebServer::WebServer(asio::io_context& io, Node& node, const WebOptions& options)
+WebServer::WebServer(asio::io_context& io, SeatLink& node, const WebOptions& options)
     : io_(io),
       node_(node),
       options_(options),
       acceptor_(io),
       update_timer_(io),
       frame_timer_(io),
-      world_view_(options.view),
       accept_timer_(io),
       ticket_(std::make_shared<const char>('\0')),
-      pilots_(node.flight().fleet().size()) {
+      aircraft_(node.aircraft()),
+      pilots_(aircraft_.size()) {
   check_web_access(options);
-  check_view(options.view, node.flight());
+  check_view(options.view, any_piloted(aircraft_));
   const tcp::endpoint endpoint(asio::ip::make_address_v4(options.address), options.port);
   boost::system::error_code ec;
   acceptor_.open(endpoint.protocol(), ec);
@@ -612,13 +477,7 @@ void WebServer::add_waiting(const std::shared_ptr<HttpSession>& session, std::ui
 
 bool WebServer::authorized(std::string_view target, std::string_view authorization,
                            std::string_view cookie) const {
-  if (!options_.token) return true;
-  const std::string_view token = *options_.token;
-  const auto in_query = field_value(query_of(target), "token", '&');
-  if (in_query && same_secret(*in_query, token)) return true;
-  if (bearer_carries(authorization, token)) return true;
-  const auto in_cookie = field_value(cookie, kTokenCookie, ';');
-  return in_cookie && same_secret(*in_cookie, token);
+  return token_carried(options_.token, target, authorization, cookie);
 }
 
 void WebServer::get(std::string_view target, std::function<void(WebAnswer)> done) {
@@ -718,56 +577,14 @@ void WebServer::prepare(std::function<WebAnswer()> make, std::function<void(WebA
   });
 }
 
-std::shared_ptr<const SeatWorld> WebServer::world() {
+std::shared_ptr<const WorldSnapshot> WebServer::world() {
   // once a frame at most, however many ask, and the last one while it is young
-  const std::uint64_t frame = node_.counters().frames;
+  const std::uint64_t frame = node_.frames();
   if (world_ && (frame == world_frame_ || unix_now_s() - world_->unix_s < kFreshWorldS)) {
     return world_;
   }
-  const LocalFlight& flight = node_.flight();
-  const dis::Announcer& announcer = node_.announcer();
-  auto w = std::make_shared<SeatWorld>();
-  w->unix_s = unix_now_s();
-  w->world = world_view_.take(flight.fleet().time_s(), flight, &node_.entities(), node_.plane());
-  w->facts.reserve(w->world.entities.size());
-
-  // the same entities in the same order as WorldView::update: local aircraft, then remote ones
-  for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
-    const pdu::EntityState& pdu = announcer.pdu(i);
-    const bool piloted = flight.setup(i).initial.status == dyn::FlightStatus::piloted;
-    EntityFacts& f = w->facts.emplace_back(
-        EntityFacts{.id = pdu.entity_id,
-                    .marking = std::string(pdu.marking.text()),
-                    .entity_type = pdu.entity_type,
-                    .dr_algorithm = pdu.dead_reckoning.algorithm,
-                    .local = true,
-                    .piloted = piloted,
-                    .speed_mps = flight.fleet().snapshot(i).velocity_body_mps.norm(),
-                    .pdus = announcer.sent(i),
-                    .last_heard_unix_s = w->unix_s,
-                    .controls = std::nullopt,
-                    .trim = std::nullopt,
-                    .live = pilots_[i].has_value()});
-    if (piloted) {
-      f.controls = flight.fleet().controls(i);
-      f.trim = flight.trim_controls(i);
-    }
-  }
-  for (const dis::RemoteEntity& r : node_.entities().entities()) {
-    w->facts.push_back({.id = r.id,
-                        .marking = std::string(r.marking.text()),
-                        .entity_type = r.entity_type,
-                        .dr_algorithm = static_cast<std::uint8_t>(r.report.algorithm),
-                        .local = false,
-                        .piloted = false,
-                        .speed_mps = r.report.velocity_mps.norm(),
-                        .pdus = r.pdus,
-                        .last_heard_unix_s = r.last_heard_unix_s,
-                        .controls = std::nullopt,
-                        .trim = std::nullopt,
-                        .live = false});
-  }
-  assert(w->facts.size() == w->world.entities.size());
+  auto w = std::make_shared<WorldSnapshot>(node_.snapshot(unix_now_s()));
+  for (std::size_t i = 0; i < pilots_.size(); ++i) w->facts[i].live = pilots_[i].has_value();
   // the last one is freed on the serialising thread, not here (10,000 entities' strings)
   asio::post(serialiser_, [old = std::move(world_)] {});
   world_ = std::move(w);
@@ -785,7 +602,7 @@ bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
     const std::optional<render::View> v = render::parse_view(view->get<std::string>());
     if (!v) return false;
     try {
-      check_view(*v, node_.flight());
+      check_view(*v, any_piloted(aircraft_));
     } catch (const InputError&) {
       return false;  // a cockpit with nobody in it
     }
@@ -809,10 +626,8 @@ bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
                            .entity = static_cast<std::uint16_t>(*entity)};
     // the snapshot's ids: a local aircraft's number, a remote entity's key (WorldView::update)
     std::uint64_t snapshot_id = pdu::entity_key(id);
-    for (std::size_t i = 0; i < node_.announcer().size(); ++i) {
-      if (pdu::entity_key(node_.announcer().pdu(i).entity_id) == snapshot_id) {
-        snapshot_id = static_cast<std::uint64_t>(node_.flight().setup(i).initial.id);
-      }
+    for (const SeatAircraft& a : aircraft_) {
+      if (pdu::entity_key(a.id) == snapshot_id) snapshot_id = a.scene_id;
     }
     views_[session].tower_target_id = snapshot_id;
     return true;
@@ -832,15 +647,14 @@ bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
   }
 
   // the aircraft: by entity number, or the one piloted aircraft
-  LocalFlight& flight = node_.flight();
   std::optional<std::size_t> aircraft;
   std::size_t piloted = 0;
-  for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
-    if (flight.setup(i).initial.status != dyn::FlightStatus::piloted) continue;
+  for (std::size_t i = 0; i < aircraft_.size(); ++i) {
+    if (!aircraft_[i].piloted) continue;
     ++piloted;
     if (!message.contains("aircraft") ||
         (message["aircraft"].is_number_integer() &&
-         message["aircraft"].get<std::int64_t>() == node_.announcer().pdu(i).entity_id.entity)) {
+         message["aircraft"].get<std::int64_t>() == aircraft_[i].id.entity)) {
       aircraft = i;
     }
   }
@@ -852,16 +666,12 @@ bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
     ++counters_.inputs_refused;
     return true;
   }
-  const dyn::Controls now = flight.fleet().controls(*aircraft);
-  flight.set_live_controls(*aircraft, dyn::Controls{.elevator = *elevator,
-                                                    .aileron = *aileron,
-                                                    .rudder = *rudder,
-                                                    .throttle = throttle.value_or(now.throttle)});
+  node_.fly(*aircraft,
+            {.elevator = *elevator, .aileron = *aileron, .rudder = *rudder, .throttle = throttle});
   ++counters_.inputs;
   if (!pilot) {
     pilot = session;
-    spdlog::info("web seat: aircraft {} flown from a page",
-                 node_.announcer().pdu(*aircraft).entity_id.entity);
+    spdlog::info("web seat: aircraft {} flown from a page", aircraft_[*aircraft].id.entity);
     tell_pilot(*aircraft);
   }
   return true;
@@ -872,9 +682,8 @@ void WebServer::release(std::uintptr_t session) {
   for (std::size_t i = 0; i < pilots_.size(); ++i) {
     if (pilots_[i] != session) continue;
     pilots_[i].reset();
-    node_.flight().set_live_controls(i, std::nullopt);
-    spdlog::info("web seat: aircraft {} back on its schedule",
-                 node_.announcer().pdu(i).entity_id.entity);
+    node_.release(i);
+    spdlog::info("web seat: aircraft {} back on its schedule", aircraft_[i].id.entity);
     tell_pilot(i);
   }
 }
@@ -924,7 +733,7 @@ void WebServer::send_view(std::uintptr_t session) {
 
 void WebServer::tell_pilot(std::size_t i) {
   // {"type": "pilot", "aircraft": 1, "flown_by": "you" | "another page" | null}
-  const std::uint16_t entity = node_.announcer().pdu(i).entity_id.entity;
+  const std::uint16_t entity = aircraft_[i].id.entity;
   for (const std::weak_ptr<WebSession>& weak : sessions_) {
     const std::shared_ptr<WebSession> s = weak.lock();
     if (!s) continue;
@@ -985,8 +794,8 @@ void WebServer::offer_frame() {
              std::pair(static_cast<int>(b.view), b.tower_target_id);
     };
     std::sort(distinct.begin(), distinct.end(), order);
-    const std::shared_ptr<const SeatWorld> seat_world = world();
-    const render::WorldSnapshot& world = seat_world->world;
+    const std::shared_ptr<const WorldSnapshot> seat_world = world();
+    const render::WorldSnapshot& world = seat_world->scene;
     std::vector<render::CameraSpec> cameras;
     const std::size_t count = std::min(distinct.size(), kMaxViewsPerFrame);
     for (std::size_t k = 0; k < count; ++k) {

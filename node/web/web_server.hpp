@@ -19,58 +19,12 @@
 
 #include "node/io/json_text.hpp"
 #include "node/live/render_output.hpp"
-#include "node/live/world_view.hpp"
+#include "node/live/seat_link.hpp"
+#include "node/web/web_options.hpp"
 #include "node/web/web_world.hpp"
 #include "render/snapshot.hpp"
 
 namespace disnode::node {
-
-class Node;
-
-struct WebOptions {
-  std::string address = "127.0.0.1";
-  std::uint16_t port = 0;
-  std::optional<std::string> token;  // --web-token: every request and WebSocket must carry it
-  std::vector<std::string> hosts;    // --web-host: Host names accepted beside the bound address
-  std::vector<std::string> origins;  // --web-origin: origins accepted beside the seat's own
-  render::View view = render::View::cockpit;  // of the frames until a page asks for another
-  int width = 640, height = 480;
-  double fps = 15.0;  // frames a second to the pages
-};
-
-// "[ADDRESS:]PORT" into options.address and options.port; then the address must be 127.0.0.1
-// unless a token is given. Throws UsageError naming --web and what was expected.
-void parse_web_address(const std::string& text, WebOptions& options);
-
-// Refuses (UsageError, exit 2) what would open the seat to others: an address other than
-// 127.0.0.1 without a token, or an empty token.
-void check_web_access(const WebOptions& options);
-
-// The token of --web-token, else of --web-token-file (its first line), else of the environment
-// variable DISNODE_WEB_TOKEN (`environment`, null when unset), else none. Throws UsageError
-// naming the option for both options at once, an empty token, or a file that is not a regular
-// file of at most kMaxTokenFileBytes.
-std::optional<std::string> web_token_from(const std::optional<std::string>& token,
-                                          const std::optional<std::filesystem::path>& token_file,
-                                          const char* environment);
-
-// Largest --web-token-file, bytes.
-inline constexpr std::uintmax_t kMaxTokenFileBytes = 4096;
-
-// Whether an Authorization header carries the token: "Bearer TOKEN", the scheme in any case.
-bool bearer_carries(std::string_view authorization, std::string_view token);
-
-// Whether a Host header names this server: `local_address` (the address the client connected
-// to), "localhost", or one of `names`, each with this server's `port` or none.
-bool host_accepted(std::string_view host, std::string_view local_address, std::uint16_t port,
-                   const std::vector<std::string>& names);
-
-// Whether an Origin header may use the seat: none given (not a browser, or a same-origin
-// navigation), "http://" and a Host that host_accepted takes, or one of `origins` exactly. "null"
-// (a sandboxed or file page) is refused.
-bool origin_accepted(std::string_view origin, bool given, std::string_view local_address,
-                     std::uint16_t port, const std::vector<std::string>& names,
-                     const std::vector<std::string>& origins);
 
 // Everything the server counted; GET /api/summary reports it under "web".
 struct WebCounters {
@@ -141,10 +95,11 @@ struct WebAnswer {
 
 class WebServer {
  public:
-  // Binds and listens on the node's event loop; pushes entities at 10 Hz to each WebSocket and
-  // frames at --fps, each page's in the view it asks for (all drawn on one thread). Throws
-  // UsageError when the address cannot be bound, render::Error when the renderer cannot be made.
-  WebServer(boost::asio::io_context& io, Node& node, const WebOptions& options);
+  // Binds and listens on the node's event loop (the node reached through `node` only); pushes
+  // entities at 10 Hz to each WebSocket and frames at --fps, each page's in the view it asks for
+  // (all drawn on one thread). Throws UsageError when the address cannot be bound, render::Error
+  // when the renderer cannot be made.
+  WebServer(boost::asio::io_context& io, SeatLink& node, const WebOptions& options);
   ~WebServer();
   WebServer(const WebServer&) = delete;
   WebServer& operator=(const WebServer&) = delete;
@@ -184,7 +139,7 @@ class WebServer {
   // tells every page who flies local aircraft i
   void tell_pilot(std::size_t i);
   // the world now, taken once a frame
-  std::shared_ptr<const SeatWorld> world();
+  std::shared_ptr<const WorldSnapshot> world();
   // runs make() on the serialising thread and hands its answer to done on the event loop; 503
   // when too many are being prepared
   void prepare(std::function<WebAnswer()> make, std::function<void(WebAnswer)> done);
@@ -197,12 +152,11 @@ class WebServer {
   void forget_done_waiting();
 
   boost::asio::io_context& io_;
-  Node& node_;
+  SeatLink& node_;
   WebOptions options_;
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer update_timer_, frame_timer_;
-  WorldView world_view_;
-  std::shared_ptr<const SeatWorld> world_;
+  std::shared_ptr<const WorldSnapshot> world_;
   std::uint64_t world_frame_ = 0;  // the node's frame count when world_ was taken
   bool update_in_preparation_ = false;
   std::size_t answers_in_preparation_ = 0;
@@ -218,6 +172,7 @@ class WebServer {
   std::vector<std::weak_ptr<WebSession>> sessions_;
   std::unordered_map<std::uintptr_t, PageView> views_;  // per open WebSocket session
   std::size_t view_turn_ = 0;  // the first of the distinct views drawn next, when they take turns
+  std::vector<SeatAircraft> aircraft_;                 // the node's local aircraft
   std::vector<std::optional<std::uintptr_t>> pilots_;  // per local aircraft: the session flying it
   WebCounters counters_;
   boost::asio::thread_pool serialiser_{1};  // last: joined before the rest goes

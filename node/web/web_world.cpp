@@ -31,16 +31,16 @@ double heading_0_360_deg(double psi_rad) {
   return deg < 0 ? deg + 360.0 : deg;
 }
 
-std::vector<std::size_t> all_entities(const SeatWorld& world) {
+std::vector<std::size_t> all_entities(const WorldSnapshot& world) {
   std::vector<std::size_t> all(world.facts.size());
   std::iota(all.begin(), all.end(), std::size_t{0});
   return all;
 }
 
-std::vector<std::size_t> entities_shown(const SeatWorld& world,
+std::vector<std::size_t> entities_shown(const WorldSnapshot& world,
                                         const std::vector<std::uint64_t>& selected,
                                         std::size_t limit) {
-  const std::vector<render::EntitySnapshot>& entities = world.world.entities;
+  const std::vector<render::EntitySnapshot>& entities = world.scene.entities;
   assert(entities.size() == world.facts.size());
   std::vector<std::size_t> shown;
   std::vector<std::size_t> rest;
@@ -76,11 +76,11 @@ std::vector<std::size_t> entities_shown(const SeatWorld& world,
   return shown;
 }
 
-Json entities_json(const SeatWorld& world, const dyn::TangentPlane& plane,
+Json entities_json(const WorldSnapshot& world, const dyn::TangentPlane& plane,
                    const std::vector<std::size_t>& indices) {
   Json list = Json::array();
   for (const std::size_t k : indices) {
-    const render::EntitySnapshot& s = world.world.entities[k];
+    const render::EntitySnapshot& s = world.scene.entities[k];
     const EntityFacts& f = world.facts[k];
     const dyn::Geodetic g = dyn::ecef_to_geodetic(plane.ecef_from_ned(s.position_ned_m));
     const dyn::EulerAngles a = dyn::euler_from_dcm(s.attitude_body_to_ned.toRotationMatrix());

@@ -126,13 +126,13 @@ TEST(WebWorld, HeadingsFrom0To360AsTheHudShows) {
 }
 
 // a world of one local aircraft at the origin and remote ones east of it, entity k at k km
-SeatWorld world_of(std::size_t remote) {
-  SeatWorld w;
+WorldSnapshot world_of(std::size_t remote) {
+  WorldSnapshot w;
   for (std::size_t k = 0; k <= remote; ++k) {
     render::EntitySnapshot e;
     e.id = k + 100;
     e.position_ned_m = Eigen::Vector3d(0, 1000.0 * static_cast<double>(remote - k), -1000);
-    w.world.entities.push_back(e);
+    w.scene.entities.push_back(e);
     EntityFacts facts;
     facts.local = k == remote;
     w.facts.push_back(facts);
@@ -141,7 +141,7 @@ SeatWorld world_of(std::size_t remote) {
 }
 
 TEST(WebWorld, AnUpdateShowsTheLocalTheSelectedThenTheNearest) {
-  const SeatWorld w = world_of(10);  // index 10 is local, index 9 nearest, index 0 farthest
+  const WorldSnapshot w = world_of(10);  // index 10 is local, index 9 nearest, index 0 farthest
   EXPECT_EQ(entities_shown(w, {}, 4), (std::vector<std::size_t>{10, 9, 8, 7}));
   EXPECT_EQ(entities_shown(w, {100}, 4), (std::vector<std::size_t>{0, 10, 9, 8}));
   EXPECT_EQ(entities_shown(w, {}, 100).size(), 11u);
