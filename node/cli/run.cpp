@@ -13,9 +13,11 @@
 
 #include "config/text.hpp"
 #include "dynamics/error.hpp"
+#include "node/live/node.hpp"
 #include "node/live/snapshot.hpp"
 #include "node/net/event_loop.hpp"
 #include "node/net/unix_clock.hpp"
+#include "node/web/web_server.hpp"
 
 namespace disnode::node {
 

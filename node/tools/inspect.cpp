@@ -16,6 +16,8 @@
 #include "node/io/json_text.hpp"
 #include "node/net/address.hpp"
 #include "node/net/event_loop.hpp"
+#include "node/net/pcap.hpp"
+#include "node/net/transport.hpp"
 #include "node/net/unix_clock.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/timestamp.hpp"

@@ -8,6 +8,7 @@
 #include "node/net/address.hpp"
 #include "node/net/event_loop.hpp"
 #include "node/net/pcap.hpp"
+#include "node/net/transport.hpp"
 #include "node/net/unix_clock.hpp"
 
 namespace disnode::node {

@@ -10,6 +10,7 @@
 #include "config/text.hpp"
 #include "node/net/event_loop.hpp"
 #include "node/net/pcap.hpp"
+#include "node/net/transport.hpp"
 
 namespace disnode::node {
 
