@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
+#include "dynamics/error.hpp"
 #include "dynamics/model_lanes.hpp"
 
 namespace disnode::dyn {
@@ -65,7 +65,7 @@ std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
 void Fleet::set_controls(std::size_t i, const Controls& controls) {
   if (!std::isfinite(controls.elevator) || !std::isfinite(controls.aileron) ||
       !std::isfinite(controls.rudder) || !std::isfinite(controls.throttle)) {
-    throw std::invalid_argument("aircraft " + std::to_string(aircraft_[i].id) +
+    throw InputError("aircraft " + std::to_string(aircraft_[i].id) +
                                 ": controls must be finite");
   }
   Aircraft& a = aircraft_[i];

@@ -95,7 +95,7 @@ class Fleet {
   std::size_t size() const { return aircraft_.size(); }
 
   // Sets the controls of aircraft i (stick -1..1 and throttle 0..1, clamped); scripted aircraft
-  // ignore them. Throws std::invalid_argument for a non-finite value.
+  // ignore them. Throws InputError for a non-finite value.
   void set_controls(std::size_t i, const Controls& controls);
 
   // The controls of aircraft i; right after add() a piloted aircraft's trimmed controls.

@@ -104,7 +104,6 @@ class RunLogs {
   struct Batch;
   class Files;
 
-  void write_loop();
   void throw_if_failed() const;
 
   std::filesystem::path dir_;

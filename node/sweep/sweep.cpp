@@ -241,7 +241,7 @@ std::vector<ConfigurationResult> run_grid(const Scenario& s, IndexRange range, s
   // frozen aircraft are reported, never propagated
   for (std::size_t i = 0; i < aircraft; ++i) {
     if (const char* reason = truth.flight().fleet().freeze_reason(i)) {
-      throw std::runtime_error("aircraft " + std::to_string(truth.flight().setup(i).initial.id) +
+      throw RunError("aircraft " + std::to_string(truth.flight().setup(i).initial.id) +
                                " frozen: " + reason);
     }
   }

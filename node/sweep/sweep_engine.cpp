@@ -1,11 +1,9 @@
 #include "node/sweep/sweep_engine.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "dis/dis_mapping.hpp"
-#include "dynamics/lanes.hpp"
 #include "dynamics/units.hpp"
 
 namespace disnode::node {
@@ -146,8 +144,10 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
         const std::uint32_t i = aircraft_of_entity_[e.id.entity];
         const TruthPose& truth = poses[i];
         const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
-        terms_.push_back({i, (e.track.location_world_m() - truth.location_world_m).squaredNorm(),
-                          d.vec().squaredNorm(), std::abs(d.w())});
+        terms_.push_back(
+            {i,
+             {(e.track.location_world_m() - truth.location_world_m).squaredNorm(),
+              d.vec().squaredNorm(), std::abs(d.w())}});
       },
       next_t_s, [](const dis::RemoteEntity&) {});
   add_errors();
@@ -191,21 +191,14 @@ std::vector<BusiestSecond> ConfigurationRun::busiest_seconds() const {
 }
 
 void ConfigurationRun::add_errors() {
-  // the square roots, the division and the polynomial are long chains of latency: two
-  // independent ones side by side in each instruction (an odd last one beside itself)
+  // two at a time (an odd last one beside itself)
   for (std::size_t k = 0; k < terms_.size(); k += 2) {
     const bool two = k + 1 < terms_.size();
-    const std::array<const ErrorTerms*, 2> e = {&terms_[k], &terms_[two ? k + 1 : k]};
-    const dyn::Pair position = dyn::sqrt_of(dyn::Pair{e[0]->position_sq_m2, e[1]->position_sq_m2});
-    const dyn::Pair half_sin = dyn::sqrt_of(dyn::Pair{e[0]->half_sin_sq, e[1]->half_sin_sq});
-    const dyn::Pair half_cos = {e[0]->half_cos, e[1]->half_cos};
-    const dyn::Pair short_form = 2.0 * dyn::atan_reduced(half_sin / half_cos);
-    const auto add = [&](int j) {
-      loads_[e[j]->aircraft].error.add(
-          position[j], dyn::rotation_angle_rad(half_sin[j], half_cos[j], short_form[j]));
-    };
-    add(0);
-    if (two) add(1);
+    const ErrorTerms& a = terms_[k];
+    const ErrorTerms& b = terms_[two ? k + 1 : k];
+    const dyn::DrErrorPair errors = dyn::dr_errors_of_two(a.terms, b.terms);
+    loads_[a.aircraft].error.add(errors.position_m[0], errors.orientation_rad[0]);
+    if (two) loads_[b.aircraft].error.add(errors.position_m[1], errors.orientation_rad[1]);
   }
 }
 

@@ -13,6 +13,7 @@
 #include "config/exercise.hpp"
 #include "dis/announcer.hpp"
 #include "dis/entity_table.hpp"
+#include "dynamics/dr_error_pair.hpp"
 #include "dynamics/send_policy.hpp"
 #include "node/live/local_flight.hpp"
 #include "node/sweep/simulated_network.hpp"
@@ -124,14 +125,12 @@ class ConfigurationRun {
   // one remote entity's error in this frame, before its square roots and arctangent
   struct ErrorTerms {
     std::uint32_t aircraft = 0;
-    double position_sq_m2 = 0;  // squared distance, truth to dead reckoning
-    double half_sin_sq = 0;     // |vec(q_dr* q_truth)|^2: sin^2 of half the angle between them
-    double half_cos = 0;        // |w(q_dr* q_truth)|: cos of half the angle
+    dyn::DrErrorTerms terms;
   };
 
   void frame(const TruthBlock& block, std::size_t k);
   // adds the errors of terms_ to the loads: dyn::position_error_m and orientation_error_rad,
-  // bit for bit, two entities at a time in one SSE2 register
+  // bit for bit, two entities at a time (dyn::dr_errors_of_two)
   void add_errors();
 
   Configuration configuration_;

@@ -9,6 +9,7 @@
 
 #include <toml++/toml.h>
 
+#include "dynamics/error.hpp"
 #include "node/io/child_process.hpp"
 #include "node/io/csv_writer.hpp"
 #include "node/io/usage_error.hpp"
@@ -71,16 +72,21 @@ std::string live_exercise(const std::filesystem::path& scenario, const Configura
 std::vector<std::uint64_t> live_pdus(const std::filesystem::path& summary,
                                      const config::Exercise& exercise) {
   std::ifstream in(summary);
-  if (!in) throw std::runtime_error("live run: no " + summary.string());
-  const nlohmann::json json = nlohmann::json::parse(in);
+  if (!in) throw RunError("live run: no " + summary.string());
   std::vector<std::uint64_t> pdus(exercise.aircraft.size(), 0);
-  for (const auto& local : json.at("local")) {
-    const int entity = local.at("entity").get<int>();
-    for (std::size_t i = 0; i < exercise.aircraft.size(); ++i) {
-      if (exercise.aircraft[i].initial.id != entity) continue;
-      const auto sent = local.at("pdus_sent").get<std::uint64_t>();
-      pdus[i] = sent >= kDeactivationPdus ? sent - kDeactivationPdus : 0;
+  try {
+    const nlohmann::json json = nlohmann::json::parse(in);
+    for (const auto& local : json.at("local")) {
+      const int entity = local.at("entity").get<int>();
+      for (std::size_t i = 0; i < exercise.aircraft.size(); ++i) {
+        if (exercise.aircraft[i].initial.id != entity) continue;
+        const auto sent = local.at("pdus_sent").get<std::uint64_t>();
+        pdus[i] = sent >= kDeactivationPdus ? sent - kDeactivationPdus : 0;
+      }
     }
+  } catch (const nlohmann::json::exception& e) {
+    // the node wrote it: a summary it cannot have written is a failure, not the user's input
+    throw RunError("live run: " + summary.string() + ": " + e.what());
   }
   return pdus;
 }
@@ -116,7 +122,7 @@ void run_live(const std::filesystem::path& scenario, const config::Exercise& exe
                                   duration, "--rate", rate, "--log", run_dir.string()},
                                  child);
     if (status != 0) {
-      throw std::runtime_error("live run of configuration " + std::to_string(c.index) +
+      throw RunError("live run of configuration " + std::to_string(c.index) +
                                " failed (exit status " + std::to_string(status) + "; see " +
                                (run_dir / "node.log").string() + ")");
     }

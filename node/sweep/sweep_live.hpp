@@ -25,7 +25,7 @@ inline constexpr const char* kLiveHeader =
 
 // Runs each configuration live for live_s seconds, one after the other, and writes
 // dir/live.csv (and each run's exercise and logs under dir/live/config_N/). Throws
-// std::runtime_error when a node fails.
+// RunError when a node fails.
 void run_live(const std::filesystem::path& scenario, const config::Exercise& exercise,
               double live_s, const std::vector<LiveConfiguration>& configurations,
               const std::filesystem::path& dir, bool quiet);

@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
+#include "dynamics/error.hpp"
 #include "tests/dynamics/a4_spec.hpp"
 #include "tests/dynamics/state_bits.hpp"
 
@@ -154,7 +156,16 @@ TEST(Fleet, ControlsAreClampedAndMustBeFinite) {
   EXPECT_EQ(fleet.controls(0).rudder, 0.5);
   EXPECT_EQ(fleet.controls(0).throttle, 1);
   EXPECT_EQ(fleet.snapshot(0).elevator_rad, -0.5236);
-  EXPECT_THROW(fleet.set_controls(0, Controls{std::nan(""), 0, 0, 0}), std::invalid_argument);
+
+  // a non-finite control is bad input (exit 2 in the program), named in one line
+  try {
+    fleet.set_controls(0, Controls{0, 0, std::nan(""), 0});
+    ADD_FAILURE() << "a NaN rudder was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "aircraft " + std::to_string(test::a4_cruise().id) + ": controls must be finite");
+  }
+  EXPECT_EQ(fleet.controls(0).rudder, 0.5);  // the controls before stay
 }
 
 TEST(Fleet, SnapshotColumnsAreConsistent) {

@@ -1,0 +1,71 @@
+// Tests of dynamics/dr_error_pair.hpp: two entities' errors side by side are, bit for bit, those
+// of position_error_m and orientation_error_rad one at a time.
+
+#include "dynamics/dr_error_pair.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "dynamics/dead_reckoning.hpp"
+
+namespace disnode::dyn {
+namespace {
+
+struct Case {
+  Eigen::Vector3d truth_m, dr_m;
+  Eigen::Quaterniond truth, dr;
+};
+
+// the terms as `disnode sweep` forms them
+DrErrorTerms terms_of(const Case& c) {
+  const Eigen::Quaterniond d = c.dr.conjugate() * c.truth;
+  return {(c.dr_m - c.truth_m).squaredNorm(), d.vec().squaredNorm(), std::abs(d.w())};
+}
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+TEST(DrErrorPair, GivesTheBitsOfOneAtATime) {
+  std::mt19937_64 random(21);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto quaternion = [&] {
+    return Eigen::Quaterniond(unit(random), unit(random), unit(random), unit(random)).normalized();
+  };
+  const auto location = [&] { return Eigen::Vector3d(unit(random), unit(random), unit(random)); };
+
+  // random pairs of attitudes (mostly large angles), small ones (the sweep's usual) and the
+  // edges: the same attitude, half a turn (scalar part 0), the same location
+  std::vector<Case> cases;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Quaterniond q = quaternion();
+    const double scale = std::pow(10.0, -8.0 * (unit(random) + 1.0));
+    const Eigen::Quaterniond small =
+        (q * Eigen::Quaterniond(1.0, scale * unit(random), scale * unit(random), 0.0)).normalized();
+    cases.push_back({location() * 1e6, location() * 1e6, q, k % 2 ? small : quaternion()});
+  }
+  const Eigen::Quaterniond q = quaternion();
+  cases.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), q, q});
+  cases.push_back({location(), location(), q, q * Eigen::Quaterniond(0.0, 1.0, 0.0, 0.0)});
+
+  int small_angles = 0;
+  for (std::size_t k = 0; k + 1 < cases.size(); ++k) {
+    const Case& a = cases[k];
+    const Case& b = cases[k + 1];
+    const DrErrorPair errors = dr_errors_of_two(terms_of(a), terms_of(b));
+    for (int j = 0; j < 2; ++j) {
+      const Case& c = j == 0 ? a : b;
+      const double angle = orientation_error_rad(c.dr, c.truth);
+      ASSERT_EQ(bits(errors.position_m[j]), bits(position_error_m(c.dr_m, c.truth_m))) << k;
+      ASSERT_EQ(bits(errors.orientation_rad[j]), bits(angle)) << k;
+      small_angles += angle < 0.5;
+    }
+  }
+  EXPECT_GT(small_angles, 1000);  // the short form was taken, not only fast_atan2
+}
+
+}  // namespace
+}  // namespace disnode::dyn
