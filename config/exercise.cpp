@@ -322,19 +322,16 @@ void read_exercise(TableReader& table, Context& context) {
 // [network]: transport, DIS identity, send policy
 void read_network(TableReader& table, Context& context) {
   NetworkSettings& n = context.exercise.network;
+  TransportSettings& t = n.transport;
 
   // transport
   if (const auto mode = table.string("mode")) {
-    constexpr std::array<std::pair<std::string_view, NetworkMode>, 3> kModes = {
-        {{"multicast", NetworkMode::multicast},
-         {"broadcast", NetworkMode::broadcast},
-         {"unicast", NetworkMode::unicast}}};
-    const auto found =
-        std::find_if(kModes.begin(), kModes.end(), [&](const auto& m) { return m.first == *mode; });
-    if (found == kModes.end()) {
+    const auto found = std::find_if(kTransportModeNames.begin(), kTransportModeNames.end(),
+                                    [&](const auto& m) { return m.first == *mode; });
+    if (found == kTransportModeNames.end()) {
       table.fail_value("mode", "\"multicast\", \"broadcast\" or \"unicast\"");
     }
-    n.mode = found->second;
+    t.mode = found->second;
   }
   const auto read_address = [&](std::string_view key, std::string& target) {
     if (auto text = table.string(key)) {
@@ -342,11 +339,11 @@ void read_network(TableReader& table, Context& context) {
       target = std::move(*text);
     }
   };
-  read_address("group", n.group);
-  read_address("interface", n.interface_address);
-  n.port = static_cast<std::uint16_t>(table.integer("port", 1, 65535).value_or(n.port));
-  n.ttl = static_cast<std::uint8_t>(table.integer("ttl", 0, 255).value_or(n.ttl));
-  n.loop = table.boolean("loop").value_or(n.loop);
+  read_address("group", t.group);
+  read_address("interface", t.interface);
+  t.port = static_cast<int>(table.integer("port", 1, 65535).value_or(t.port));
+  t.ttl = static_cast<int>(table.integer("ttl", 0, 255).value_or(t.ttl));
+  t.loop = table.boolean("loop").value_or(t.loop);
   if (auto peers = table.strings("peers")) {
     for (Text& peer : *peers) {
       const auto colon = peer.value.rfind(':');
@@ -357,15 +354,15 @@ void read_network(TableReader& table, Context& context) {
         fail_expected(peer.where, peer.path, "\"address:port\" with a port in 1..65535",
                       in_quotes(peer.value, '\"'));
       }
-      n.peers.push_back(std::move(peer.value));
+      t.peers.push_back(std::move(peer.value));
     }
   }
-  if (n.mode == NetworkMode::unicast && n.peers.empty()) {
+  if (t.mode == TransportMode::unicast && t.peers.empty()) {
     table.fail("peers", "at least one \"address:port\" with mode = \"unicast\"", "none");
   }
-  if (n.mode != NetworkMode::unicast && !n.peers.empty()) {
+  if (t.mode != TransportMode::unicast && !t.peers.empty()) {
     table.fail("peers", "no peers unless mode = \"unicast\"",
-               std::to_string(n.peers.size()) + " peers");
+               std::to_string(t.peers.size()) + " peers");
   }
 
   // DIS identity
@@ -380,9 +377,9 @@ void read_network(TableReader& table, Context& context) {
   n.entity_limit = static_cast<std::size_t>(
       table.integer("entity_limit", 0, static_cast<long long>(kMaxEntityLimit))
           .value_or(static_cast<long long>(n.entity_limit)));
-  n.receive_buffer_bytes = static_cast<std::size_t>(
+  t.receive_buffer_bytes = static_cast<std::size_t>(
       table.integer("receive_buffer_bytes", 1, std::numeric_limits<int>::max())
-          .value_or(static_cast<long long>(n.receive_buffer_bytes)));
+          .value_or(static_cast<long long>(t.receive_buffer_bytes)));
 
   // send policy: 0 switches a rule off
   dyn::SendPolicy& p = n.send_policy;

@@ -15,6 +15,7 @@
 #include "config/aircraft_file.hpp"
 #include "config/parse_error.hpp"
 #include "config/sweep.hpp"
+#include "config/transport_settings.hpp"
 #include "dynamics/aircraft.hpp"
 #include "dynamics/send_policy.hpp"
 #include "pdu/entity_type.hpp"
@@ -28,27 +29,18 @@ struct GeodeticOrigin {
   double altitude_m = 0.0;
 };
 
-enum class NetworkMode { multicast, broadcast, unicast };
-
 // The most remote entities a node may be told to hold ([network] entity_limit): the table is
 // allocated for them when the node starts.
 inline constexpr std::size_t kMaxEntityLimit = 1'000'000;
 
-// The [network] table. Addresses stay text: the node checks them against the operating system.
+// The [network] table: the sockets, the node's DIS identity, what it holds and its send rules.
 struct NetworkSettings {
-  NetworkMode mode = NetworkMode::multicast;
-  std::string group = "239.1.2.3";                     // multicast group, or broadcast address
-  std::uint16_t port = 3000;                           // UDP port, 1..65535
-  std::string interface_address = "127.0.0.1";         // key "interface": the local address to use
-  std::uint8_t ttl = 0;                                // multicast time to live
-  bool loop = true;                                    // multicast loopback
-  std::vector<std::string> peers;                      // "address:port" each, unicast only
-  std::uint8_t exercise_id = 1;                        // 1..255
-  std::uint16_t site = 1;                              // 1..65533
-  std::uint16_t application = 1;                       // 1..65533
-  std::uint8_t dis_version = 7;                        // 6 or 7
-  std::size_t entity_limit = 10000;                    // remote entities held, 0..kMaxEntityLimit
-  std::size_t receive_buffer_bytes = 4 * 1024 * 1024;  // SO_RCVBUF asked for
+  TransportSettings transport;       // mode, group, port, interface, ttl, ...
+  std::uint8_t exercise_id = 1;      // 1..255
+  std::uint16_t site = 1;            // 1..65533
+  std::uint16_t application = 1;     // 1..65533
+  std::uint8_t dis_version = 7;      // 6 or 7
+  std::size_t entity_limit = 10000;  // remote entities held, 0..kMaxEntityLimit
   dyn::SendPolicy send_policy;  // thresholds, heartbeat, fixed rate; algorithm = the default DR
 };
 

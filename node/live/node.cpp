@@ -20,21 +20,6 @@ namespace disnode::node {
 
 namespace {
 
-TransportSettings transport_settings(const config::NetworkSettings& n) {
-  TransportSettings t;
-  t.mode = n.mode == config::NetworkMode::multicast   ? TransportMode::multicast
-           : n.mode == config::NetworkMode::broadcast ? TransportMode::broadcast
-                                                      : TransportMode::unicast;
-  t.group = n.group;
-  t.port = n.port;
-  t.interface = n.interface_address;
-  t.ttl = n.ttl;
-  t.loop = n.loop;
-  t.peers = n.peers;
-  t.receive_buffer_bytes = n.receive_buffer_bytes;
-  return t;
-}
-
 config::NetworkSettings with_overrides(config::NetworkSettings n, const NodeOptions& o) {
   // the parser and the command line check their ranges
   if (o.site) n.site = *o.site;
@@ -67,7 +52,7 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
       plane_(plane_of(exercise.origin)),
       flight_(exercise, dyn::OrientationMethod::quaternion),
       announcer_(make_announcer(flight_, network_, pdu::TimeReference::absolute)),
-      transport_(io, transport_settings(network_)),
+      transport_(io, network_.transport),
       table_(dis::EntityTableSettings{.entity_limit = network_.entity_limit,
                                       .frame_step_s = frame_step_s_,
                                       .timeout_s = 2.4 * network_.send_policy.heartbeat_s}) {
@@ -87,8 +72,8 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
   }
   spdlog::info("node {}:{} exercise {}: {} local aircraft, {} {}:{} on {}", network_.site,
                network_.application, network_.exercise_id, announcer_.size(),
-               network_.mode == config::NetworkMode::multicast ? "multicast" : "datagrams",
-               network_.group, network_.port, network_.interface_address);
+               network_.transport.mode == TransportMode::multicast ? "multicast" : "datagrams",
+               network_.transport.group, network_.transport.port, network_.transport.interface);
 }
 
 void Node::frame(double unix_s, std::uint64_t frames) {

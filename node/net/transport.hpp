@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "config/transport_settings.hpp"
 #include "dynamics/error.hpp"
 
 namespace disnode::node {
@@ -34,24 +35,10 @@ inline constexpr std::size_t kMaxDatagramBytes = 8192;
 // Datagrams read (or written) per recvmmsg (sendmmsg) call.
 inline constexpr std::size_t kBatchDatagrams = 64;
 
-// Where datagrams go and come from.
-enum class TransportMode : std::uint8_t {
-  multicast,  // to and from `group`, joined on `interface`
-  broadcast,  // to and from the broadcast address of `interface` (127.255.255.255 on lo)
-  unicast,    // to each of `peers`, from anyone, on `interface`:`port`
-};
-
-// Transport settings; the defaults are the DIS example exercise on loopback.
-struct TransportSettings {
-  TransportMode mode = TransportMode::multicast;
-  std::string group = "239.1.2.3";  // multicast only: an address in 224.0.0.0/4
-  int port = 3000;                  // 1..65535, received on; shared with other nodes (SO_REUSEADDR)
-  std::string interface = "127.0.0.1";  // an IPv4 address of a local interface, or its name
-  int ttl = 0;                          // multicast hops, 0..255; 0 keeps datagrams on this host
-  bool loop = true;  // multicast: IP_MULTICAST_LOOP; no effect on lo, which delivers to all anyway
-  std::vector<std::string> peers;  // unicast only: "a.b.c.d:port" numeric IPv4
-  std::size_t receive_buffer_bytes = std::size_t{4} << 20;  // SO_RCVBUF request
-};
+// The settings of a transport: config/transport_settings.hpp, which the exercise file and the
+// command line fill.
+using config::TransportMode;
+using config::TransportSettings;
 
 // Bad settings or a socket that cannot be set up; what() is a sentence for the user.
 class TransportError : public InputError {

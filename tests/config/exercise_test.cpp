@@ -129,19 +129,19 @@ TEST_F(ExerciseTest, DefaultsWithoutTables) {
   EXPECT_EQ(e.origin.altitude_m, origin.altitude_m);
 
   const NetworkSettings& n = e.network;
-  EXPECT_EQ(n.mode, NetworkMode::multicast);
-  EXPECT_EQ(n.group, "239.1.2.3");
-  EXPECT_EQ(n.port, 3000);
-  EXPECT_EQ(n.interface_address, "127.0.0.1");
-  EXPECT_EQ(n.ttl, 0);
-  EXPECT_TRUE(n.loop);
-  EXPECT_TRUE(n.peers.empty());
+  EXPECT_EQ(n.transport.mode, TransportMode::multicast);
+  EXPECT_EQ(n.transport.group, "239.1.2.3");
+  EXPECT_EQ(n.transport.port, 3000);
+  EXPECT_EQ(n.transport.interface, "127.0.0.1");
+  EXPECT_EQ(n.transport.ttl, 0);
+  EXPECT_TRUE(n.transport.loop);
+  EXPECT_TRUE(n.transport.peers.empty());
   EXPECT_EQ(n.exercise_id, 1);
   EXPECT_EQ(n.site, 1);
   EXPECT_EQ(n.application, 1);
   EXPECT_EQ(n.dis_version, 7);
   EXPECT_EQ(n.entity_limit, 10000u);
-  EXPECT_EQ(n.receive_buffer_bytes, 4u * 1024 * 1024);
+  EXPECT_EQ(n.transport.receive_buffer_bytes, 4u * 1024 * 1024);
 
   // the flight record flies as written, in SI
   ASSERT_EQ(e.aircraft.size(), 1u);
@@ -177,19 +177,19 @@ heartbeat_s = 10
 fixed_rate_hz = 30
 )"));
   const NetworkSettings& n = e.network;
-  EXPECT_EQ(n.mode, NetworkMode::unicast);
-  EXPECT_EQ(n.group, "239.9.9.9");
-  EXPECT_EQ(n.port, 3001);
-  EXPECT_EQ(n.interface_address, "127.0.0.2");
-  EXPECT_EQ(n.ttl, 4);
-  EXPECT_FALSE(n.loop);
-  EXPECT_EQ(n.peers, (std::vector<std::string>{"127.0.0.1:3001", "127.0.0.1:3002"}));
+  EXPECT_EQ(n.transport.mode, TransportMode::unicast);
+  EXPECT_EQ(n.transport.group, "239.9.9.9");
+  EXPECT_EQ(n.transport.port, 3001);
+  EXPECT_EQ(n.transport.interface, "127.0.0.2");
+  EXPECT_EQ(n.transport.ttl, 4);
+  EXPECT_FALSE(n.transport.loop);
+  EXPECT_EQ(n.transport.peers, (std::vector<std::string>{"127.0.0.1:3001", "127.0.0.1:3002"}));
   EXPECT_EQ(n.exercise_id, 9);
   EXPECT_EQ(n.site, 65533);
   EXPECT_EQ(n.application, 2);
   EXPECT_EQ(n.dis_version, 6);
   EXPECT_EQ(n.entity_limit, 0u);
-  EXPECT_EQ(n.receive_buffer_bytes, 1048576u);
+  EXPECT_EQ(n.transport.receive_buffer_bytes, 1048576u);
   EXPECT_EQ(n.send_policy.algorithm, dyn::DrAlgorithm::fpw);
   EXPECT_EQ(n.send_policy.position_threshold_m, 2.5);
   EXPECT_EQ(n.send_policy.orientation_threshold_deg, 0.0);
@@ -287,7 +287,7 @@ TEST_F(ExerciseTest, BareAircraftFileWithTheSingleSpecificationRule) {
   EXPECT_EQ(e.aircraft[0].initial.type, 4);
   ASSERT_EQ(e.warnings.size(), 1u);
   EXPECT_EQ(e.warnings[0].rfind(path.string() + ":3: ", 0), 0u) << e.warnings[0];
-  EXPECT_EQ(e.network.port, NetworkSettings{}.port);
+  EXPECT_EQ(e.network.transport.port, TransportSettings{}.port);
   EXPECT_EQ(e.origin.latitude_deg, GeodeticOrigin{}.latitude_deg);
   EXPECT_EQ(e.aircraft[0].dr_algorithm, dyn::SendPolicy{}.algorithm);
 }

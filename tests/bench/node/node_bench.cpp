@@ -46,10 +46,10 @@ config::Exercise bench_exercise(int aircraft, const char* group, std::uint16_t p
     setup.entity_type = exercise.specifications.front().entity_type;
     exercise.aircraft.push_back(setup);
   }
-  exercise.network.group = group;
-  exercise.network.port = port;
+  exercise.network.transport.group = group;
+  exercise.network.transport.port = port;
   exercise.network.site = 1;
-  exercise.network.receive_buffer_bytes = 64u << 20;
+  exercise.network.transport.receive_buffer_bytes = 64u << 20;
   // remote entities stay for the whole run: no timeouts inside a benchmark
   exercise.network.send_policy.heartbeat_s = 1e6;
   return exercise;

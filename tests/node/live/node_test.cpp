@@ -49,8 +49,8 @@ class CapturedLog {
 // An exercise with no aircraft of its own (a listener) on this process's group k and port k - 1.
 config::Exercise listener_on(int k) {
   config::Exercise exercise;
-  exercise.network.group = own_group(k);
-  exercise.network.port = static_cast<std::uint16_t>(own_port(k - 1));
+  exercise.network.transport.group = own_group(k);
+  exercise.network.transport.port = own_port(k - 1);
   return exercise;
 }
 
@@ -58,8 +58,8 @@ config::Exercise listener_on(int k) {
 // smallest receive buffer drops cheaply.
 TransportSettings peer_of(const config::Exercise& exercise) {
   TransportSettings settings;
-  settings.group = exercise.network.group;
-  settings.port = exercise.network.port;
+  settings.group = exercise.network.transport.group;
+  settings.port = exercise.network.transport.port;
   settings.receive_buffer_bytes = 1;
   return settings;
 }
