@@ -4,11 +4,9 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
-#include <toml++/toml.h>
-
+#include "config/exercise_writer.hpp"
 #include "dynamics/error.hpp"
 #include "node/io/child_process.hpp"
 #include "node/io/csv_writer.hpp"
@@ -23,49 +21,18 @@ constexpr std::uint64_t kDeactivationPdus = 1;
 // a node that has not stopped this long after its duration is stopped
 constexpr double kGraceS = 10.0;
 
-// a path the scenario names, made absolute (the exercise is written elsewhere)
-void make_absolute(toml::node* node, const std::filesystem::path& base) {
-  if (node == nullptr) return;
-  if (auto* text = node->as_string()) {
-    const std::filesystem::path given(text->get());
-    if (!given.is_absolute()) *text = (base / given).lexically_normal().string();
-  }
-}
-
-// the scenario as an exercise of one configuration: its send rules in [network], everything on
-// loopback, no [sweep]
-std::string live_exercise(const std::filesystem::path& scenario, const Configuration& c) {
-  toml::table root = toml::parse_file(scenario.string());
-  const std::filesystem::path base = std::filesystem::absolute(scenario).parent_path();
-  root.erase("sweep");
-  if (auto* files = root["exercise"]["aircraft_files"].as_array()) {
-    for (toml::node& file : *files) make_absolute(&file, base);
-  }
-  if (auto* aircraft = root["aircraft"].as_array()) {
-    for (toml::node& node : *aircraft) {
-      toml::table& table = *node.as_table();
-      make_absolute(table.get("controls"), base);
-      if (c.algorithm && table.contains("dr_algorithm")) {
-        table.insert_or_assign("dr_algorithm", dyn::to_string(*c.algorithm));
-      }
-    }
-  }
-
-  if (!root.contains("network")) root.insert("network", toml::table{});
-  toml::table& network = *root["network"].as_table();
-  network.insert_or_assign("mode", "multicast");
-  network.insert_or_assign("interface", "127.0.0.1");
-  network.insert_or_assign("ttl", 0);
-  network.insert_or_assign("loop", true);
-  network.insert_or_assign("position_threshold_m", c.policy.position_threshold_m);
-  network.insert_or_assign("orientation_threshold_deg", c.policy.orientation_threshold_deg);
-  network.insert_or_assign("rate_change_threshold_dps", c.policy.rate_change_threshold_dps);
-  network.insert_or_assign("heartbeat_s", c.policy.heartbeat_s);
-  network.insert_or_assign("fixed_rate_hz", c.policy.fixed_rate_hz);
-  if (c.algorithm) network.insert_or_assign("dr_algorithm", dyn::to_string(*c.algorithm));
-  std::ostringstream text;
-  text << root << "\n";
-  return text.str();
+// the scenario's network as one configuration's: its send rules, everything on loopback
+config::NetworkSettings live_network(const config::Exercise& exercise, const Configuration& c) {
+  config::NetworkSettings n = exercise.network;
+  n.transport.mode = config::TransportMode::multicast;
+  n.transport.interface = "127.0.0.1";
+  n.transport.ttl = 0;
+  n.transport.loop = true;
+  n.transport.peers.clear();
+  const dyn::DrAlgorithm algorithm = c.algorithm.value_or(n.send_policy.algorithm);
+  n.send_policy = c.policy;
+  n.send_policy.algorithm = algorithm;
+  return n;
 }
 
 // each local aircraft's PDUs from a node's summary.json, by entity number
@@ -105,7 +72,7 @@ void run_live(const std::filesystem::path& scenario, const config::Exercise& exe
     std::filesystem::create_directories(run_dir);
     {
       std::ofstream out(run_dir / "exercise.toml");
-      out << live_exercise(scenario, c);
+      out << config::rewritten_exercise(scenario, live_network(exercise, c), c.algorithm);
       if (!out.flush()) throw UsageError("--live: cannot write " + run_dir.string());
     }
     if (!quiet) {
@@ -123,8 +90,8 @@ void run_live(const std::filesystem::path& scenario, const config::Exercise& exe
                                  child);
     if (status != 0) {
       throw RunError("live run of configuration " + std::to_string(c.index) +
-                               " failed (exit status " + std::to_string(status) + "; see " +
-                               (run_dir / "node.log").string() + ")");
+                     " failed (exit status " + std::to_string(status) + "; see " +
+                     (run_dir / "node.log").string() + ")");
     }
 
     // one row per aircraft
