@@ -65,8 +65,7 @@ std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
 void Fleet::set_controls(std::size_t i, const Controls& controls) {
   if (!std::isfinite(controls.elevator) || !std::isfinite(controls.aileron) ||
       !std::isfinite(controls.rudder) || !std::isfinite(controls.throttle)) {
-    throw InputError("aircraft " + std::to_string(aircraft_[i].id) +
-                                ": controls must be finite");
+    throw InputError("aircraft " + std::to_string(aircraft_[i].id) + ": controls must be finite");
   }
   Aircraft& a = aircraft_[i];
   a.controls = {std::clamp(controls.elevator, -1.0, 1.0), std::clamp(controls.aileron, -1.0, 1.0),

@@ -242,7 +242,7 @@ std::vector<ConfigurationResult> run_grid(const Scenario& s, IndexRange range, s
   for (std::size_t i = 0; i < aircraft; ++i) {
     if (const char* reason = truth.flight().fleet().freeze_reason(i)) {
       throw RunError("aircraft " + std::to_string(truth.flight().setup(i).initial.id) +
-                               " frozen: " + reason);
+                     " frozen: " + reason);
     }
   }
   return results;

@@ -144,10 +144,9 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
         const std::uint32_t i = aircraft_of_entity_[e.id.entity];
         const TruthPose& truth = poses[i];
         const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
-        terms_.push_back(
-            {i,
-             {(e.track.location_world_m() - truth.location_world_m).squaredNorm(),
-              d.vec().squaredNorm(), std::abs(d.w())}});
+        terms_.push_back({i,
+                          {(e.track.location_world_m() - truth.location_world_m).squaredNorm(),
+                           d.vec().squaredNorm(), std::abs(d.w())}});
       },
       next_t_s, [](const dis::RemoteEntity&) {});
   add_errors();

@@ -27,7 +27,9 @@ DrErrorTerms terms_of(const Case& c) {
   return {(c.dr_m - c.truth_m).squaredNorm(), d.vec().squaredNorm(), std::abs(d.w())};
 }
 
-std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+std::uint64_t bits(double x) {
+  return std::bit_cast<std::uint64_t>(x);
+}
 
 TEST(DrErrorPair, GivesTheBitsOfOneAtATime) {
   std::mt19937_64 random(21);

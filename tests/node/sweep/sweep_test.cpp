@@ -32,6 +32,7 @@
 #include "node/sweep/sweep_engine.hpp"
 #include "node/sweep/sweep_grid.hpp"
 #include "tests/node/command.hpp"
+#include "tests/node/own_network.hpp"
 
 namespace {
 
@@ -806,6 +807,24 @@ TEST_F(Sweep, AFailedWriteLeavesTheEarlierFilesWhole) {
   EXPECT_EQ(read_file(dir_ / "out" / "results.csv"), "earlier\n");
   EXPECT_FALSE(fs::exists(dir_ / "out" / "results.csv.partial"));
   EXPECT_FALSE(fs::exists(dir_ / "out" / "sweep.json"));
+}
+
+TEST_F(Sweep, ALiveRunThatFailsExitsOneNamingItsLog) {
+  // a heartbeat of 0 is a rule switched off for the simulation, but no setting for a node: the
+  // live run's `disnode run` refuses it (exit 2), and for the sweep that is a failure (exit 1)
+  const fs::path s = file("s.toml", "[exercise]\naircraft_files = [\"" DISNODE_SOURCE_DIR
+                                    "/config/aircraft/a4.dat\"]\n[network]\ngroup = \"" +
+                                        disnode::testing::own_group(1) + "\"\nport = " +
+                                        std::to_string(disnode::testing::own_port(1)) +
+                                        "\n[sweep]\nduration_s = 5\nheartbeat_s = 0\n");
+  const fs::path log = dir_ / "out" / "live" / "config_0" / "node.log";
+  const auto r = disnode::testing::run_disnode("sweep " + s.string() + " --quiet --live 1 --out " +
+                                               (dir_ / "out").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.output, "error: live run of configuration 0 failed (exit status 2; see " +
+                          log.string() + ")\n");
+  EXPECT_NE(read_file(log).find("network.heartbeat_s: a node needs a heartbeat"),
+            std::string::npos);
 }
 
 }  // namespace
