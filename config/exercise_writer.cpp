@@ -21,7 +21,7 @@ void make_absolute(toml::node* node, const std::filesystem::path& base) {
   }
 }
 
-// every key of [network], in the order of docs/exercise-format.md
+// every key of [network] (docs/exercise-format.md)
 toml::table network_table(const NetworkSettings& n) {
   const TransportSettings& t = n.transport;
   const auto mode = std::find_if(kTransportModeNames.begin(), kTransportModeNames.end(),

@@ -3,7 +3,7 @@
 // measures them for every aircraft every frame: the square roots, the division and the
 // polynomial are long chains of latency, and two independent ones share each instruction.
 
-#include <array>
+#include <span>
 
 namespace disnode::dyn {
 
@@ -14,14 +14,15 @@ struct DrErrorTerms {
   double half_cos = 0;        // |w(q_dr* q_truth)|: cos of half the angle
 };
 
-// The errors of two entities, each bit for bit those of position_error_m and
-// orientation_error_rad (dynamics/dead_reckoning.hpp) on the same locations and attitudes.
-struct DrErrorPair {
-  std::array<double, 2> position_m{};
-  std::array<double, 2> orientation_rad{};
+// The errors of one entity, bit for bit those of position_error_m and orientation_error_rad
+// (dynamics/dead_reckoning.hpp) on the same locations and attitudes.
+struct DrError {
+  double position_m = 0;
+  double orientation_rad = 0;
 };
 
-// The errors of a and b (pass one entity twice for an odd last one).
-DrErrorPair dr_errors_of_two(const DrErrorTerms& a, const DrErrorTerms& b);
+// The errors of each entity's terms, errors[k] of terms[k] (errors holds terms.size()), worked
+// out two entities at a time.
+void dr_errors(std::span<const DrErrorTerms> terms, std::span<DrError> errors);
 
 }  // namespace disnode::dyn

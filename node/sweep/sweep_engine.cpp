@@ -87,6 +87,8 @@ ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::Netwo
   link_busy_.assign(links_.size(), 0);
   sending_.reserve(links_.size());
   terms_.reserve(links_.size());
+  term_aircraft_.reserve(links_.size());
+  errors_.reserve(links_.size());
 }
 
 void ConfigurationRun::run(const TruthBlock& block) {
@@ -139,14 +141,15 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   // picture moves on to the next frame (the clock is simulated time)
   const double next_t_s = static_cast<double>(frame_index + 1) * frame_step_s_;
   terms_.clear();
+  term_aircraft_.clear();
   receiver_.visit_and_advance(
       [&](const dis::RemoteEntity& e) {
         const std::uint32_t i = aircraft_of_entity_[e.id.entity];
         const TruthPose& truth = poses[i];
         const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
-        terms_.push_back({i,
-                          {(e.track.location_world_m() - truth.location_world_m).squaredNorm(),
-                           d.vec().squaredNorm(), std::abs(d.w())}});
+        terms_.push_back({(e.track.location_world_m() - truth.location_world_m).squaredNorm(),
+                          d.vec().squaredNorm(), std::abs(d.w())});
+        term_aircraft_.push_back(i);
       },
       next_t_s, [](const dis::RemoteEntity&) {});
   add_errors();
@@ -190,14 +193,10 @@ std::vector<BusiestSecond> ConfigurationRun::busiest_seconds() const {
 }
 
 void ConfigurationRun::add_errors() {
-  // two at a time (an odd last one beside itself)
-  for (std::size_t k = 0; k < terms_.size(); k += 2) {
-    const bool two = k + 1 < terms_.size();
-    const ErrorTerms& a = terms_[k];
-    const ErrorTerms& b = terms_[two ? k + 1 : k];
-    const dyn::DrErrorPair errors = dyn::dr_errors_of_two(a.terms, b.terms);
-    loads_[a.aircraft].error.add(errors.position_m[0], errors.orientation_rad[0]);
-    if (two) loads_[b.aircraft].error.add(errors.position_m[1], errors.orientation_rad[1]);
+  errors_.resize(terms_.size());
+  dyn::dr_errors(terms_, errors_);
+  for (std::size_t k = 0; k < terms_.size(); ++k) {
+    loads_[term_aircraft_[k]].error.add(errors_[k].position_m, errors_[k].orientation_rad);
   }
 }
 

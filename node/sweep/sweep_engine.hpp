@@ -122,15 +122,9 @@ class ConfigurationRun {
   const Configuration& configuration() const { return configuration_; }
 
  private:
-  // one remote entity's error in this frame, before its square roots and arctangent
-  struct ErrorTerms {
-    std::uint32_t aircraft = 0;
-    dyn::DrErrorTerms terms;
-  };
-
   void frame(const TruthBlock& block, std::size_t k);
   // adds the errors of terms_ to the loads: dyn::position_error_m and orientation_error_rad,
-  // bit for bit, two entities at a time (dyn::dr_errors_of_two)
+  // bit for bit, two entities at a time (dyn::dr_errors)
   void add_errors();
 
   Configuration configuration_;
@@ -144,8 +138,10 @@ class ConfigurationRun {
   std::vector<AircraftLoad> loads_;
   std::uint64_t frames_ = 0;
   std::vector<SendEvent> timeline_;
-  std::vector<std::uint32_t> sending_;  // the aircraft that send in this frame
-  std::vector<ErrorTerms> terms_;       // the receiver's entities in this frame
+  std::vector<std::uint32_t> sending_;        // the aircraft that send in this frame
+  std::vector<dyn::DrErrorTerms> terms_;      // the receiver's entities in this frame
+  std::vector<std::uint32_t> term_aircraft_;  // the aircraft of each
+  std::vector<dyn::DrError> errors_;          // of each
   pdu::EntityState incoming_;
 };
 

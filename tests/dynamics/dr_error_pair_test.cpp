@@ -1,5 +1,5 @@
-// Tests of dynamics/dr_error_pair.hpp: two entities' errors side by side are, bit for bit, those
-// of position_error_m and orientation_error_rad one at a time.
+// Tests of dynamics/dr_error_pair.hpp: entities' errors worked out two side by side are, bit for
+// bit, those of position_error_m and orientation_error_rad one at a time.
 
 #include "dynamics/dr_error_pair.hpp"
 
@@ -31,7 +31,7 @@ std::uint64_t bits(double x) {
   return std::bit_cast<std::uint64_t>(x);
 }
 
-TEST(DrErrorPair, GivesTheBitsOfOneAtATime) {
+TEST(DrErrors, GiveTheBitsOfOneAtATime) {
   std::mt19937_64 random(21);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const auto quaternion = [&] {
@@ -40,9 +40,10 @@ TEST(DrErrorPair, GivesTheBitsOfOneAtATime) {
   const auto location = [&] { return Eigen::Vector3d(unit(random), unit(random), unit(random)); };
 
   // random pairs of attitudes (mostly large angles), small ones (the sweep's usual) and the
-  // edges: the same attitude, half a turn (scalar part 0), the same location
+  // edges: the same attitude, half a turn (scalar part 0), the same location; an odd number of
+  // them, so that the last is worked out beside itself
   std::vector<Case> cases;
-  for (int k = 0; k < 2000; ++k) {
+  for (int k = 0; k < 2001; ++k) {
     const Eigen::Quaterniond q = quaternion();
     const double scale = std::pow(10.0, -8.0 * (unit(random) + 1.0));
     const Eigen::Quaterniond small =
@@ -53,20 +54,19 @@ TEST(DrErrorPair, GivesTheBitsOfOneAtATime) {
   cases.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), q, q});
   cases.push_back({location(), location(), q, q * Eigen::Quaterniond(0.0, 1.0, 0.0, 0.0)});
 
+  std::vector<DrErrorTerms> terms;
+  for (const Case& c : cases) terms.push_back(terms_of(c));
+  std::vector<DrError> errors(terms.size());
+  dr_errors(terms, errors);
   int small_angles = 0;
-  for (std::size_t k = 0; k + 1 < cases.size(); ++k) {
-    const Case& a = cases[k];
-    const Case& b = cases[k + 1];
-    const DrErrorPair errors = dr_errors_of_two(terms_of(a), terms_of(b));
-    for (int j = 0; j < 2; ++j) {
-      const Case& c = j == 0 ? a : b;
-      const double angle = orientation_error_rad(c.dr, c.truth);
-      ASSERT_EQ(bits(errors.position_m[j]), bits(position_error_m(c.dr_m, c.truth_m))) << k;
-      ASSERT_EQ(bits(errors.orientation_rad[j]), bits(angle)) << k;
-      small_angles += angle < 0.5;
-    }
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const double angle = orientation_error_rad(c.dr, c.truth);
+    ASSERT_EQ(bits(errors[k].position_m), bits(position_error_m(c.dr_m, c.truth_m))) << k;
+    ASSERT_EQ(bits(errors[k].orientation_rad), bits(angle)) << k;
+    small_angles += angle < 0.5;
   }
-  EXPECT_GT(small_angles, 1000);  // the short form was taken, not only fast_atan2
+  EXPECT_GT(small_angles, 900);  // the short form was taken, not only fast_atan2
 }
 
 }  // namespace
