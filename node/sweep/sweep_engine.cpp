@@ -1,11 +1,10 @@
 #include "node/sweep/sweep_engine.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "dis/dis_mapping.hpp"
-#include "dynamics/lanes.hpp"
+#include "dynamics/units.hpp"
 
 namespace disnode::node {
 
@@ -90,6 +89,8 @@ ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::Netwo
   link_busy_.assign(links_.size(), 0);
   sending_.reserve(links_.size());
   terms_.reserve(links_.size());
+  term_aircraft_.reserve(links_.size());
+  errors_.reserve(links_.size());
 }
 
 void ConfigurationRun::run(const TruthBlock& block) {
@@ -142,13 +143,15 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   // picture moves on to the next frame (the clock is simulated time)
   const double next_t_s = static_cast<double>(frame_index + 1) * frame_step_s_;
   terms_.clear();
+  term_aircraft_.clear();
   receiver_.visit_and_advance(
       [&](const dis::RemoteEntity& e) {
         const std::uint32_t i = aircraft_of_entity_[e.id.entity];
         const TruthPose& truth = poses[i];
         const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
-        terms_.push_back({i, (e.track.location_world_m() - truth.location_world_m).squaredNorm(),
+        terms_.push_back({(e.track.location_world_m() - truth.location_world_m).squaredNorm(),
                           d.vec().squaredNorm(), std::abs(d.w())});
+        term_aircraft_.push_back(i);
       },
       next_t_s, [](const dis::RemoteEntity&) {});
   add_errors();
@@ -192,21 +195,10 @@ std::vector<BusiestSecond> ConfigurationRun::busiest_seconds() const {
 }
 
 void ConfigurationRun::add_errors() {
-  // the square roots, the division and the polynomial are long chains of latency: two
-  // independent ones side by side in each instruction (an odd last one beside itself)
-  for (std::size_t k = 0; k < terms_.size(); k += 2) {
-    const bool two = k + 1 < terms_.size();
-    const std::array<const ErrorTerms*, 2> e = {&terms_[k], &terms_[two ? k + 1 : k]};
-    const dyn::Pair position = dyn::sqrt_of(dyn::Pair{e[0]->position_sq_m2, e[1]->position_sq_m2});
-    const dyn::Pair half_sin = dyn::sqrt_of(dyn::Pair{e[0]->half_sin_sq, e[1]->half_sin_sq});
-    const dyn::Pair half_cos = {e[0]->half_cos, e[1]->half_cos};
-    const dyn::Pair short_form = 2.0 * dyn::atan_reduced(half_sin / half_cos);
-    const auto add = [&](int j) {
-      loads_[e[j]->aircraft].error.add(
-          position[j], dyn::rotation_angle_rad(half_sin[j], half_cos[j], short_form[j]));
-    };
-    add(0);
-    if (two) add(1);
+  errors_.resize(terms_.size());
+  dyn::dr_errors(terms_, errors_);
+  for (std::size_t k = 0; k < terms_.size(); ++k) {
+    loads_[term_aircraft_[k]].error.add(errors_[k].position_m, errors_[k].orientation_rad);
   }
 }
 
