@@ -35,7 +35,8 @@ struct TransportSettings {
   std::string interface = "127.0.0.1";  // an IPv4 address of a local interface, or its name
   int ttl = 0;                          // multicast hops, 0..255; 0 keeps datagrams on this host
   bool loop = true;  // multicast: IP_MULTICAST_LOOP; no effect on lo, which delivers to all anyway
-  std::vector<std::string> peers;  // unicast only: "a.b.c.d:port" numeric IPv4 (node/net/address.hpp)
+  std::vector<std::string>
+      peers;  // unicast only: "a.b.c.d:port" numeric IPv4 (node/net/address.hpp)
   std::size_t receive_buffer_bytes = std::size_t{4} << 20;  // SO_RCVBUF request
 };
 
