@@ -12,6 +12,9 @@ inline constexpr double kLbfN = 4.4482216152605;
 inline constexpr double kSlugFt2Kgm2 = kSlugKg * kMetresPerFoot * kMetresPerFoot;
 
 // The specification record of Fig. 14 in SI.
+// 1,000 m above the origin (NED), where the A-4 is trimmed in the tests
+inline const Eigen::Vector3d kAt1000m{0, 0, -1000};
+
 inline AircraftSpec a4_spec() {
   AircraftSpec s;
   s.type = 4;

@@ -18,8 +18,6 @@
 namespace disnode::dyn {
 namespace {
 
-const Eigen::Vector3d kAt1000m{0, 0, -1000};
-
 // a test system with an analytic Jacobian: f(x, u) for x in R^3, u in R^2
 Eigen::Vector3d test_rates(const Eigen::Vector3d& x, const Eigen::Vector2d& u) {
   return {x[0] * x[0] * x[1] + std::sin(u[0]), std::exp(x[1]) - x[0] * u[1],
@@ -65,7 +63,7 @@ struct A4 {
   Airframe af = make_airframe(test::a4_spec());
   Trim trim;
   explicit A4(double gamma_rad = 0, double v_mps = 150)
-      : trim(trim_level_flight(af, v_mps, kAt1000m, 0.5, "A-4", gamma_rad)) {}
+      : trim(trim_level_flight(af, v_mps, test::kAt1000m, 0.5, "A-4", gamma_rad)) {}
 };
 
 TEST(LinearModel, TrimIsAnEquilibriumOfTheDeviationRates) {

@@ -12,11 +12,9 @@
 namespace disnode::dyn {
 namespace {
 
-const Eigen::Vector3d kAt1000m{0, 0, -1000};
-
 TEST(Trim, A4TrimIsAnEquilibriumOfTheFullModel) {
   const Airframe af = make_airframe(test::a4_spec());
-  const Trim t = trim_level_flight(af, 150, kAt1000m, 0.5, "A-4");
+  const Trim t = trim_level_flight(af, 150, test::kAt1000m, 0.5, "A-4");
   const FrameInputs in = frame_inputs(af, t.controls, 1000);
   const Evaluation ev = evaluate(af, in, OrientationMethod::quaternion, t.state);
 
@@ -44,7 +42,7 @@ TEST(Trim, LiftBalancesWeightAndThrustBalancesDrag) {
   const AircraftSpec spec = test::a4_spec();
   const Airframe af = make_airframe(spec);
   const double v = 200;
-  const Trim t = trim_level_flight(af, v, kAt1000m, 0, "A-4");
+  const Trim t = trim_level_flight(af, v, test::kAt1000m, 0, "A-4");
   const double qbar_s = 0.5 * isa(1000).density_kgpm3 * v * v * spec.area_m2;
   const AeroCoefficients& k = spec.aero;
   const double a = t.alpha_rad, de = t.elevator_rad;
@@ -62,8 +60,8 @@ TEST(Trim, LiftBalancesWeightAndThrustBalancesDrag) {
 
 TEST(Trim, FasterFlightNeedsLessAlpha) {
   const Airframe af = make_airframe(test::a4_spec());
-  const Trim slow = trim_level_flight(af, 100, kAt1000m, 0, "A-4");
-  const Trim fast = trim_level_flight(af, 200, kAt1000m, 0, "A-4");
+  const Trim slow = trim_level_flight(af, 100, test::kAt1000m, 0, "A-4");
+  const Trim fast = trim_level_flight(af, 200, test::kAt1000m, 0, "A-4");
   EXPECT_GT(slow.alpha_rad, fast.alpha_rad);
   EXPECT_LT(slow.elevator_rad, fast.elevator_rad);  // more trailing-edge-up elevator when slow
 }
@@ -71,7 +69,7 @@ TEST(Trim, FasterFlightNeedsLessAlpha) {
 TEST(Trim, BelowTheStallSpeedIsATrimError) {
   const Airframe af = make_airframe(test::a4_spec());
   try {
-    trim_level_flight(af, 50, kAt1000m, 0, "aircraft 7 (type 4)");
+    trim_level_flight(af, 50, test::kAt1000m, 0, "aircraft 7 (type 4)");
     FAIL() << "no TrimError";
   } catch (const TrimError& e) {
     const std::string what = e.what();
@@ -85,7 +83,7 @@ TEST(Trim, BelowTheStallSpeedIsATrimError) {
 // the message of the TrimError that trimming af at v throws, or "" when it trims
 std::string trim_failure(const Airframe& af, double v) {
   try {
-    trim_level_flight(af, v, kAt1000m, 0, "test");
+    trim_level_flight(af, v, test::kAt1000m, 0, "test");
   } catch (const TrimError& e) {
     return e.what();
   }
