@@ -69,6 +69,8 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
 
   // local aircraft at truth; local ids are below 2^16, remote ones carry site and application
   const dyn::Fleet& fleet = flight.fleet();
+  // take() hands the vector over, so that each snapshot would otherwise grow it again
+  world_.entities.reserve(fleet.size() + (remote != nullptr ? remote->size() : 0));
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const dyn::Snapshot s = fleet.snapshot(i);
     const config::AircraftSetup& setup = flight.setup(i);
