@@ -480,8 +480,8 @@ void Node::release(std::size_t i) {
   flight_.set_live_controls(i, std::nullopt);
 }
 
-WorldSnapshot Node::snapshot(double unix_s) {
-  return seat_view_.take(flight_.fleet().time_s(), unix_s, flight_, announcer_, table_, plane_);
+void Node::snapshot(double unix_s, WorldSnapshot& world) {
+  seat_view_.take(flight_.fleet().time_s(), unix_s, flight_, announcer_, table_, plane_, world);
 }
 
 }  // namespace disnode::node

@@ -1,8 +1,6 @@
 #include "node/live/render_output.hpp"
 
 #include <spdlog/spdlog.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <charconv>
 #include <cstdio>
@@ -25,12 +23,6 @@ std::pair<int, int> parse_size(const std::string& text) {
   throw UsageError("--size: expected WIDTHxHEIGHT in pixels, each 1.." +
                    std::to_string(kMaxFrameSidePixels) + ", e.g. 640x480, got " +
                    config::in_quotes(text));
-}
-
-void yield_to_the_frame_loop() {
-  constexpr int kHelperNice = 10;
-  // a lower priority is always allowed; a failure leaves the thread as it was
-  setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kHelperNice);
 }
 
 RenderWorker::RenderWorker(int width, int height, FrameSink sink)
@@ -110,7 +102,6 @@ std::uint64_t RenderWorker::frames_written() const {
 }
 
 void RenderWorker::draw_loop() {
-  yield_to_the_frame_loop();
   render::WorldSnapshot world;
   std::vector<render::CameraSpec> cameras;
   while (true) {

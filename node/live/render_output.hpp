@@ -36,10 +36,6 @@ inline constexpr int kMaxFrameSidePixels = 8192;
 // else.
 std::pair<int, int> parse_size(const std::string& text);
 
-// Lowers the calling thread's priority (nice +10, Linux's per-thread nice) so that on a busy
-// machine the frame loop's thread wins the processor over the drawing and serialising threads.
-void yield_to_the_frame_loop();
-
 // What the drawing thread does with each frame it drew, and the camera it was drawn from, on
 // that thread; a throw stops the drawing.
 using FrameSink = std::function<void(const render::Image&, const render::CameraSpec&)>;

@@ -49,9 +49,10 @@ class SeatLink {
 
   // Frames run so far: a snapshot taken again before the next one shows the same world.
   virtual std::uint64_t frames() const = 0;
-  // The world now, stamped unix_s: every local aircraft (the first piloted one the camera's)
-  // and every remote entity where dead reckoning puts it.
-  virtual WorldSnapshot snapshot(double unix_s) = 0;
+  // The world now, stamped unix_s, into `world` (its storage reused, so that a snapshot handed
+  // back allocates nothing): every local aircraft (the first piloted one the camera's) and
+  // every remote entity where dead reckoning puts it.
+  virtual void snapshot(double unix_s, WorldSnapshot& world) = 0;
   // The exercise's tangent plane: the snapshot's NED frame.
   virtual const dyn::TangentPlane& plane() const = 0;
 

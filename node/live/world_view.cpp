@@ -1,6 +1,7 @@
 #include "node/live/world_view.hpp"
 
 #include <cassert>
+#include <utility>
 
 #include "dynamics/atmosphere.hpp"
 #include "dynamics/orientation.hpp"
@@ -69,7 +70,7 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
 
   // local aircraft at truth; local ids are below 2^16, remote ones carry site and application
   const dyn::Fleet& fleet = flight.fleet();
-  // take() hands the vector over, so that each snapshot would otherwise grow it again
+  // (after take(), the storage of the snapshot it swapped in)
   world_.entities.reserve(fleet.size() + (remote != nullptr ? remote->size() : 0));
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const dyn::Snapshot s = fleet.snapshot(i);
@@ -106,12 +107,14 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
   return world_;
 }
 
-WorldSnapshot WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
-                              const dis::Announcer& announcer, const dis::EntityTable& remote,
-                              const dyn::TangentPlane& plane) {
+void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
+                     const dis::Announcer& announcer, const dis::EntityTable& remote,
+                     const dyn::TangentPlane& plane, WorldSnapshot& w) {
   update(time_s, flight, &remote, plane);
-  WorldSnapshot w{.unix_s = unix_s, .scene = std::move(world_), .facts = {}};
+  w.unix_s = unix_s;
+  std::swap(w.scene, world_);
   world_.camera = w.scene.camera;  // the view chosen at the start stays for the next ones
+  w.facts.clear();
   w.facts.reserve(w.scene.entities.size());
 
   // the same entities in the same order as update(): local aircraft, then remote ones
@@ -152,11 +155,10 @@ WorldSnapshot WorldView::take(double time_s, double unix_s, const LocalFlight& f
                        .live = false});
   }
   assert(w.facts.size() == w.scene.entities.size());
-  return w;
 }
 
-void WorldView::add(std::uint64_t id, const render::EntitySnapshot& entity, double time_s) {
-  render::EntitySnapshot& e = world_.entities.emplace_back(entity);
+void WorldView::add(std::uint64_t id, render::EntitySnapshot entity, double time_s) {
+  render::EntitySnapshot& e = world_.entities.emplace_back(std::move(entity));
   e.id = id;
   if (trail_s_ <= 0) return;
   Trail& t = trails_[id];

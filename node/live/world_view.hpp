@@ -36,15 +36,16 @@ class WorldView {
   const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
                                       const dis::EntityTable* remote,
                                       const dyn::TangentPlane& plane);
-  // The world now as one snapshot stamped unix_s: update()'s scene, handed over rather than
-  // kept (no copy of every entity), and each entity's facts, the local aircraft's from the PDUs
-  // and counts of `announcer`: the web seat's snapshot.
-  WorldSnapshot take(double time_s, double unix_s, const LocalFlight& flight,
-                     const dis::Announcer& announcer, const dis::EntityTable& remote,
-                     const dyn::TangentPlane& plane);
+  // The world now as one snapshot stamped unix_s, into `world`: update()'s scene, swapped in
+  // rather than copied (this view keeps world's old storage for its next update), and each
+  // entity's facts, the local aircraft's from the PDUs and counts of `announcer`: the web seat's
+  // snapshot. A snapshot handed back again allocates nothing.
+  void take(double time_s, double unix_s, const LocalFlight& flight,
+            const dis::Announcer& announcer, const dis::EntityTable& remote,
+            const dyn::TangentPlane& plane, WorldSnapshot& world);
 
  private:
-  void add(std::uint64_t id, const render::EntitySnapshot& entity, double time_s);
+  void add(std::uint64_t id, render::EntitySnapshot entity, double time_s);
 
   render::WorldSnapshot world_;
   double trail_s_, trail_step_s_;

@@ -16,6 +16,7 @@
 #include <deque>
 #include <fstream>
 #include <limits>
+#include <mutex>
 
 #include "config/text.hpp"
 #include "dynamics/geodesy.hpp"
@@ -367,6 +368,27 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   bool waiting_ = true, evicted_ = false;
 };
 
+// Snapshots handed back, on the event loop or the serialising thread, for the next to reuse.
+class WebServer::SpareWorlds {
+ public:
+  std::unique_ptr<WorldSnapshot> take() {
+    std::lock_guard lock(mutex_);
+    if (spare_.empty()) return std::make_unique<WorldSnapshot>();
+    std::unique_ptr<WorldSnapshot> w = std::move(spare_.back());
+    spare_.pop_back();
+    return w;
+  }
+  void give(std::unique_ptr<WorldSnapshot> w) {
+    std::lock_guard lock(mutex_);
+    if (spare_.size() < kKept) spare_.push_back(std::move(w));
+  }
+
+ private:
+  static constexpr std::size_t kKept = 4;  // in use at once: the one served, a few serialised
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<WorldSnapshot>> spare_;
+};
+
 WebServer::WebServer(asio::io_context& io, SeatLink& node, const WebOptions& options)
     : io_(io),
       node_(node),
@@ -374,6 +396,7 @@ WebServer::WebServer(asio::io_context& io, SeatLink& node, const WebOptions& opt
       acceptor_(io),
       update_timer_(io),
       frame_timer_(io),
+      spare_worlds_(std::make_shared<SpareWorlds>()),
       accept_timer_(io),
       ticket_(std::make_shared<const char>('\0')),
       aircraft_(node.aircraft()),
@@ -397,7 +420,6 @@ WebServer::WebServer(asio::io_context& io, SeatLink& node, const WebOptions& opt
         const PageView view{camera.view, camera.tower_target_id};
         asio::post(io_, [this, jpeg, view] { send_frame(jpeg, view); });
       });
-  asio::post(serialiser_, [] { yield_to_the_frame_loop(); });
   spdlog::info("web seat on http://{}:{}/{}", options.address, port(),
                options.token ? " (with a token)" : "");
   accept();
@@ -581,11 +603,16 @@ std::shared_ptr<const WorldSnapshot> WebServer::world() {
   if (world_ && (frame == world_frame_ || unix_now_s() - world_->unix_s < kFreshWorldS)) {
     return world_;
   }
-  auto w = std::make_shared<WorldSnapshot>(node_.snapshot(unix_now_s()));
+  // into a snapshot handed back (by whichever thread let it go last), so that the frame loop
+  // neither allocates nor frees 10,000 entities' worth: on a busy machine that made it wait on
+  // the memory locks other threads held
+  std::unique_ptr<WorldSnapshot> w = spare_worlds_->take();
+  node_.snapshot(unix_now_s(), *w);
   for (std::size_t i = 0; i < pilots_.size(); ++i) w->facts[i].live = pilots_[i].has_value();
-  // the last one is freed on the serialising thread, not here (10,000 entities' strings)
-  asio::post(serialiser_, [old = std::move(world_)] {});
-  world_ = std::move(w);
+  world_ = std::shared_ptr<const WorldSnapshot>(w.release(),
+                                                [spare = spare_worlds_](WorldSnapshot* done) {
+                                                  spare->give(std::unique_ptr<WorldSnapshot>(done));
+                                                });
   world_frame_ = frame;
   return world_;
 }

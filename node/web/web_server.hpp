@@ -157,6 +157,9 @@ class WebServer {
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer update_timer_, frame_timer_;
   std::shared_ptr<const WorldSnapshot> world_;
+  // snapshots no longer read, kept for the next ones to reuse their storage (web_server.cpp)
+  class SpareWorlds;
+  std::shared_ptr<SpareWorlds> spare_worlds_;
   std::uint64_t world_frame_ = 0;  // the node's frame count when world_ was taken
   bool update_in_preparation_ = false;
   std::size_t answers_in_preparation_ = 0;

@@ -132,8 +132,11 @@ BENCHMARK(BM_ReceiveLoopback)->Arg(1000)->UseManualTime()->Unit(benchmark::kMicr
 // One frame of a node flying range(0) piloted A-4s while dead-reckoning range(1) remote
 // aircraft: model steps, send policy, sends, dead reckoning; with `log_dir`, also every log of
 // --log, written to files there by the log writer's thread. Items are frames.
+enum class Measure { frames, seat_snapshots };
+
 void run_frames(benchmark::State& state, const char* group, std::uint16_t port,
-                const std::optional<std::filesystem::path>& log_dir) {
+                const std::optional<std::filesystem::path>& log_dir,
+                Measure measure = Measure::frames) {
   const auto local = static_cast<int>(state.range(0));
   const auto remote = static_cast<int>(state.range(1));
   const config::Exercise exercise = bench_exercise(local, group, port);
@@ -162,6 +165,15 @@ void run_frames(benchmark::State& state, const char* group, std::uint16_t port,
     return;
   }
 
+  if (measure == Measure::seat_snapshots) {
+    WorldSnapshot world;
+    for (auto _ : state) {
+      node.snapshot(unix_s, world);
+      benchmark::DoNotOptimize(world);
+    }
+    state.SetItemsProcessed(state.iterations());
+    return;
+  }
   for (auto _ : state) {
     unix_s += node.frame_step_s();
     node.frame(unix_s);
@@ -188,6 +200,14 @@ void BM_Frame(benchmark::State& state) {
   run_frames(state, "239.77.2.2", 23211, std::nullopt);
 }
 BENCHMARK(BM_Frame)->Args({1000, 10000})->Unit(benchmark::kMillisecond);
+
+// The web seat's world snapshot (Node::snapshot) of range(0) local and range(1) remote aircraft,
+// into the storage of the one before: taken on the frame loop when a page asks for a frame or an
+// update. Items are snapshots.
+void BM_SeatSnapshot(benchmark::State& state) {
+  run_frames(state, "239.77.2.4", 23213, std::nullopt, Measure::seat_snapshots);
+}
+BENCHMARK(BM_SeatSnapshot)->Args({1, 10000})->Args({1000, 10000})->Unit(benchmark::kMillisecond);
 
 // BM_Frame with --log: the rows of 1,000 local and 10,000 remote aircraft each frame go to
 // local.csv, remote.csv and events.csv in a temporary folder (about 1.5 MB a frame; at the

@@ -150,6 +150,55 @@ TEST(NodeSummary, IsStrictJsonWhenAPeerReportsAbsurdLocations) {
   EXPECT_EQ(summary["remote"][0]["marking"], "\x1b[2JBAD");  // escaped in the file, as JSON
 }
 
+TEST(NodeSnapshot, IntoTheStorageOfAnOlderOneIsTheSameAsAFreshOne) {
+  // the web seat takes each snapshot into one it no longer reads: five entities, then two gone
+  // and one moved; the snapshot taken into the five's storage against one taken afresh
+  const config::Exercise exercise = listener_on(6);
+  boost::asio::io_context io;
+  Node node(io, exercise, NodeOptions{});
+  Transport peer(peer_of(exercise));
+  constexpr double kX = 6.4e6;
+
+  node.frame(kFirstFrameUnixS);
+  for (std::uint16_t k = 1; k <= 5; ++k) {
+    ASSERT_FALSE(peer.send(espdu({2, 1, k}, kFirstFrameUnixS, false, kX + k)));
+  }
+  take_until(node, 5);
+  const double later = kFirstFrameUnixS + 0.5;
+  node.frame(later);
+  WorldSnapshot reused;
+  node.snapshot(later, reused);
+  ASSERT_EQ(reused.facts.size(), 5u);
+
+  ASSERT_FALSE(peer.send(espdu({2, 1, 4}, later, true)));
+  ASSERT_FALSE(peer.send(espdu({2, 1, 5}, later, true)));
+  ASSERT_FALSE(peer.send(espdu({2, 1, 1}, later, false, kX + 1000)));
+  take_until(node, 8);
+  const double last = later + 0.5;
+  node.frame(last);
+  node.snapshot(last, reused);
+  WorldSnapshot fresh;
+  node.snapshot(last, fresh);
+
+  ASSERT_EQ(fresh.facts.size(), 3u);
+  EXPECT_EQ(reused.unix_s, fresh.unix_s);
+  EXPECT_EQ(reused.scene.time_s, fresh.scene.time_s);
+  ASSERT_EQ(reused.facts.size(), fresh.facts.size());
+  ASSERT_EQ(reused.scene.entities.size(), fresh.scene.entities.size());
+  for (std::size_t k = 0; k < fresh.facts.size(); ++k) {
+    const EntityFacts &a = reused.facts[k], &b = fresh.facts[k];
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.pdus, b.pdus);
+    EXPECT_EQ(a.last_heard_unix_s, b.last_heard_unix_s);
+    EXPECT_EQ(a.marking, b.marking);
+    const render::EntitySnapshot &p = reused.scene.entities[k], &q = fresh.scene.entities[k];
+    EXPECT_EQ(p.id, q.id);
+    EXPECT_EQ(p.position_ned_m, q.position_ned_m);
+    EXPECT_EQ(p.label, q.label);
+  }
+  EXPECT_EQ(fresh.facts[0].pdus, 2u);  // entity 2:1:1, moved
+}
+
 TEST(NodeReceive, RefusesAndCountsIdsThatAreNoSingleEntityAndEscapesMarkingsInItsLog) {
   // DIS: 0 is "no entity", 0xFFFF "all", 0xFFFE "request assignment"; such reports are
   // counted, never joined

@@ -80,8 +80,7 @@ TEST_F(RenderCommands, RunWithRenderWritesNumberedFrames) {
   EXPECT_TRUE(fs::exists(frames / "frame_000001.png"));
   int count = 0;
   for ([[maybe_unused]] const auto& entry : fs::directory_iterator(frames)) ++count;
-  // 10 due in 2 s; the drawing thread yields to everything else (nice +10), so a busy machine
-  // may skip all but the first, and never draws more than due
+  // 10 due in 2 s; a busy machine may skip all but the first, and never draws more than due
   EXPECT_GE(count, 1);
   EXPECT_LE(count, 11);
 }
