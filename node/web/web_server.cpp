@@ -26,6 +26,7 @@
 #include "node/live/snapshot.hpp"
 #include "node/net/address.hpp"
 #include "node/net/unix_clock.hpp"
+#include "node/web/seat_protocol.hpp"
 #include "node/web/web_page/index.html.hpp"
 #include "node/web/web_page/map.js.hpp"
 #include "node/web/web_page/pilot.js.hpp"
@@ -72,12 +73,6 @@ std::string jpeg_of(const render::Image& image) {
   return bytes;
 }
 
-// whether one of the aircraft is piloted (the cockpit view needs one)
-bool any_piloted(const std::vector<SeatAircraft>& aircraft) {
-  return std::any_of(aircraft.begin(), aircraft.end(),
-                     [](const SeatAircraft& a) { return a.piloted; });
-}
-
 // a count from a query, at most `high`: the default when absent, nothing when not a number
 std::optional<std::size_t> count_in(std::string_view query, std::string_view name,
                                     std::size_t fallback, std::size_t high) {
@@ -87,15 +82,6 @@ std::optional<std::size_t> count_in(std::string_view query, std::string_view nam
   const auto [end, ec] = std::from_chars(text->data(), text->data() + text->size(), value);
   if (ec != std::errc{} || end != text->data() + text->size() || value > high) return std::nullopt;
   return value;
-}
-
-// a number in [low, high] at key, or nothing (missing, not a number, out of range)
-std::optional<double> number_in(const Json& object, const char* key, double low, double high) {
-  const auto found = object.find(key);
-  if (found == object.end() || !found->is_number()) return std::nullopt;
-  const double v = found->get<double>();
-  if (!(v >= low && v <= high)) return std::nullopt;
-  return v;
 }
 
 }  // namespace
@@ -399,10 +385,9 @@ WebServer::WebServer(asio::io_context& io, SeatLink& node, const WebOptions& opt
       spare_worlds_(std::make_shared<SpareWorlds>()),
       accept_timer_(io),
       ticket_(std::make_shared<const char>('\0')),
-      aircraft_(node.aircraft()),
-      pilots_(aircraft_.size()) {
+      protocol_(node, options.view) {
   check_web_access(options);
-  check_view(options.view, any_piloted(aircraft_));
+  check_view(options.view, protocol_.any_piloted());
   const tcp::endpoint endpoint(asio::ip::make_address_v4(options.address), options.port);
   boost::system::error_code ec;
   acceptor_.open(endpoint.protocol(), ec);
@@ -608,7 +593,8 @@ std::shared_ptr<const WorldSnapshot> WebServer::world() {
   // the memory locks other threads held
   std::unique_ptr<WorldSnapshot> w = spare_worlds_->take();
   node_.snapshot(unix_now_s(), *w);
-  for (std::size_t i = 0; i < pilots_.size(); ++i) w->facts[i].live = pilots_[i].has_value();
+  for (std::size_t i = 0; i < protocol_.aircraft_count(); ++i)
+    w->facts[i].live = protocol_.flown(i);
   world_ = std::shared_ptr<const WorldSnapshot>(w.release(),
                                                 [spare = spare_worlds_](WorldSnapshot* done) {
                                                   spare->give(std::unique_ptr<WorldSnapshot>(done));
@@ -618,109 +604,21 @@ std::shared_ptr<const WorldSnapshot> WebServer::world() {
 }
 
 bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
-  const Json message = Json::parse(text, nullptr, false);
-  if (!message.is_object()) return false;
-
-  // {"view": "chase"}: the frames from now on
-  if (const auto view = message.find("view"); view != message.end()) {
-    if (!view->is_string()) return false;
-    const std::optional<render::View> v = render::parse_view(view->get<std::string>());
-    if (!v) return false;
-    try {
-      check_view(*v, any_piloted(aircraft_));
-    } catch (const InputError&) {
-      return false;  // a cockpit with nobody in it
-    }
-    views_[session].view = *v;
-    send_view(session);
-    return true;
-  }
-
-  // {"select": {"site": s, "application": a, "entity": e}} or {"select": null}: the tower follows
-  if (const auto select = message.find("select"); select != message.end()) {
-    if (select->is_null()) {
-      views_[session].tower_target_id.reset();
-      return true;
-    }
-    const auto site = number_in(*select, "site", 0, 65535);
-    const auto application = number_in(*select, "application", 0, 65535);
-    const auto entity = number_in(*select, "entity", 0, 65535);
-    if (!site || !application || !entity) return false;
-    const pdu::EntityId id{.site = static_cast<std::uint16_t>(*site),
-                           .application = static_cast<std::uint16_t>(*application),
-                           .entity = static_cast<std::uint16_t>(*entity)};
-    // the snapshot's ids: a local aircraft's number, a remote entity's key (WorldView::update)
-    std::uint64_t snapshot_id = pdu::entity_key(id);
-    for (const SeatAircraft& a : aircraft_) {
-      if (pdu::entity_key(a.id) == snapshot_id) snapshot_id = a.scene_id;
-    }
-    views_[session].tower_target_id = snapshot_id;
-    return true;
-  }
-
-  // {"stick": {"elevator": e, "aileron": a, "rudder": r}, "throttle": t, "aircraft": id}
-  const auto stick = message.find("stick");
-  if (stick == message.end() || !stick->is_object()) return false;
-  const auto elevator = number_in(*stick, "elevator", -1, 1);
-  const auto aileron = number_in(*stick, "aileron", -1, 1);
-  const auto rudder = number_in(*stick, "rudder", -1, 1);
-  if (!elevator || !aileron || !rudder) return false;
-  std::optional<double> throttle;
-  if (message.contains("throttle")) {
-    throttle = number_in(message, "throttle", 0, 1);
-    if (!throttle) return false;
-  }
-
-  // the aircraft: by entity number, or the one piloted aircraft
-  std::optional<std::size_t> aircraft;
-  std::size_t piloted = 0;
-  for (std::size_t i = 0; i < aircraft_.size(); ++i) {
-    if (!aircraft_[i].piloted) continue;
-    ++piloted;
-    if (!message.contains("aircraft") ||
-        (message["aircraft"].is_number_integer() &&
-         message["aircraft"].get<std::int64_t>() == aircraft_[i].id.entity)) {
-      aircraft = i;
-    }
-  }
-  if (!aircraft || (!message.contains("aircraft") && piloted != 1)) return false;
-
-  // one pilot at a time: another page's stick waits until this one lets go (it was told)
-  std::optional<std::uintptr_t>& pilot = pilots_[*aircraft];
-  if (pilot && *pilot != session) {
-    ++counters_.inputs_refused;
-    return true;
-  }
-  node_.fly(*aircraft,
-            {.elevator = *elevator, .aileron = *aileron, .rudder = *rudder, .throttle = throttle});
-  ++counters_.inputs;
-  if (!pilot) {
-    pilot = session;
-    spdlog::info("web seat: aircraft {} flown from a page", aircraft_[*aircraft].id.entity);
-    tell_pilot(*aircraft);
-  }
-  return true;
+  SeatProtocol::Answer answer = protocol_.take(session, text);
+  if (answer.outcome == SeatProtocol::Outcome::flown) ++counters_.inputs;
+  if (answer.outcome == SeatProtocol::Outcome::refused) ++counters_.inputs_refused;
+  send(answer.messages);
+  return answer.outcome != SeatProtocol::Outcome::bad;
 }
 
 void WebServer::release(std::uintptr_t session) {
-  views_.erase(session);
-  for (std::size_t i = 0; i < pilots_.size(); ++i) {
-    if (pilots_[i] != session) continue;
-    pilots_[i].reset();
-    node_.release(i);
-    spdlog::info("web seat: aircraft {} back on its schedule", aircraft_[i].id.entity);
-    tell_pilot(i);
-  }
+  send(protocol_.close(session));
 }
 
 void WebServer::add_session(const std::shared_ptr<WebSession>& session) {
   std::erase_if(sessions_, [](const std::weak_ptr<WebSession>& s) { return s.expired(); });
   sessions_.push_back(session);
-  views_[session->key()] = {.view = options_.view, .tower_target_id = std::nullopt};
-  send_view(session->key());
-  for (std::size_t i = 0; i < pilots_.size(); ++i) {
-    if (pilots_[i]) tell_pilot(i);
-  }
+  send(protocol_.open(session->key()));
 }
 
 void WebServer::broadcast(std::shared_ptr<const std::string> message) {
@@ -735,36 +633,19 @@ void WebServer::send_frame(const std::shared_ptr<const std::string>& jpeg, const
   for (const std::weak_ptr<WebSession>& weak : sessions_) {
     const std::shared_ptr<WebSession> s = weak.lock();
     if (!s) continue;
-    const auto asked = views_.find(s->key());
-    if (asked == views_.end() || asked->second != view) continue;
+    const auto asked = protocol_.views().find(s->key());
+    if (asked == protocol_.views().end() || asked->second != view) continue;
     ++(s->send(jpeg, true) ? counters_.frames_sent : counters_.frames_dropped);
   }
 }
 
-void WebServer::send_to(std::uintptr_t session, const Json& message) {
-  const auto text = std::make_shared<const std::string>(json_text(message));
-  for (const std::weak_ptr<WebSession>& weak : sessions_) {
-    const std::shared_ptr<WebSession> s = weak.lock();
-    if (s && s->key() == session) s->send(text, false);
-  }
-}
-
-void WebServer::send_view(std::uintptr_t session) {
-  // {"type": "view", "view": "map"}: the view of the frames this page gets from now on
-  const auto view = views_.find(session);
-  if (view == views_.end()) return;
-  send_to(session, {{"type", "view"}, {"view", render::view_name(view->second.view)}});
-}
-
-void WebServer::tell_pilot(std::size_t i) {
-  // {"type": "pilot", "aircraft": 1, "flown_by": "you" | "another page" | null}
-  const std::uint16_t entity = aircraft_[i].id.entity;
-  for (const std::weak_ptr<WebSession>& weak : sessions_) {
-    const std::shared_ptr<WebSession> s = weak.lock();
-    if (!s) continue;
-    Json flown_by = nullptr;
-    if (pilots_[i]) flown_by = *pilots_[i] == s->key() ? "you" : "another page";
-    send_to(s->key(), {{"type", "pilot"}, {"aircraft", entity}, {"flown_by", flown_by}});
+void WebServer::send(const std::vector<PageMessage>& messages) {
+  for (const PageMessage& m : messages) {
+    const auto text = std::make_shared<const std::string>(json_text(m.message));
+    for (const std::weak_ptr<WebSession>& weak : sessions_) {
+      const std::shared_ptr<WebSession> s = weak.lock();
+      if (s && s->key() == m.page) s->send(text, false);
+    }
   }
 }
 
@@ -775,7 +656,7 @@ void WebServer::push_update() {
   } else if (!sessions_.empty()) {
     // the snapshot here; the choice of entities and their JSON on the serialising thread
     std::vector<std::uint64_t> selected;
-    for (const auto& [session, view] : views_) {
+    for (const auto& [session, view] : protocol_.views()) {
       if (view.tower_target_id) selected.push_back(*view.tower_target_id);
     }
     update_in_preparation_ = true;
@@ -806,7 +687,7 @@ void WebServer::offer_frame() {
   // a frame in each view some page asks for, up to kMaxViewsPerFrame (the views take turns
   // beyond that); the drawing thread skips the tick when still busy
   std::vector<PageView> distinct;
-  for (const auto& [session, view] : views_) {
+  for (const auto& [session, view] : protocol_.views()) {
     if (std::find(distinct.begin(), distinct.end(), view) == distinct.end())
       distinct.push_back(view);
   }

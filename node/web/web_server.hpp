@@ -14,12 +14,12 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "node/io/json_text.hpp"
 #include "node/live/render_output.hpp"
 #include "node/live/seat_link.hpp"
+#include "node/web/seat_protocol.hpp"
 #include "node/web/web_options.hpp"
 #include "node/web/web_world.hpp"
 #include "render/snapshot.hpp"
@@ -75,14 +75,6 @@ inline constexpr std::size_t kMaxInputMessageBytes = 4096;
 // Distinct views drawn for one frame tick; when the pages ask for more, they take turns.
 inline constexpr std::size_t kMaxViewsPerFrame = 4;
 
-// The frames one page asks for: its view and, for the tower, the entity it follows (a snapshot
-// id, see WorldView::update), or none: down the runway.
-struct PageView {
-  render::View view = render::View::cockpit;
-  std::optional<std::uint64_t> tower_target_id;
-  bool operator==(const PageView&) const = default;
-};
-
 class WebSession;
 class HttpSession;
 
@@ -107,7 +99,7 @@ class WebServer {
   const WebCounters& counters() const { return counters_; }
   std::uint16_t port() const;
 
-  // --- for the sessions (node/web_server.cpp), on the event loop ---
+  // --- for the sessions (web_server.cpp), on the event loop ---
   // whether the request's target, Authorization header or cookie carries the token
   bool authorized(std::string_view target, std::string_view authorization,
                   std::string_view cookie) const;
@@ -134,10 +126,8 @@ class WebServer {
   void offer_frame();
   void broadcast(std::shared_ptr<const std::string> message);
   void send_frame(const std::shared_ptr<const std::string>& jpeg, const PageView& view);
-  void send_to(std::uintptr_t session, const Json& message);
-  void send_view(std::uintptr_t session);
-  // tells every page who flies local aircraft i
-  void tell_pilot(std::size_t i);
+  // each message to its page
+  void send(const std::vector<PageMessage>& messages);
   // the world now, taken once a frame
   std::shared_ptr<const WorldSnapshot> world();
   // runs make() on the serialising thread and hands its answer to done on the event loop; 503
@@ -173,10 +163,8 @@ class WebServer {
   std::unique_ptr<RenderWorker> render_;
   std::shared_ptr<const char> ticket_;
   std::vector<std::weak_ptr<WebSession>> sessions_;
-  std::unordered_map<std::uintptr_t, PageView> views_;  // per open WebSocket session
   std::size_t view_turn_ = 0;  // the first of the distinct views drawn next, when they take turns
-  std::vector<SeatAircraft> aircraft_;                 // the node's local aircraft
-  std::vector<std::optional<std::uintptr_t>> pilots_;  // per local aircraft: the session flying it
+  SeatProtocol protocol_;      // the pages' views and pilots; a page is its session's key()
   WebCounters counters_;
   boost::asio::thread_pool serialiser_{1};  // last: joined before the rest goes
 };
