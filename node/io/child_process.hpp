@@ -1,6 +1,9 @@
 #pragma once
-// Running another program to its end: the plots of `disnode plot` and `disnode sweep` (python3)
-// and the live runs of sweep (`disnode run`). No shell: the arguments are passed as they are.
+// Running another program: fed while it runs (ffmpeg, the frames of `run --video`), or to its
+// end (the plots of `disnode plot` and `disnode sweep` in python3, the live runs of sweep). No
+// shell: the arguments are passed as they are.
+
+#include <sys/types.h>
 
 #include <filesystem>
 #include <optional>
@@ -10,14 +13,43 @@
 
 namespace disnode::node {
 
+// The first executable file called program in the directories of $PATH, if any.
+std::optional<std::filesystem::path> find_on_path(std::string_view program);
+
+// A program started with its standard input a pipe from this process.
+class ChildProcess {
+ public:
+  // Starts program (a path) with args (argv[1...]), its stdout and stderr into `output` when
+  // given (else this process's). Throws RunError when it cannot start.
+  ChildProcess(const std::filesystem::path& program, const std::vector<std::string>& args,
+               const std::optional<std::filesystem::path>& output = std::nullopt);
+  // finish() if it was not called, its status dropped.
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  // Writes all of data to the child's standard input; false (errno saying why) when it no longer
+  // reads, or after finish(). The calling thread gets no SIGPIPE.
+  bool write(std::string_view data);
+
+  // Closes its standard input and waits for it to end: after timeout_s (when > 0) it is sent
+  // SIGTERM, and SIGKILL 2 s later. Returns its exit status, -1 when a signal ended it.
+  int finish(double timeout_s = 0);
+
+ private:
+  pid_t child_ = -1;
+  int stdin_ = -1;
+  std::optional<int> status_;
+};
+
 struct ChildOptions {
   std::string_view input;                       // written to the child's stdin, then closed
   std::optional<std::filesystem::path> output;  // stdout and stderr go here (else inherited)
   double timeout_s = 0;                         // > 0: SIGTERM after this, SIGKILL 2 s later
 };
 
-// Runs program (a path) with args (argv[1...]) and waits for it; returns its exit status, or
-// -1 when it could not start or ended by a signal.
+// Runs program (a path) with args (argv[1...]), `options.input` its standard input, and waits
+// for it; returns its exit status, or -1 when it could not start or ended by a signal.
 int run_child(const std::filesystem::path& program, const std::vector<std::string>& args,
               const ChildOptions& options = {});
 

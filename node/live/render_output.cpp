@@ -40,15 +40,15 @@ RenderWorker::RenderWorker(const RenderOptions& options)
   if (ec)
     throw UsageError(options.dir.string() + ": cannot create the frame directory: " + ec.message());
   if (options.video) {
-    video_ = std::make_unique<render::VideoWriter>(*options.video, options.width, options.height,
-                                                   options.fps);
+    video_ =
+        std::make_unique<VideoWriter>(*options.video, options.width, options.height, options.fps);
   }
   sink_ = [this, dir = options.dir](const render::Image& frame, const render::CameraSpec&) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06llu.png",
                   static_cast<unsigned long long>(++number_));
     render::write_png(dir / name, frame);
-    if (video_) video_->write(frame);
+    if (video_) video_->write(frame.rgba, frame.width, frame.height);
   };
 }
 

@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include "node/io/video.hpp"
 #include "render/renderer.hpp"
 #include "render/snapshot.hpp"
-#include "render/video.hpp"
 
 namespace disnode::node {
 
@@ -73,7 +73,7 @@ class RenderWorker {
   std::unique_ptr<render::Renderer> renderer_;
   FrameSink sink_;
   std::uint64_t number_ = 0;  // of the last frame written to the directory, drawing thread only
-  std::unique_ptr<render::VideoWriter> video_;
+  std::unique_ptr<VideoWriter> video_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   render::WorldSnapshot pending_;                    // guarded by mutex_

@@ -1,7 +1,8 @@
-// Tests render/video.hpp without ffmpeg: the "not installed" message, and a stand-in ffmpeg
-// (a shell script) that records its arguments and the raw frames it is sent.
+// Tests node/io/video.hpp without ffmpeg: the "not installed" message, and a stand-in ffmpeg
+// (a shell script) that records its arguments and the raw frames it is sent; and the child
+// process it runs on (node/io/child_process.hpp): find_on_path, a child fed while it runs.
 
-#include "render/video.hpp"
+#include "node/io/video.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -11,11 +12,14 @@
 #include <iterator>
 #include <sstream>
 
-#include "render/error.hpp"
-#include "tests/render/fixtures.hpp"
+#include "node/io/usage_error.hpp"
+#include "render/image.hpp"
+#include "tests/node/command.hpp"
 
-namespace disnode::render {
+namespace disnode::node {
 namespace {
+
+using render::Image;
 
 // sets PATH for one test, restoring it afterwards
 class ScopedPath {
@@ -30,13 +34,21 @@ class ScopedPath {
   std::string old_;
 };
 
-// a fresh directory under the test output
-std::filesystem::path fresh_dir(const std::string& name) {
-  const std::filesystem::path dir = test::output_dir() / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+// the video of an image
+void write(VideoWriter& video, const Image& frame) {
+  video.write(frame.rgba, frame.width, frame.height);
 }
+
+class Video : public testing::ScratchDirectoryTest {
+ protected:
+  Video() : ScratchDirectoryTest("video") {}
+  // a fresh directory in the test's
+  std::filesystem::path fresh_dir(const std::string& name) const {
+    std::filesystem::create_directories(dir_ / name);
+    return dir_ / name;
+  }
+};
+using Child = Video;  // the child process under the video
 
 // an executable script called ffmpeg in dir
 void write_fake_ffmpeg(const std::filesystem::path& dir, const std::string& body) {
@@ -50,7 +62,7 @@ std::string read_text(const std::filesystem::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TEST(FindOnPath, FindsExecutablesOnly) {
+TEST_F(Child, FindOnPathFindsExecutablesOnly) {
   const std::filesystem::path dir = fresh_dir("path-search");
   write_fake_ffmpeg(dir, "exit 0");
   std::ofstream(dir / "plain") << "not executable";
@@ -60,25 +72,25 @@ TEST(FindOnPath, FindsExecutablesOnly) {
   EXPECT_FALSE(find_on_path("no-such-program-here"));
 }
 
-TEST(VideoWriter, WithoutFfmpegSaysItIsNotInstalled) {
+TEST_F(Video, WithoutFfmpegSaysItIsNotInstalled) {
   const std::filesystem::path empty = fresh_dir("no-ffmpeg");
   const ScopedPath path(empty.string());
   try {
-    VideoWriter video(test::output_dir() / "out.mp4", 64, 48, 10);
+    VideoWriter video(dir_ / "out.mp4", 64, 48, 10);
     FAIL() << "no error";
-  } catch (const Error& e) {
+  } catch (const UsageError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("ffmpeg is not installed"), std::string::npos) << message;
     EXPECT_NE(message.find("out.mp4"), std::string::npos) << message;
   }
 }
 
-TEST(VideoWriter, RejectsNonPositiveSizesAndRates) {
-  EXPECT_THROW(VideoWriter(test::output_dir() / "a.mp4", 0, 48, 10), Error);
-  EXPECT_THROW(VideoWriter(test::output_dir() / "a.mp4", 64, 48, 0), Error);
+TEST_F(Video, RejectsNonPositiveSizesAndRates) {
+  EXPECT_THROW(VideoWriter(dir_ / "a.mp4", 0, 48, 10), UsageError);
+  EXPECT_THROW(VideoWriter(dir_ / "a.mp4", 64, 48, 0), UsageError);
 }
 
-TEST(VideoWriter, PipesRawRgbFramesToFfmpeg) {
+TEST_F(Video, PipesRawRgbFramesToFfmpeg) {
   // the stand-in records its arguments one a line and copies stdin to a file
   const std::filesystem::path dir = fresh_dir("fake-ffmpeg");
   write_fake_ffmpeg(dir, "for a in \"$@\"; do printf '%s\\n' \"$a\"; done > '" +
@@ -91,7 +103,7 @@ TEST(VideoWriter, PipesRawRgbFramesToFfmpeg) {
     for (std::uint8_t k = 1; k <= 3; ++k) {
       Image frame = Image::filled(4, 2, {k, static_cast<std::uint8_t>(10 * k), 200, 255});
       frame.set(3, 1, {250, 251, 252, 7});  // the last pixel, alpha dropped
-      video.write(frame);
+      write(video, frame);
     }
     EXPECT_EQ(video.frames_written(), 3);
     video.close();
@@ -123,7 +135,7 @@ TEST(VideoWriter, PipesRawRgbFramesToFfmpeg) {
   EXPECT_EQ(argv.back(), out.string());
 }
 
-TEST(VideoWriter, AnFfmpegThatDiesIsAnErrorNotASignal) {
+TEST_F(Video, AnFfmpegThatDiesIsAnErrorNotASignal) {
   const std::filesystem::path dir = fresh_dir("dying-ffmpeg");
   write_fake_ffmpeg(dir, "exit 3");
   const ScopedPath path(dir.string());
@@ -132,9 +144,9 @@ TEST(VideoWriter, AnFfmpegThatDiesIsAnErrorNotASignal) {
   const std::string message = [&] {
     try {
       VideoWriter video(dir / "x.mp4", 512, 512, 25);
-      for (int k = 0; k < 20; ++k) video.write(frame);
+      for (int k = 0; k < 20; ++k) write(video, frame);
       video.close();
-    } catch (const Error& e) {
+    } catch (const RunError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -142,15 +154,44 @@ TEST(VideoWriter, AnFfmpegThatDiesIsAnErrorNotASignal) {
   EXPECT_NE(message.find("ffmpeg"), std::string::npos) << message;
 }
 
-TEST(VideoWriter, FramesOfAnotherSizeAreRefused) {
+TEST_F(Video, FramesOfAnotherSizeAreRefused) {
   const std::filesystem::path dir = fresh_dir("size-ffmpeg");
   write_fake_ffmpeg(dir, "/bin/cat > /dev/null");
   const ScopedPath path(dir.string());
   VideoWriter video(dir / "x.mp4", 8, 8, 25);
-  EXPECT_THROW(video.write(Image::filled(4, 4, {})), Error);
+  EXPECT_THROW(write(video, Image::filled(4, 4, {})), UsageError);
   video.close();
-  EXPECT_THROW(video.write(Image::filled(8, 8, {})), Error);  // closed
+  EXPECT_THROW(write(video, Image::filled(8, 8, {})), RunError);  // closed
+}
+
+TEST_F(Child, FedWhileItRunsGetsEveryByteAndGivesItsStatus) {
+  // a child that copies its input to a file, then exits 7; written in pieces, with a timeout
+  const std::filesystem::path copy = dir_ / "copy";
+  ChildProcess child("/bin/sh", {"-c", "cat > '" + copy.string() + "'; exit 7"});
+  std::string sent;
+  for (int k = 0; k < 1000; ++k) {
+    const std::string piece = std::to_string(k) + ",";
+    ASSERT_TRUE(child.write(piece));
+    sent += piece;
+  }
+  EXPECT_EQ(child.finish(30), 7);
+  EXPECT_EQ(child.finish(), 7);  // once ended, the same
+  EXPECT_FALSE(child.write("more"));
+  EXPECT_EQ(read_text(copy), sent);
+}
+
+TEST_F(Child, ThatCannotStartIsARunErrorAndRunChildSaysMinusOne) {
+  EXPECT_THROW(ChildProcess(dir_ / "no-such-program", {}), RunError);
+  EXPECT_EQ(run_child(dir_ / "no-such-program", {}), -1);
+  EXPECT_EQ(run_child("/bin/sh", {"-c", "exit 4"}), 4);
+}
+
+TEST_F(Child, PastItsTimeoutIsStopped) {
+  // run_child's timeout: SIGTERM ends a sleeping shell, which is a signal's end (-1)
+  EXPECT_EQ(
+      run_child("/bin/sh", {"-c", "exec sleep 30"}, {.input = {}, .output = {}, .timeout_s = 0.2}),
+      -1);
 }
 
 }  // namespace
-}  // namespace disnode::render
+}  // namespace disnode::node
