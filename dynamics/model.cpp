@@ -18,15 +18,15 @@ Inertia make_inertia(double ixx_kgm2, double iyy_kgm2, double izz_kgm2, double i
   in.iyy_kgm2 = iyy_kgm2;
   in.izz_kgm2 = izz_kgm2;
   in.ixz_kgm2 = ixz_kgm2;
-  in.izz_minus_iyy = izz_kgm2 - iyy_kgm2;
-  in.iyy_minus_ixx = iyy_kgm2 - ixx_kgm2;
+  in.izz_minus_iyy_kgm2 = izz_kgm2 - iyy_kgm2;
+  in.iyy_minus_ixx_kgm2 = iyy_kgm2 - ixx_kgm2;
   const double inv_det = 1 / (ixx_kgm2 * izz_kgm2 - ixz_kgm2 * ixz_kgm2);  // (3.26), (3.28)
-  in.ixx_per_det = ixx_kgm2 * inv_det;
-  in.izz_per_det = izz_kgm2 * inv_det;
-  in.ixz_per_det = ixz_kgm2 * inv_det;
-  in.inv_iyy = 1 / iyy_kgm2;  // (3.27)
-  in.ixx_minus_izz_per_iyy = (ixx_kgm2 - izz_kgm2) * in.inv_iyy;
-  in.ixz_per_iyy = ixz_kgm2 * in.inv_iyy;
+  in.ixx_per_det_per_kgm2 = ixx_kgm2 * inv_det;
+  in.izz_per_det_per_kgm2 = izz_kgm2 * inv_det;
+  in.ixz_per_det_per_kgm2 = ixz_kgm2 * inv_det;
+  in.inv_iyy_per_kgm2 = 1 / iyy_kgm2;  // (3.27)
+  in.ixx_minus_izz_per_iyy = (ixx_kgm2 - izz_kgm2) * in.inv_iyy_per_kgm2;
+  in.ixz_per_iyy = ixz_kgm2 * in.inv_iyy_per_kgm2;
   return in;
 }
 
@@ -45,19 +45,19 @@ Airframe make_airframe(const AircraftSpec& spec) {
   const AeroCoefficients& k = spec.aero;
   ScaledCoefficients& scaled = a.scaled;
   const double half_span_m = 0.5 * spec.span_m, half_chord_m = 0.5 * spec.chord_m;
-  scaled.lift_q = half_chord_m * k.cl_q;
-  scaled.lift_alpha_dot = half_chord_m * k.cl_alpha_dot;
-  scaled.roll_beta = a.span_m * k.croll_beta;
-  scaled.roll_p = a.span_m * half_span_m * k.croll_p;
-  scaled.roll_r = a.span_m * half_span_m * k.croll_r;
-  scaled.pitch_0 = a.chord_m * k.cm0;
-  scaled.pitch_alpha = a.chord_m * k.cm_alpha;
-  scaled.pitch_q = a.chord_m * half_chord_m * k.cm_q;
-  scaled.pitch_alpha_dot = a.chord_m * half_chord_m * k.cm_alpha_dot;
-  scaled.yaw_beta = a.span_m * k.cn_beta;
-  scaled.yaw_p = a.span_m * half_span_m * k.cn_p;
-  scaled.yaw_r = a.span_m * half_span_m * k.cn_r;
-  scaled.pitch_u = a.chord_m * k.cm_u;
+  scaled.lift_q_m = half_chord_m * k.cl_q;
+  scaled.lift_alpha_dot_m = half_chord_m * k.cl_alpha_dot;
+  scaled.roll_beta_m = a.span_m * k.croll_beta;
+  scaled.roll_p_m2 = a.span_m * half_span_m * k.croll_p;
+  scaled.roll_r_m2 = a.span_m * half_span_m * k.croll_r;
+  scaled.pitch_0_m = a.chord_m * k.cm0;
+  scaled.pitch_alpha_m = a.chord_m * k.cm_alpha;
+  scaled.pitch_q_m2 = a.chord_m * half_chord_m * k.cm_q;
+  scaled.pitch_alpha_dot_m2 = a.chord_m * half_chord_m * k.cm_alpha_dot;
+  scaled.yaw_beta_m = a.span_m * k.cn_beta;
+  scaled.yaw_p_m2 = a.span_m * half_span_m * k.cn_p;
+  scaled.yaw_r_m2 = a.span_m * half_span_m * k.cn_r;
+  scaled.pitch_u_m = a.chord_m * k.cm_u;
   a.inv_speed_reference_per_mps = k.speed_reference_mps > 0 ? 1 / k.speed_reference_mps : 0;
   a.mil_thrust_n = spec.mil_thrust_n;
   a.full_thrust_power_w = spec.propeller_efficiency * spec.power_w;
@@ -82,7 +82,7 @@ void set_air(const Airframe& airframe, double altitude_m, FrameInputs& in) {
       airframe.propulsion == Propulsion::jet
           ? jet_thrust_n(airframe.mil_thrust_n, airframe.inv_max_rpm, density_ratio)
           : airframe.full_thrust_power_w * airframe.inv_max_rpm * density_ratio;
-  in.half_rho_area = 0.5 * in.density_kgpm3 * airframe.area_m2;
+  in.half_rho_area_kgpm = 0.5 * in.density_kgpm3 * airframe.area_m2;
 }
 
 void set_deflections(const Airframe& airframe, double elevator_rad, double aileron_rad,
@@ -94,10 +94,10 @@ void set_deflections(const Airframe& airframe, double elevator_rad, double ailer
   in.lift_elevator = k.cl_elevator * elevator_rad;
   in.drag_elevator = k.cd_elevator * elevator_rad;
   in.side_rudder = k.cy_rudder * rudder_rad;
-  in.roll_controls =
+  in.roll_controls_m =
       airframe.span_m * (k.croll_aileron * aileron_rad + k.croll_rudder * rudder_rad);
-  in.pitch_elevator = airframe.chord_m * k.cm_elevator * elevator_rad;
-  in.yaw_controls = airframe.span_m * (k.cn_aileron * aileron_rad + k.cn_rudder * rudder_rad);
+  in.pitch_elevator_m = airframe.chord_m * k.cm_elevator * elevator_rad;
+  in.yaw_controls_m = airframe.span_m * (k.cn_aileron * aileron_rad + k.cn_rudder * rudder_rad);
 }
 
 void set_controls(const Airframe& airframe, const Controls& controls, FrameInputs& in) {

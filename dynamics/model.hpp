@@ -2,7 +2,9 @@
 // The aerodynamic model of one aircraft: stability-derivative forces and moments (3.3-3.17),
 // body-axis equations of motion (3.18-3.28), attitude by quaternion (8.10-8.13) or Euler angles
 // (6.1-6.3), position (4.4), engine (11.1-11.2), integrated by Heun's predictor-corrector (3.29).
-// Frames and rotation conventions: dynamics/orientation.hpp. All quantities SI, angles radians.
+// Frames and rotation conventions: dynamics/orientation.hpp. All quantities SI, angles radians;
+// a dimensional quantity's name ends in its unit (_m, _m2, _kgm2, _per_kgm2, _kgpm, ...), and a
+// name without one is dimensionless or says its units beside it.
 //
 // Choices the paper leaves open (docs/model.md lists them all):
 // - alpha-dot: W-dot and U-dot are linear in alpha-dot, and alpha-dot = (U W-dot - W U-dot) /
@@ -45,11 +47,11 @@ struct State {
 // Inertia constants of (3.21)-(3.28): the inertias and the quotients the solution needs.
 struct Inertia {
   double ixx_kgm2 = 1, iyy_kgm2 = 1, izz_kgm2 = 1, ixz_kgm2 = 0;
-  double izz_minus_iyy = 0, iyy_minus_ixx = 0;  // of (3.21) and (3.23)
+  double izz_minus_iyy_kgm2 = 0, iyy_minus_ixx_kgm2 = 0;  // of (3.21) and (3.23)
   // Ixx, Izz and Ixz over the determinant Ixx Izz - Ixz^2 of (3.26) and (3.28)
-  double ixx_per_det = 1, izz_per_det = 1, ixz_per_det = 0;
+  double ixx_per_det_per_kgm2 = 1, izz_per_det_per_kgm2 = 1, ixz_per_det_per_kgm2 = 0;
   // 1, Ixx - Izz and Ixz over Iyy, of (3.27)
-  double inv_iyy = 1, ixx_minus_izz_per_iyy = 0, ixz_per_iyy = 0;
+  double inv_iyy_per_kgm2 = 1, ixx_minus_izz_per_iyy = 0, ixz_per_iyy = 0;
   bool operator==(const Inertia&) const = default;
 };
 
@@ -62,24 +64,24 @@ template <class T>
 [[gnu::always_inline]] inline std::array<T, 3> angular_acceleration(
     const Inertia& in, const std::array<T, 3>& rates, const std::array<T, 3>& moments) {
   const T p = rates[0], q = rates[1], r = rates[2];
-  const T l2 = moments[0] + (in.ixz_kgm2 * p - in.izz_minus_iyy * r) * q;
-  const T n1 = moments[2] - (in.iyy_minus_ixx * p + in.ixz_kgm2 * r) * q;
-  return {l2 * in.izz_per_det + n1 * in.ixz_per_det,  // (3.26), corrected sign
-          moments[1] * in.inv_iyy -
+  const T l2 = moments[0] + (in.ixz_kgm2 * p - in.izz_minus_iyy_kgm2 * r) * q;
+  const T n1 = moments[2] - (in.iyy_minus_ixx_kgm2 * p + in.ixz_kgm2 * r) * q;
+  return {l2 * in.izz_per_det_per_kgm2 + n1 * in.ixz_per_det_per_kgm2,  // (3.26), corrected sign
+          moments[1] * in.inv_iyy_per_kgm2 -
               (in.ixx_minus_izz_per_iyy * p * r + in.ixz_per_iyy * (p - r) * (p + r)),  // (3.27)
-          n1 * in.ixx_per_det + l2 * in.ixz_per_det};                                   // (3.28)
+          n1 * in.ixx_per_det_per_kgm2 + l2 * in.ixz_per_det_per_kgm2};                 // (3.28)
 }
 
 // Stability derivatives of (3.3)-(3.11) with the lengths they are always multiplied by, so that
 // a term is Q-bar S or Q-bar S / Vt times one of these times a state variable: the rate and
 // alpha-dot derivatives with c/2 or b/2, the moment derivatives with c or b.
 struct ScaledCoefficients {
-  double lift_q = 0, lift_alpha_dot = 0;         // c/2 CLq, c/2 CLalpha-dot
-  double roll_beta = 0, roll_p = 0, roll_r = 0;  // b Clbeta, b^2/2 Clp, b^2/2 Clr
-  double pitch_0 = 0, pitch_alpha = 0;           // c Cm0, c Cmalpha
-  double pitch_q = 0, pitch_alpha_dot = 0;       // c^2/2 Cmq, c^2/2 Cmalpha-dot
-  double yaw_beta = 0, yaw_p = 0, yaw_r = 0;     // b Cnbeta, b^2/2 Cnp, b^2/2 Cnr
-  double pitch_u = 0;                            // c Cmu
+  double lift_q_m = 0, lift_alpha_dot_m = 0;             // c/2 CLq, c/2 CLalpha-dot
+  double roll_beta_m = 0, roll_p_m2 = 0, roll_r_m2 = 0;  // b Clbeta, b^2/2 Clp, b^2/2 Clr
+  double pitch_0_m = 0, pitch_alpha_m = 0;               // c Cm0, c Cmalpha
+  double pitch_q_m2 = 0, pitch_alpha_dot_m2 = 0;         // c^2/2 Cmq, c^2/2 Cmalpha-dot
+  double yaw_beta_m = 0, yaw_p_m2 = 0, yaw_r_m2 = 0;     // b Cnbeta, b^2/2 Cnp, b^2/2 Cnr
+  double pitch_u_m = 0;                                  // c Cmu
   bool operator==(const ScaledCoefficients&) const = default;
 };
 
@@ -114,7 +116,7 @@ inline constexpr double kAirRefreshAltitudeM = 0.1;
 struct FrameInputs {
   double air_altitude_m = 0;  // where the air below was looked up
   double density_kgpm3 = kSeaLevelDensityKgpm3;
-  double half_rho_area = 0;  // rho S / 2, so that Q-bar S = half_rho_area Vt^2
+  double half_rho_area_kgpm = 0;  // rho S / 2, so that Q-bar S = half_rho_area_kgpm Vt^2
   // what the engine gives per rpm in this air (11.2): a jet's thrust (N), a propeller's thrust
   // power eta P rho / rho0 (W)
   double engine_output_per_rpm = 0;
@@ -122,7 +124,7 @@ struct FrameInputs {
   // the deflections' terms of (3.3)-(3.5) and (3.9)-(3.11): CL_de de, CD_de de, CY_dr dr,
   // b (Cl_da da + Cl_dr dr), c Cm_de de, b (Cn_da da + Cn_dr dr)
   double lift_elevator = 0, drag_elevator = 0, side_rudder = 0;
-  double roll_controls = 0, pitch_elevator = 0, yaw_controls = 0;
+  double roll_controls_m = 0, pitch_elevator_m = 0, yaw_controls_m = 0;
   double rpm_desired = 0;  // throttle * max_rpm (11.1)
 };
 

@@ -105,15 +105,15 @@ template <OrientationMethod M, class T>
 // What a frame holds constant, per aircraft or per lane (FrameInputs without the bookkeeping).
 template <class T>
 struct Inputs {
-  T density_kgpm3, half_rho_area, engine_output_per_rpm;
-  T lift_elevator, drag_elevator, side_rudder, roll_controls, pitch_elevator, yaw_controls;
+  T density_kgpm3, half_rho_area_kgpm, engine_output_per_rpm;
+  T lift_elevator, drag_elevator, side_rudder, roll_controls_m, pitch_elevator_m, yaw_controls_m;
   T rpm_desired;
 };
 
 inline Inputs<double> inputs_of(const FrameInputs& in) {
-  return {in.density_kgpm3, in.half_rho_area, in.engine_output_per_rpm, in.lift_elevator,
-          in.drag_elevator, in.side_rudder,   in.roll_controls,         in.pitch_elevator,
-          in.yaw_controls,  in.rpm_desired};
+  return {in.density_kgpm3,  in.half_rho_area_kgpm, in.engine_output_per_rpm, in.lift_elevator,
+          in.drag_elevator,  in.side_rudder,        in.roll_controls_m,       in.pitch_elevator_m,
+          in.yaw_controls_m, in.rpm_desired};
 }
 
 // One evaluation of the model, as Evaluation but for number type T.
@@ -217,8 +217,8 @@ template <OrientationMethod M, class T>
   ev.beta_rad = beta;
 
   // dynamic pressure: Q-bar S, and Q-bar S / Vt for the rate terms
-  const T qs = in.half_rho_area * vt * vt;
-  const T qs_per_v = in.half_rho_area * vt;
+  const T qs = in.half_rho_area_kgpm * vt * vt;
+  const T qs_per_v = in.half_rho_area_kgpm * vt;
 
   // engine: thrust at the current rpm (11.2); k Q-bar S for the controls, k of (3.3) 1 but in a
   // propeller's slipstream
@@ -230,7 +230,7 @@ template <OrientationMethod M, class T>
     ev.thrust_n = propeller_thrust_n(engine_output, vt, in.density_kgpm3, af.disc_area_m2);
     const T tail_speed_mps =
         vt + slipstream_increment_mps(ev.thrust_n, vt, in.density_kgpm3, af.disc_area_m2);
-    qs_tail = in.half_rho_area * tail_speed_mps * tail_speed_mps;
+    qs_tail = in.half_rho_area_kgpm * tail_speed_mps * tail_speed_mps;
   }
   const AeroCoefficients& k = af.aero;
   const ScaledCoefficients& scaled = af.scaled;
@@ -240,7 +240,7 @@ template <OrientationMethod M, class T>
   // depend on them is ready by the time they are.
 
   // lift, drag and side force without the alpha-dot term (3.3)-(3.5)
-  T lift_static = (qs * k.cl0 + qs_per_v * (scaled.lift_q * q) + qs_tail * in.lift_elevator) +
+  T lift_static = (qs * k.cl0 + qs_per_v * (scaled.lift_q_m * q) + qs_tail * in.lift_elevator) +
                   qs * k.cl_alpha * alpha;
   T drag_linear = (qs * k.cd0 + qs_tail * in.drag_elevator) + qs * k.cd_alpha * alpha;
   // the speed derivatives' terms C_u (Vt - Vref) / Vref, only where the data give them (adding a
@@ -274,7 +274,7 @@ template <OrientationMethod M, class T>
   // (K alpha-dot / m) cos(alpha), so U W-dot - W U-dot = U W-dot_static - W U-dot_static -
   // K alpha-dot |(U, W)| / m, linear in alpha-dot and solved for it (the divisor does not depend
   // on alpha, so its reciprocal is ready early)
-  const T lift_per_alpha_dot = qs_per_v * scaled.lift_alpha_dot;
+  const T lift_per_alpha_dot = qs_per_v * scaled.lift_alpha_dot_m;
   const T lift_per_alpha_dot_per_m = lift_per_alpha_dot * inv_m;
   const T inv_divisor = 1.0 / (speed_uw * speed_uw + lift_per_alpha_dot_per_m * speed_uw);
   ev.alpha_dot_rps = select(speed_uw > kAlphaDotMinSpeedMps,
@@ -289,14 +289,14 @@ template <OrientationMethod M, class T>
 
   // moments (3.9)-(3.11), totals (3.15)-(3.17)
   ev.moment_body_nm = {
-      qs * (scaled.roll_beta * beta + in.roll_controls) +
-          qs_per_v * (scaled.roll_p * p + scaled.roll_r * r),  // (3.9)
-      (qs * scaled.pitch_0 + qs_tail * in.pitch_elevator + qs_per_v * (scaled.pitch_q * q)) +
-          qs * scaled.pitch_alpha * alpha +
-          qs_per_v * scaled.pitch_alpha_dot * ev.alpha_dot_rps,  // (3.10)
-      qs * (scaled.yaw_beta * beta + in.yaw_controls) +
-          qs_per_v * (scaled.yaw_p * p + scaled.yaw_r * r)};  // (3.11)
-  if (speed_terms) ev.moment_body_nm[1] += qs_speed_change * scaled.pitch_u;
+      qs * (scaled.roll_beta_m * beta + in.roll_controls_m) +
+          qs_per_v * (scaled.roll_p_m2 * p + scaled.roll_r_m2 * r),  // (3.9)
+      (qs * scaled.pitch_0_m + qs_tail * in.pitch_elevator_m + qs_per_v * (scaled.pitch_q_m2 * q)) +
+          qs * scaled.pitch_alpha_m * alpha +
+          qs_per_v * scaled.pitch_alpha_dot_m2 * ev.alpha_dot_rps,  // (3.10)
+      qs * (scaled.yaw_beta_m * beta + in.yaw_controls_m) +
+          qs_per_v * (scaled.yaw_p_m2 * p + scaled.yaw_r_m2 * r)};  // (3.11)
+  if (speed_terms) ev.moment_body_nm[1] += qs_speed_change * scaled.pitch_u_m;
 
   // angular accelerations (3.21)-(3.28) and engine spool (11.1)
   const std::array<T, 3> rate_dot = angular_acceleration(af.inertia, {p, q, r}, ev.moment_body_nm);

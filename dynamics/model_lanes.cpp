@@ -57,14 +57,14 @@ template <class L>
   b.x[kQ3] = lanes_of<L>([&](int i) { return state(i).attitude[3]; });
   b.x[kPsi] = b.x[kTheta] = b.x[kPhi] = L{};  // the quaternion method holds the Euler angles
   b.in.density_kgpm3 = lanes_of<L>([&](int i) { return in(i).density_kgpm3; });
-  b.in.half_rho_area = lanes_of<L>([&](int i) { return in(i).half_rho_area; });
+  b.in.half_rho_area_kgpm = lanes_of<L>([&](int i) { return in(i).half_rho_area_kgpm; });
   b.in.engine_output_per_rpm = lanes_of<L>([&](int i) { return in(i).engine_output_per_rpm; });
   b.in.lift_elevator = lanes_of<L>([&](int i) { return in(i).lift_elevator; });
   b.in.drag_elevator = lanes_of<L>([&](int i) { return in(i).drag_elevator; });
   b.in.side_rudder = lanes_of<L>([&](int i) { return in(i).side_rudder; });
-  b.in.roll_controls = lanes_of<L>([&](int i) { return in(i).roll_controls; });
-  b.in.pitch_elevator = lanes_of<L>([&](int i) { return in(i).pitch_elevator; });
-  b.in.yaw_controls = lanes_of<L>([&](int i) { return in(i).yaw_controls; });
+  b.in.roll_controls_m = lanes_of<L>([&](int i) { return in(i).roll_controls_m; });
+  b.in.pitch_elevator_m = lanes_of<L>([&](int i) { return in(i).pitch_elevator_m; });
+  b.in.yaw_controls_m = lanes_of<L>([&](int i) { return in(i).yaw_controls_m; });
   b.in.rpm_desired = lanes_of<L>([&](int i) { return in(i).rpm_desired; });
   b.substeps = lanes_of<L>([&](int i) { return static_cast<double>(batch.substeps[from(i)]); });
   b.h = frame_dt_s / b.substeps;

@@ -85,7 +85,7 @@ TEST(LinearModel, TrimIsAnEquilibriumOfTheDeviationRates) {
 TEST(LinearModel, KinematicEntriesOfTheA4MatchTheirClosedForms) {
   // without the alpha-dot lift, through which every force feels W-dot, gravity's entries too
   A4 a4(0.1);
-  a4.af.aero.cl_alpha_dot = a4.af.scaled.lift_alpha_dot = 0;
+  a4.af.aero.cl_alpha_dot = a4.af.scaled.lift_alpha_dot_m = 0;
   const LinearModel m = linearise(a4.af, a4.trim);
   const double theta = a4.trim.pitch_rad, u0 = a4.trim.state.velocity_body_mps[0],
                w0 = a4.trim.state.velocity_body_mps[2];

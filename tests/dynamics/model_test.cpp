@@ -156,11 +156,11 @@ TEST(Model, SpeedDerivativesAddTheirTermsAboutTheReferenceSpeed) {
     const double change = (vt - reference_mps) / reference_mps;
     const double lift = spec.aero.cl_u * change * qbar_s, drag = spec.aero.cd_u * change * qbar_s;
     // alpha-dot carries part of the lift change into W-dot; compare the forces with it taken out
-    const double lift_alpha_dot = (ev.alpha_dot_rps - base.alpha_dot_rps) * spec.aero.cl_alpha_dot *
-                                  spec.chord_m / (2 * vt) * qbar_s;
+    const double lift_alpha_dot_n = (ev.alpha_dot_rps - base.alpha_dot_rps) *
+                                    spec.aero.cl_alpha_dot * spec.chord_m / (2 * vt) * qbar_s;
     const Eigen::Vector3d force{
-        (lift + lift_alpha_dot) * std::sin(alpha) - drag * std::cos(alpha), 0,
-        -(lift + lift_alpha_dot) * std::cos(alpha) - drag * std::sin(alpha)};
+        (lift + lift_alpha_dot_n) * std::sin(alpha) - drag * std::cos(alpha), 0,
+        -(lift + lift_alpha_dot_n) * std::cos(alpha) - drag * std::sin(alpha)};
     const double pitch = spec.aero.cm_u * change * qbar_s * spec.chord_m +
                          (ev.alpha_dot_rps - base.alpha_dot_rps) * spec.aero.cm_alpha_dot *
                              spec.chord_m * spec.chord_m / (2 * vt) * qbar_s;
@@ -554,7 +554,7 @@ double drag_at(double alpha_rad) {
 
 TEST(Envelope, DragIsNeverNegative) {
   const Airframe a4 = make_airframe(test::a4_spec());
-  const double qbar_s = frame_inputs(a4, {}, 1000).half_rho_area * 150 * 150;
+  const double qbar_s = frame_inputs(a4, {}, 1000).half_rho_area_kgpm * 150 * 150;
   // inside the data: CDo + CDa alpha
   EXPECT_NEAR(drag_at(0.2), qbar_s * (0.03 + 0.3 * 0.2), 1e-9 * qbar_s);
   // below alpha = -0.1 the linear fit would push the aircraft forward: held at 0
