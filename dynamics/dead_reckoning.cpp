@@ -139,7 +139,8 @@ Eigen::Vector3d body_displacement(const Eigen::Vector3d& w, double w_norm, doubl
 }
 
 Eigen::Vector3d reported_acceleration(const DrKinematics& sent) {
-  return uses_acceleration(sent.algorithm) ? sent.acceleration_mps2 : Eigen::Vector3d::Zero();
+  return uses_acceleration(sent.algorithm) ? sent.acceleration_dr_axes_mps2
+                                           : Eigen::Vector3d::Zero();
 }
 
 // rotation_increment() with |omega| given
@@ -237,8 +238,8 @@ Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& body_rates_rps, dou
 DrReckoner::DrReckoner(const DrKinematics& sent)
     : algorithm_(sent.algorithm),
       fixed_world_(sent.algorithm == DrAlgorithm::fpw || sent.algorithm == DrAlgorithm::fvw),
-      location_world_m_(sent.location_world_m),
-      velocity_mps_(sent.velocity_mps),
+      location_ecef_m_(sent.location_ecef_m),
+      velocity_mps_(sent.velocity_dr_axes_mps),
       acceleration_mps2_(reported_acceleration(sent)),
       body_rates_rps_(sent.body_rates_rps),
       rate_rps_(sent.body_rates_rps.norm()),
@@ -249,13 +250,13 @@ DrPose DrReckoner::pose_of_any(double dt_s) const {
   const Eigen::Vector3d& w = body_rates_rps_;
 
   // position: world polynomial (W), rotating body axes (B), or none (static)
-  DrPose pose{location_world_m_, q0};
+  DrPose pose{location_ecef_m_, q0};
   if (algorithm_ == DrAlgorithm::static_) return pose;
   if (uses_body_axes(algorithm_)) {
-    pose.location_world_m +=
+    pose.location_ecef_m +=
         q0 * body_displacement(w, rate_rps_, dt_s, velocity_mps_, acceleration_mps2_);
   } else {
-    pose.location_world_m += world_displacement(velocity_mps_, acceleration_mps2_, dt_s);
+    pose.location_ecef_m += ecef_displacement(velocity_mps_, acceleration_mps2_, dt_s);
   }
 
   // orientation: q0 * dq(dt) for the rotating algorithms
@@ -270,11 +271,11 @@ DrPose dead_reckon(const DrKinematics& sent, double dt_s) {
 void DrTrack::reset(const DrKinematics& sent, double frame_step_s, double first_offset_s) {
   const Eigen::Quaterniond q0 = sent.orientation.normalized();
   const Eigen::Vector3d& w = sent.body_rates_rps;
-  const Eigen::Vector3d& v = sent.velocity_mps;
+  const Eigen::Vector3d& v = sent.velocity_dr_axes_mps;
   const Eigen::Vector3d a = reported_acceleration(sent);
   const double h = frame_step_s, t0 = first_offset_s;
 
-  sent_location_world_m_ = sent.location_world_m;
+  sent_location_ecef_m_ = sent.location_ecef_m;
   sent_orientation_ = q0;
   frame_step_s_ = h;
   elapsed_s_ = t0;
@@ -288,7 +289,7 @@ void DrTrack::reset(const DrKinematics& sent, double frame_step_s, double first_
   // static: nothing moves
   if (sent.algorithm == DrAlgorithm::static_) {
     path_ = Path::none;
-    displacement_world_m_.setZero();
+    displacement_ecef_m_.setZero();
     step_base_.setZero();
     step_rate_.setZero();
     return;
@@ -301,15 +302,15 @@ void DrTrack::reset(const DrKinematics& sent, double frame_step_s, double first_
     const Eigen::Matrix3d r1 = r1_from(k, w, h);
     step_base_ = r1 * v + r2_from(k, w, h) * a;
     step_rate_ = r1 * a;
-    displacement_world_m_ = q0 * body_displacement(w, w.norm(), t0, v, a);
+    displacement_ecef_m_ = q0 * body_displacement(w, w.norm(), t0, v, a);
     return;
   }
 
   // W: the step over [t, t+h] is (V h + A h^2/2) + t (A h)
   path_ = Path::world;
-  step_base_ = world_displacement(v, a, h);
+  step_base_ = ecef_displacement(v, a, h);
   step_rate_ = h * a;
-  displacement_world_m_ = world_displacement(v, a, t0);
+  displacement_ecef_m_ = ecef_displacement(v, a, t0);
 }
 
 }  // namespace disnode::dyn

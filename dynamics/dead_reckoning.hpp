@@ -1,8 +1,10 @@
 #pragma once
 // The nine DIS dead-reckoning algorithms (IEEE 1278.1 annex E; spec/dis.md), exact, in double.
 //
-// Frames. "World" is any inertial Cartesian frame; on the wire it is ECEF, and the node converts
-// to its local NED plane only for drawing. "Body" is x nose, y right wing, z belly. An attitude q
+// Frames. "World" is ECEF, DIS's world coordinates (the maths holds in any Cartesian frame held
+// fixed), and names say `ecef`; the node converts to its local NED plane only for drawing. A
+// vector in the algorithm's own axes (ECEF for the W algorithms, body for the B ones) says
+// `dr_axes`. "Body" is x nose, y right wing, z belly. An attitude q
 // is an Eigen::Quaterniond (scalar first) taking body vectors to world vectors; R0 = C(q0)^T is
 // the world-to-body matrix of dis.md. omega is the body angular velocity (rad/s about body axes).
 //
@@ -60,16 +62,18 @@ bool uses_acceleration(DrAlgorithm algorithm);
 // uses: velocity and acceleration in world axes for the W algorithms, body axes for the B ones.
 struct DrKinematics {
   DrAlgorithm algorithm = DrAlgorithm::fpw;
-  Eigen::Vector3d location_world_m = Eigen::Vector3d::Zero();       // P0
-  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();           // V0 (world) or v_b (body)
-  Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();      // A0 (world) or a_b = d(v_b)/dt
+  Eigen::Vector3d location_ecef_m = Eigen::Vector3d::Zero();  // P0
+  // in the algorithm's axes: V0 and A0 in ECEF (W algorithms), or v_b and a_b = d(v_b)/dt in
+  // body axes (B algorithms)
+  Eigen::Vector3d velocity_dr_axes_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_dr_axes_mps2 = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // q0, body to world
   Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();         // omega, body axes
 };
 
 // A dead-reckoned location and attitude.
 struct DrPose {
-  Eigen::Vector3d location_world_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d location_ecef_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
 };
 
@@ -86,9 +90,10 @@ Eigen::Matrix3d r2_matrix(const Eigen::Vector3d& body_rates_rps, double dt_s);
 Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& body_rates_rps, double dt_s);
 
 // The displacement of the W algorithms t_s after the report: V t + A t^2 / 2.
-inline Eigen::Vector3d world_displacement(const Eigen::Vector3d& velocity_mps,
-                                          const Eigen::Vector3d& acceleration_mps2, double t_s) {
-  return t_s * velocity_mps + (0.5 * t_s * t_s) * acceleration_mps2;
+inline Eigen::Vector3d ecef_displacement(const Eigen::Vector3d& velocity_ecef_mps,
+                                         const Eigen::Vector3d& acceleration_ecef_mps2,
+                                         double t_s) {
+  return t_s * velocity_ecef_mps + (0.5 * t_s * t_s) * acceleration_ecef_mps2;
 }
 
 // The exact dead-reckoned pose dt_s after the report (any dt, negative included).
@@ -105,7 +110,7 @@ class DrReckoner {
   DrPose pose(double dt_s) const {
     // FPW and FVW, which the send rules evaluate most, here; the others out of line
     if (fixed_world_) {
-      return {location_world_m_ + world_displacement(velocity_mps_, acceleration_mps2_, dt_s),
+      return {location_ecef_m_ + ecef_displacement(velocity_mps_, acceleration_mps2_, dt_s),
               orientation_};
     }
     return pose_of_any(dt_s);
@@ -117,7 +122,7 @@ class DrReckoner {
 
   DrAlgorithm algorithm_ = DrAlgorithm::static_;
   bool fixed_world_ = false;  // FPW or FVW
-  Eigen::Vector3d location_world_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d location_ecef_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_mps_ = Eigen::Vector3d::Zero();
   // zero unless the algorithm uses it
   Eigen::Vector3d acceleration_mps2_ = Eigen::Vector3d::Zero();
@@ -164,9 +169,9 @@ class DrTrack {
     // position over [t, t + h]: world steps for W algorithms, rotating body steps for B ones
     const Eigen::Vector3d step = step_base_ + elapsed_s_ * step_rate_;
     if (path_ == Path::world) {
-      displacement_world_m_ += step;
+      displacement_ecef_m_ += step;
     } else if (path_ == Path::body) {
-      displacement_world_m_ += path_orientation_ * step;
+      displacement_ecef_m_ += path_orientation_ * step;
     }
 
     // orientation: q <- q * dq in the rotating frame (R algorithms, B paths); nothing reads it
@@ -176,9 +181,7 @@ class DrTrack {
   }
 
   // Dead-reckoned location now.
-  Eigen::Vector3d location_world_m() const {
-    return sent_location_world_m_ + displacement_world_m_;
-  }
+  Eigen::Vector3d location_ecef_m() const { return sent_location_ecef_m_ + displacement_ecef_m_; }
   // Dead-reckoned attitude now (body to world); the reported one for the fixed algorithms.
   const Eigen::Quaterniond& orientation() const {
     return rotating_ ? path_orientation_ : sent_orientation_;
@@ -192,7 +195,7 @@ class DrTrack {
   enum class Path : std::uint8_t { none, world, body };
 
   // per-frame state
-  Eigen::Vector3d displacement_world_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d displacement_ecef_m_ = Eigen::Vector3d::Zero();
   double elapsed_s_ = 0;
   Eigen::Quaterniond path_orientation_ = Eigen::Quaterniond::Identity();
 
@@ -204,7 +207,7 @@ class DrTrack {
   Path path_ = Path::none;
   bool rotating_ = false;
   bool turns_ = false;  // path_orientation_ moves
-  Eigen::Vector3d sent_location_world_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sent_location_ecef_m_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond sent_orientation_ = Eigen::Quaterniond::Identity();
 };
 

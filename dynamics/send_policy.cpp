@@ -37,22 +37,22 @@ Eigen::Vector3d world_acceleration(const Eigen::Quaterniond& body_to_world,
 DrKinematics kinematics_for_pdu(const EntityTruth& truth, DrAlgorithm algorithm) {
   DrKinematics k;
   k.algorithm = algorithm;
-  k.location_world_m = truth.location_world_m;
+  k.location_ecef_m = truth.location_ecef_m;
   k.orientation = truth.orientation.normalized();
   k.body_rates_rps = truth.body_rates_rps;
 
   // W algorithms: world axes as they are
   if (!uses_body_axes(algorithm)) {
-    k.velocity_mps = truth.velocity_world_mps;
-    k.acceleration_mps2 = truth.acceleration_world_mps2;
+    k.velocity_dr_axes_mps = truth.velocity_ecef_mps;
+    k.acceleration_dr_axes_mps2 = truth.acceleration_ecef_mps2;
     return k;
   }
 
   // B algorithms: body axes; the acceleration is d(v_b)/dt, the inertial one less omega x v_b
   const Eigen::Quaterniond world_to_body = k.orientation.conjugate();
-  k.velocity_mps = world_to_body * truth.velocity_world_mps;
-  k.acceleration_mps2 =
-      world_to_body * truth.acceleration_world_mps2 - truth.body_rates_rps.cross(k.velocity_mps);
+  k.velocity_dr_axes_mps = world_to_body * truth.velocity_ecef_mps;
+  k.acceleration_dr_axes_mps2 = world_to_body * truth.acceleration_ecef_mps2 -
+                                truth.body_rates_rps.cross(k.velocity_dr_axes_mps);
   return k;
 }
 
@@ -73,7 +73,7 @@ SendScheduler::SendScheduler(const SendPolicy& policy)
 
 SendReason SendScheduler::update(const EntityTruth& truth) {
   const double t = truth.time_s;
-  const SendReason reason = due(t, truth.location_world_m, truth.orientation, truth.body_rates_rps);
+  const SendReason reason = due(t, truth.location_ecef_m, truth.orientation, truth.body_rates_rps);
   if (reason == SendReason::none) return reason;
 
   // a send: remember what the receivers held before (take_back) and now dead-reckon from; the

@@ -44,10 +44,10 @@ const char* to_string(SendReason reason);
 // The sender's truth about one aircraft at one frame.
 struct EntityTruth {
   double time_s = 0;
-  Eigen::Vector3d location_world_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_world_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acceleration_world_mps2 = Eigen::Vector3d::Zero();  // d(velocity_world)/dt
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();    // body to world
+  Eigen::Vector3d location_ecef_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_ecef_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_ecef_mps2 = Eigen::Vector3d::Zero();  // d(velocity_world)/dt
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   // body to world
   Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();
 };
 
@@ -75,7 +75,7 @@ class SendScheduler {
   // The rule update() would send by at this truth (none: no send), changing nothing. Of the
   // truth it needs only these; the body rates are read only with the rate-change rule on.
   // Inline: `disnode sweep` asks it of every aircraft every frame.
-  SendReason due(double time_s, const Eigen::Vector3d& location_world_m,
+  SendReason due(double time_s, const Eigen::Vector3d& location_ecef_m,
                  const Eigen::Quaterniond& orientation,
                  const Eigen::Vector3d& body_rates_rps) const;
 
@@ -156,7 +156,7 @@ inline bool SendScheduler::orientation_over(const Eigen::Quaterniond& dr,
   return std::abs(dr.dot(truth.normalized())) < cos_half_orientation_threshold_;
 }
 
-inline SendReason SendScheduler::due(double time_s, const Eigen::Vector3d& location_world_m,
+inline SendReason SendScheduler::due(double time_s, const Eigen::Vector3d& location_ecef_m,
                                      const Eigen::Quaterniond& orientation,
                                      const Eigen::Vector3d& body_rates_rps) const {
   if (!has_sent_) return SendReason::initial;
@@ -167,7 +167,7 @@ inline SendReason SendScheduler::due(double time_s, const Eigen::Vector3d& locat
   const bool orientation_on = policy_.orientation_threshold_deg > 0;
   if (position_on || orientation_on) {
     const DrPose dr = reckoner_.pose(since_s);
-    if (position_on && position_over(dr.location_world_m, location_world_m)) {
+    if (position_on && position_over(dr.location_ecef_m, location_ecef_m)) {
       return SendReason::position_error;
     }
     if (orientation_on && orientation_over(dr.orientation, orientation)) {

@@ -247,7 +247,7 @@ void add_codec(py::module_& m) {
 
 void add_dead_reckoning(py::module_& m) {
   py::class_<dyn::DrPose>(m, "DeadReckonedPose", "A dead-reckoned location and attitude (ECEF).")
-      .def_readonly("location_ecef_m", &dyn::DrPose::location_world_m)
+      .def_readonly("location_ecef_m", &dyn::DrPose::location_ecef_m)
       .def_property_readonly(
           "attitude",
           [](const dyn::DrPose& p) {

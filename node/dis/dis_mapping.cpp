@@ -30,9 +30,9 @@ Eigen::Vector3d to_f64(const pdu::Vec3f& v) {
 
 dyn::EntityTruth ecef_truth(const NedState& state, const dyn::TangentPlane& plane, double time_s) {
   return {.time_s = time_s,
-          .location_world_m = plane.ecef_from_ned(state.position_ned_m),
-          .velocity_world_mps = plane.ecef_vector_from_ned(state.velocity_ned_mps),
-          .acceleration_world_mps2 = plane.ecef_vector_from_ned(state.acceleration_ned_mps2),
+          .location_ecef_m = plane.ecef_from_ned(state.position_ned_m),
+          .velocity_ecef_mps = plane.ecef_vector_from_ned(state.velocity_ned_mps),
+          .acceleration_ecef_mps2 = plane.ecef_vector_from_ned(state.acceleration_ned_mps2),
           .orientation = plane.ecef_attitude_from_ned(state.body_to_ned),
           .body_rates_rps = state.body_rates_rps};
 }
@@ -50,16 +50,16 @@ dyn::EntityTruth ecef_truth(const dyn::Snapshot& aircraft, const dyn::TangentPla
 void write_kinematics(const dyn::DrKinematics& report, pdu::EntityState& pdu) {
   // the PDU's velocity is always in world axes; B algorithms report body velocity
   const Eigen::Vector3d velocity_world = dyn::uses_body_axes(report.algorithm)
-                                             ? report.orientation * report.velocity_mps
-                                             : report.velocity_mps;
+                                             ? report.orientation * report.velocity_dr_axes_mps
+                                             : report.velocity_dr_axes_mps;
   const dyn::EulerAngles e = dyn::dis_orientation_from_ecef_attitude(report.orientation);
-  pdu.location_ecef_m = {report.location_world_m.x(), report.location_world_m.y(),
-                         report.location_world_m.z()};
+  pdu.location_ecef_m = {report.location_ecef_m.x(), report.location_ecef_m.y(),
+                         report.location_ecef_m.z()};
   pdu.linear_velocity_ecef_mps = to_f32(velocity_world);
   pdu.orientation_rad = {static_cast<float>(e.psi_rad), static_cast<float>(e.theta_rad),
                          static_cast<float>(e.phi_rad)};
   pdu.dead_reckoning.algorithm = static_cast<std::uint8_t>(report.algorithm);
-  pdu.dead_reckoning.linear_acceleration_mps2 = to_f32(report.acceleration_mps2);
+  pdu.dead_reckoning.linear_acceleration_mps2 = to_f32(report.acceleration_dr_axes_mps2);
   pdu.dead_reckoning.angular_velocity_body_rps = to_f32(report.body_rates_rps);
 }
 
@@ -68,14 +68,14 @@ dyn::DrKinematics read_kinematics(const pdu::EntityState& pdu) {
   dyn::DrKinematics k;
   k.algorithm =
       wire >= 1 && wire <= 9 ? static_cast<dyn::DrAlgorithm>(wire) : dyn::DrAlgorithm::static_;
-  k.location_world_m = {pdu.location_ecef_m[0], pdu.location_ecef_m[1], pdu.location_ecef_m[2]};
+  k.location_ecef_m = {pdu.location_ecef_m[0], pdu.location_ecef_m[1], pdu.location_ecef_m[2]};
   k.orientation = dyn::ecef_attitude_from_dis_orientation(
       {pdu.orientation_rad[0], pdu.orientation_rad[1], pdu.orientation_rad[2]});
   const Eigen::Vector3d velocity_world = to_f64(pdu.linear_velocity_ecef_mps);
-  k.velocity_mps = dyn::uses_body_axes(k.algorithm)
-                       ? Eigen::Vector3d(k.orientation.conjugate() * velocity_world)
-                       : velocity_world;
-  k.acceleration_mps2 = to_f64(pdu.dead_reckoning.linear_acceleration_mps2);
+  k.velocity_dr_axes_mps = dyn::uses_body_axes(k.algorithm)
+                               ? Eigen::Vector3d(k.orientation.conjugate() * velocity_world)
+                               : velocity_world;
+  k.acceleration_dr_axes_mps2 = to_f64(pdu.dead_reckoning.linear_acceleration_mps2);
   k.body_rates_rps = to_f64(pdu.dead_reckoning.angular_velocity_body_rps);
   return k;
 }

@@ -156,7 +156,7 @@ Arrival EntityTable::apply(const pdu::EntityState& pdu, double frame_unix_s, OnL
   // how far off dead reckoning was, at the time of this report
   const dyn::DrKinematics next = read_kinematics(pdu);
   const dyn::DrPose predicted = dyn::dead_reckon(e.report, newer_by_s);
-  e.error.add(dyn::position_error_m(predicted.location_world_m, next.location_world_m),
+  e.error.add(dyn::position_error_m(predicted.location_ecef_m, next.location_ecef_m),
               dyn::orientation_error_rad(predicted.orientation, next.orientation));
   take(e, pdu, next, frame_unix_s);
   return Arrival::updated;

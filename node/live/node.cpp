@@ -119,7 +119,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   // remote entities as this node draws them, and the frame's rows off to the log writer
   if (logs_) {
     for (const dis::RemoteEntity& e : table_.entities()) {
-      logs_->remote(unix_s, e.id, e.track.location_world_m(), e.track.orientation());
+      logs_->remote(unix_s, e.id, e.track.location_ecef_m(), e.track.orientation());
     }
     logs_->end_frame();
   }

@@ -45,8 +45,8 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
     for (std::size_t i = 0; i < fleet.size(); ++i) {
       const dyn::EntityTruth truth = dis::ecef_truth(fleet.snapshot(i), plane_, t_s);
       const std::size_t j = k * fleet.size() + i;
-      block.pose[j] = {truth.location_world_m, truth.orientation};
-      block.motion[j] = {truth.velocity_world_mps, truth.acceleration_world_mps2,
+      block.pose[j] = {truth.location_ecef_m, truth.orientation};
+      block.motion[j] = {truth.velocity_ecef_mps, truth.acceleration_ecef_mps2,
                          truth.body_rates_rps};
     }
   }
@@ -55,9 +55,9 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
 dyn::EntityTruth TruthBlock::at(std::size_t frame, std::size_t i) const {
   const std::size_t j = frame * aircraft + i;
   return {.time_s = time_s[frame],
-          .location_world_m = pose[j].location_world_m,
-          .velocity_world_mps = motion[j].velocity_world_mps,
-          .acceleration_world_mps2 = motion[j].acceleration_world_mps2,
+          .location_ecef_m = pose[j].location_ecef_m,
+          .velocity_ecef_mps = motion[j].velocity_ecef_mps,
+          .acceleration_ecef_mps2 = motion[j].acceleration_ecef_mps2,
           .orientation = pose[j].orientation,
           .body_rates_rps = motion[j].body_rates_rps};
 }
@@ -109,7 +109,7 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   for (std::size_t i = 0; i < block.aircraft; ++i) {
     const TruthPose& pose = poses[i];
     const TruthMotion& motion = block.motion[first + i];
-    if (announcer_.scheduler(i).due(t_s, pose.location_world_m, pose.orientation,
+    if (announcer_.scheduler(i).due(t_s, pose.location_ecef_m, pose.orientation,
                                     motion.body_rates_rps) != dyn::SendReason::none) {
       __builtin_prefetch(&motion);  // both cache lines it may span
       __builtin_prefetch(reinterpret_cast<const char*>(&motion) + sizeof motion - 1);
@@ -149,7 +149,7 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
         const std::uint32_t i = aircraft_of_entity_[e.id.entity];
         const TruthPose& truth = poses[i];
         const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
-        terms_.push_back({(e.track.location_world_m() - truth.location_world_m).squaredNorm(),
+        terms_.push_back({(e.track.location_ecef_m() - truth.location_ecef_m).squaredNorm(),
                           d.vec().squaredNorm(), std::abs(d.w())});
         term_aircraft_.push_back(i);
       },

@@ -28,14 +28,14 @@ inline constexpr std::size_t kFrameOverheadBytes = 8 + 20 + 14;
 // Where an aircraft is and how it is turned at one frame: what every configuration reads every
 // frame (the send rules' dead-reckoning error, the receiver's error), in one cache line.
 struct TruthPose {
-  Eigen::Vector3d location_world_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d location_ecef_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
 };
 
 // The rest of an aircraft's truth at one frame: what only a send or the rate-change rule reads.
 struct TruthMotion {
-  Eigen::Vector3d velocity_world_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acceleration_world_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_ecef_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_ecef_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();
 };
 

@@ -47,9 +47,11 @@ TEST_P(DisMappingRoundTrip, ReceiverReadsWhatTheSenderReported) {
   const dyn::DrKinematics got = read_kinematics(decoded);
 
   EXPECT_EQ(got.algorithm, sent.algorithm);
-  EXPECT_EQ(got.location_world_m, sent.location_world_m);  // f64 on the wire
-  EXPECT_LT((got.velocity_mps - sent.velocity_mps).norm(), 200.0 * 4 * kF32Rel + 1e-6);
-  EXPECT_LT((got.acceleration_mps2 - sent.acceleration_mps2).norm(), 20.0 * kF32Rel);
+  EXPECT_EQ(got.location_ecef_m, sent.location_ecef_m);  // f64 on the wire
+  EXPECT_LT((got.velocity_dr_axes_mps - sent.velocity_dr_axes_mps).norm(),
+            200.0 * 4 * kF32Rel + 1e-6);
+  EXPECT_LT((got.acceleration_dr_axes_mps2 - sent.acceleration_dr_axes_mps2).norm(),
+            20.0 * kF32Rel);
   EXPECT_LT((got.body_rates_rps - sent.body_rates_rps).norm(), 1e-8);
   EXPECT_LT(dyn::orientation_error_rad(got.orientation, sent.orientation), 1e-6);
 }
@@ -62,8 +64,8 @@ INSTANTIATE_TEST_SUITE_P(AllAlgorithms, DisMappingRoundTrip,
 TEST(DisMapping, TruthLandsAtTheLocalPositionAndAttitude) {
   const dyn::Snapshot s = turning_aircraft();
   const dyn::EntityTruth truth = ecef_truth(s, kNpsPlane, 0.0);
-  EXPECT_LT((kNpsPlane.ned_from_ecef(truth.location_world_m) - s.position_ned_m).norm(), 1e-6);
-  EXPECT_LT((kNpsPlane.ned_vector_from_ecef(truth.velocity_world_mps) - s.velocity_ned_mps).norm(),
+  EXPECT_LT((kNpsPlane.ned_from_ecef(truth.location_ecef_m) - s.position_ned_m).norm(), 1e-6);
+  EXPECT_LT((kNpsPlane.ned_vector_from_ecef(truth.velocity_ecef_mps) - s.velocity_ned_mps).norm(),
             1e-9);
   const Eigen::Quaterniond back = kNpsPlane.ned_attitude_from_ecef(truth.orientation);
   const Eigen::Quaterniond local(s.attitude[0], s.attitude[1], s.attitude[2], s.attitude[3]);

@@ -77,7 +77,7 @@ Exchange exchange(double speed_mps, double yaw_rate_rps,
     }
     EXPECT_EQ(table.size(), 1u);
     const double error_m =
-        (table.entities()[0].track.location_world_m() - truth.location_world_m).norm();
+        (table.entities()[0].track.location_ecef_m() - truth.location_ecef_m).norm();
     out.max_error_m = std::max(out.max_error_m, error_m);
   }
   return out;
@@ -126,11 +126,11 @@ TEST(Dis, NedStateAndSnapshotGiveOneTruth) {
   s.body_rates_rps = n.body_rates_rps;
   const dyn::EntityTruth a = ecef_truth(n, kPlane, kFirstFrameUnixS);
   const dyn::EntityTruth b = ecef_truth(s, kPlane, kFirstFrameUnixS);
-  EXPECT_EQ(a.location_world_m, b.location_world_m);
-  EXPECT_EQ(a.velocity_world_mps, b.velocity_world_mps);
+  EXPECT_EQ(a.location_ecef_m, b.location_ecef_m);
+  EXPECT_EQ(a.velocity_ecef_mps, b.velocity_ecef_mps);
   EXPECT_EQ(a.orientation.coeffs(), b.orientation.coeffs());
   // the NED position is where the plane says, 1000 m above its origin
-  EXPECT_NEAR((a.location_world_m - kPlane.origin_ecef_m()).norm(),
+  EXPECT_NEAR((a.location_ecef_m - kPlane.origin_ecef_m()).norm(),
               std::hypot(n.position_ned_m.x(), n.position_ned_m.y(), 1000.0), 1e-6);
 }
 

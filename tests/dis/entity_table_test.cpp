@@ -42,7 +42,7 @@ pdu::EntityState report_at(std::uint16_t entity, double time_s, pdu::TimeReferen
 }
 
 double location_z(const EntityTable& table) {
-  return table.entities()[0].report.location_world_m.z();
+  return table.entities()[0].report.location_ecef_m.z();
 }
 
 struct Left {
@@ -207,7 +207,7 @@ TEST(EntityTable, TracksFollowTheClosedFormFromALateReport) {
     if (frame > 0) table.advance(kT0 + frame * kStep, left);
     const dyn::DrPose expected = dyn::dead_reckon(sent, age_s + frame * kStep);
     const RemoteEntity& e = table.entities()[0];
-    EXPECT_LT((e.track.location_world_m() - expected.location_world_m).norm(), kPosTol);
+    EXPECT_LT((e.track.location_ecef_m() - expected.location_ecef_m).norm(), kPosTol);
     EXPECT_LT(dyn::orientation_error_rad(e.track.orientation(), expected.orientation), 1e-9);
   }
 }
@@ -230,7 +230,7 @@ TEST(EntityTable, AReportTakenBetweenFramesIsPlacedBackAtTheLastFrame) {
       if (frame > 0) table.advance(kT0 + frame * kStep, left);
       const dyn::DrPose expected = dyn::dead_reckon(sent, age_s + frame * kStep);
       const RemoteEntity& e = table.entities()[0];
-      EXPECT_LT((e.track.location_world_m() - expected.location_world_m).norm(), kPosTol);
+      EXPECT_LT((e.track.location_ecef_m() - expected.location_ecef_m).norm(), kPosTol);
       EXPECT_LT(dyn::orientation_error_rad(e.track.orientation(), expected.orientation), 1e-9);
     }
   }
@@ -243,8 +243,8 @@ TEST(EntityTable, MeasuresDeadReckoningErrorAgainstTheNextReport) {
   // the next report puts it 3 m east of where dead reckoning says it is
   pdu::EntityState next = report(1, kT0 + 2);
   const dyn::DrPose predicted = dyn::dead_reckon(read_kinematics(report(1, kT0)), 2.0);
-  next.location_ecef_m = {predicted.location_world_m.x() + 3.0, predicted.location_world_m.y(),
-                          predicted.location_world_m.z()};
+  next.location_ecef_m = {predicted.location_ecef_m.x() + 3.0, predicted.location_ecef_m.y(),
+                          predicted.location_ecef_m.z()};
   table.apply(next, kT0 + 2, left);
   const DrErrorStats& error = table.entities()[0].error;
   EXPECT_EQ(error.samples, 1u);

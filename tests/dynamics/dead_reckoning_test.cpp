@@ -225,7 +225,7 @@ TEST(DeadReckoningSeries, ContinuousAcrossTheSwitch) {
   DrKinematics k{DrAlgorithm::rvb, Eigen::Vector3d::Zero(), {200, 3, -5}, {1, 2, 3}};
   const auto position = [&](double b) {
     k.body_rates_rps = rates(b);
-    return dead_reckon(k, t).location_world_m;
+    return dead_reckon(k, t).location_ecef_m;
   };
   EXPECT_LT(jump_at(s, position), kContinuityTol);
 }
@@ -239,10 +239,10 @@ TEST(DeadReckoningSeries, ZeroRateLimitIsContinuousForAllNine) {
     for (double rate : {1e-2, 1e-4, 1e-6, 1e-9, 1e-15, 1e-200, 0.0}) {
       k.body_rates_rps = rate * axis;
       const DrPose pose = dead_reckon(k, t);
-      ASSERT_TRUE(pose.location_world_m.allFinite() && pose.orientation.coeffs().allFinite());
+      ASSERT_TRUE(pose.location_ecef_m.allFinite() && pose.orientation.coeffs().allFinite());
       // the motion changes by O(rate t) of itself and no more
-      const double scale = (at_zero.location_world_m - kEcefLocation).norm() + 1.0;
-      EXPECT_LE((pose.location_world_m - at_zero.location_world_m).norm(),
+      const double scale = (at_zero.location_ecef_m - kEcefLocation).norm() + 1.0;
+      EXPECT_LE((pose.location_ecef_m - at_zero.location_ecef_m).norm(),
                 2.0 * rate * t * scale + kEcefPosTolM)
           << static_cast<int>(algorithm) << " rate " << rate;
       EXPECT_LE(orientation_error_rad(pose.orientation, at_zero.orientation), rate * t * 1.000001);
@@ -278,7 +278,7 @@ TEST(DeadReckoningAlgorithms, StaticStaysPut) {
   const DrKinematics k{DrAlgorithm::static_, kEcefLocation,  {100, 0, 0}, {1, 1, 1},
                        attitude(10, 20, 30), {0.1, 0.2, 0.3}};
   const DrPose pose = dead_reckon(k, 17.0);
-  EXPECT_EQ(pose.location_world_m, kEcefLocation);
+  EXPECT_EQ(pose.location_ecef_m, kEcefLocation);
   EXPECT_LT(orientation_error_rad(pose.orientation, k.orientation), kExactAngleTolRad);
 }
 
@@ -288,7 +288,7 @@ TEST(DeadReckoningAlgorithms, FpwIsAStraightLineWithFixedAttitude) {
                        {5, 5, 5},        attitude(10, 20, 30), {0.1, 0.2, 0.3}};
   for (double t : {0.5, 5.0, 60.0}) {
     const DrPose pose = dead_reckon(k, t);
-    EXPECT_LT((pose.location_world_m - (kEcefLocation + v * t)).norm(), kEcefPosTolM);
+    EXPECT_LT((pose.location_ecef_m - (kEcefLocation + v * t)).norm(), kEcefPosTolM);
     EXPECT_LT(orientation_error_rad(pose.orientation, k.orientation), kExactAngleTolRad);
   }
 }
@@ -298,7 +298,7 @@ TEST(DeadReckoningAlgorithms, RpwIsAStraightLineWhileRotating) {
   const DrKinematics k{DrAlgorithm::rpw, kEcefLocation, v, {5, 5, 5}, attitude(10, 20, 30), w};
   for (double t : {0.5, 5.0, 60.0}) {
     const DrPose pose = dead_reckon(k, t);
-    EXPECT_LT((pose.location_world_m - (kEcefLocation + v * t)).norm(), kEcefPosTolM);
+    EXPECT_LT((pose.location_ecef_m - (kEcefLocation + v * t)).norm(), kEcefPosTolM);
     EXPECT_LT(orientation_error_rad(pose.orientation, k.orientation * exact_rotation(w, t)),
               kExactAngleTolRad);
   }
@@ -310,7 +310,7 @@ TEST(DeadReckoningAlgorithms, RvwAndFvwFollowABallisticParabola) {
     const DrKinematics k{algorithm, kEcefLocation, v, g, attitude(-60, 35, 0), w};
     for (double t : {0.5, 5.0, 12.0}) {
       const DrPose pose = dead_reckon(k, t);
-      EXPECT_LT((pose.location_world_m - (kEcefLocation + v * t + 0.5 * g * t * t)).norm(),
+      EXPECT_LT((pose.location_ecef_m - (kEcefLocation + v * t + 0.5 * g * t * t)).norm(),
                 kEcefPosTolM);
       const Eigen::Quaterniond expected =
           algorithm == DrAlgorithm::rvw ? k.orientation * exact_rotation(w, t) : k.orientation;
@@ -325,8 +325,8 @@ TEST(DeadReckoningAlgorithms, PAlgorithmsIgnoreTheAcceleration) {
     DrKinematics k{algorithm,         kEcefLocation,     {100, 2, 3}, Eigen::Vector3d::Zero(),
                    attitude(5, 6, 7), {0.02, 0.03, 0.04}};
     const DrPose without = dead_reckon(k, 9.0);
-    k.acceleration_mps2 = {50, -50, 9.8};
-    EXPECT_EQ(dead_reckon(k, 9.0).location_world_m, without.location_world_m);
+    k.acceleration_dr_axes_mps2 = {50, -50, 9.8};
+    EXPECT_EQ(dead_reckon(k, 9.0).location_ecef_m, without.location_ecef_m);
   }
 }
 
@@ -338,7 +338,7 @@ TEST(DeadReckoningAlgorithms, FpbAndFvbAreStraightWithoutRotation) {
     const Eigen::Vector3d a = algorithm == DrAlgorithm::fvb ? a_b : Eigen::Vector3d::Zero();
     for (double t : {0.5, 5.0, 30.0}) {
       const DrPose pose = dead_reckon(k, t);
-      EXPECT_LT((pose.location_world_m - (kEcefLocation + q0 * (v_b * t + 0.5 * a * t * t))).norm(),
+      EXPECT_LT((pose.location_ecef_m - (kEcefLocation + q0 * (v_b * t + 0.5 * a * t * t))).norm(),
                 kEcefPosTolM);
       EXPECT_LT(orientation_error_rad(pose.orientation, q0), kExactAngleTolRad);
     }
@@ -355,7 +355,7 @@ TEST(DeadReckoningAlgorithms, BodyAlgorithmsTrackASteadyClimbingTurn) {
     double worst = 0;
     for (double t = 0.25; t <= 60.0; t += 0.25) {
       const DrPose pose = dead_reckon(k, t);
-      worst = std::max(worst, (pose.location_world_m - turn.position(t)).norm());
+      worst = std::max(worst, (pose.location_ecef_m - turn.position(t)).norm());
       const Eigen::Quaterniond expected =
           rotates(algorithm) ? turn.orientation(t) : turn.orientation(0);
       ASSERT_LT(orientation_error_rad(pose.orientation, expected), kExactAngleTolRad) << t;
@@ -369,7 +369,7 @@ TEST(DeadReckoningAlgorithms, RvbTracksAnAcceleratingTurn) {
   const DrKinematics k = turn.report(DrAlgorithm::rvb);
   for (double t = 0.5; t <= 30.0; t += 0.5) {
     const DrPose pose = dead_reckon(k, t);
-    EXPECT_LT((pose.location_world_m - turn.position(t)).norm(), kExactPosTolM) << t;
+    EXPECT_LT((pose.location_ecef_m - turn.position(t)).norm(), kExactPosTolM) << t;
     EXPECT_LT(orientation_error_rad(pose.orientation, turn.orientation(t)), kExactAngleTolRad);
   }
 }
@@ -379,7 +379,7 @@ TEST(DeadReckoningAlgorithms, FpwDriftsOffASteadyTurn) {
   const SteadyTurn turn = climbing_turn();
   const DrKinematics k{DrAlgorithm::fpw, turn.start_m,
                        turn.orientation(0) * turn.velocity_body_mps};
-  const double error_5s = (dead_reckon(k, 5.0).location_world_m - turn.position(5.0)).norm();
+  const double error_5s = (dead_reckon(k, 5.0).location_ecef_m - turn.position(5.0)).norm();
   EXPECT_GT(error_5s, 50.0);
   EXPECT_LT(error_5s, 90.0);
 }
@@ -389,12 +389,12 @@ TEST(DeadReckoningRvbAcceleration, InertialBodyAccelerationWouldMissTheTurn) {
   // turn, fed to the R2 term. The turn's path then bends twice as hard and leaves the circle.
   const SteadyTurn turn = climbing_turn();
   DrKinematics k = turn.report(DrAlgorithm::rvb);
-  k.acceleration_mps2 = k.body_rates_rps.cross(k.velocity_mps);
-  const double error_5s = (dead_reckon(k, 5.0).location_world_m - turn.position(5.0)).norm();
+  k.acceleration_dr_axes_mps2 = k.body_rates_rps.cross(k.velocity_dr_axes_mps);
+  const double error_5s = (dead_reckon(k, 5.0).location_ecef_m - turn.position(5.0)).norm();
   EXPECT_GT(error_5s, 50.0);
   // with d(v_b)/dt = 0 the same report tracks it to rounding
-  k.acceleration_mps2.setZero();
-  EXPECT_LT((dead_reckon(k, 5.0).location_world_m - turn.position(5.0)).norm(), kExactPosTolM);
+  k.acceleration_dr_axes_mps2.setZero();
+  EXPECT_LT((dead_reckon(k, 5.0).location_ecef_m - turn.position(5.0)).norm(), kExactPosTolM);
 }
 
 TEST(DeadReckoningError, OrientationAngle) {
@@ -432,7 +432,7 @@ TEST(DeadReckoningTrack, MatchesTheClosedFormFor60sForAllNine) {
     double worst_pos = 0, worst_angle = 0;
     for (int frame = 0; frame <= 3600; ++frame) {
       const DrPose exact = dead_reckon(k, first_offset + frame * h);
-      worst_pos = std::max(worst_pos, (track.location_world_m() - exact.location_world_m).norm());
+      worst_pos = std::max(worst_pos, (track.location_ecef_m() - exact.location_ecef_m).norm());
       worst_angle =
           std::max(worst_angle, orientation_error_rad(track.orientation(), exact.orientation));
       track.advance();
@@ -452,7 +452,7 @@ TEST(DeadReckoningTrack, FollowsTheTurnFromALateFirstFrame) {
   track.reset(turn.report(DrAlgorithm::rvb), h, late);
   for (int frame = 0; frame < 900; ++frame) {
     const double t = late + frame * h;
-    ASSERT_LT((track.location_world_m() - turn.position(t)).norm(), 1e-8) << t;
+    ASSERT_LT((track.location_ecef_m() - turn.position(t)).norm(), 1e-8) << t;
     ASSERT_LT(orientation_error_rad(track.orientation(), turn.orientation(t)), kTrackAngleTolRad);
     track.advance();
   }

@@ -201,7 +201,7 @@ TEST(SendPolicyTakeBack, ARefusedSendIsDecidedAgainTheNextFrame) {
   SendScheduler never_refused(announcing(DrAlgorithm::rvb));
   never_refused.update(roll_step(kFrameStepS));
   ASSERT_EQ(never_refused.update(next), SendReason::rate_change);
-  EXPECT_EQ(scheduler.last_sent().location_world_m, never_refused.last_sent().location_world_m);
+  EXPECT_EQ(scheduler.last_sent().location_ecef_m, never_refused.last_sent().location_ecef_m);
   EXPECT_EQ(scheduler.last_sent().body_rates_rps, never_refused.last_sent().body_rates_rps);
 }
 
@@ -260,22 +260,22 @@ TEST(SendPolicySwitches, ZeroTurnsEachRuleOff) {
 TEST(SendPolicyPduContent, BodyAlgorithmsCarryBodyAxesAndTheBodyDerivative) {
   const EntityTruth truth = coordinated_turn(7.0);
   const DrKinematics body = kinematics_for_pdu(truth, DrAlgorithm::rvb);
-  EXPECT_LT((body.velocity_mps - Eigen::Vector3d(kSpeedMps, 0, 0)).norm(), kEcefVectorTol);
+  EXPECT_LT((body.velocity_dr_axes_mps - Eigen::Vector3d(kSpeedMps, 0, 0)).norm(), kEcefVectorTol);
   // a steady turn: d(v_b)/dt = 0 although the inertial acceleration is 5.7 m/s^2
-  EXPECT_GT(truth.acceleration_world_mps2.norm(), 5.0);
-  EXPECT_LT(body.acceleration_mps2.norm(), kEcefVectorTol);
+  EXPECT_GT(truth.acceleration_ecef_mps2.norm(), 5.0);
+  EXPECT_LT(body.acceleration_dr_axes_mps2.norm(), kEcefVectorTol);
   EXPECT_EQ(body.body_rates_rps, truth.body_rates_rps);
-  EXPECT_EQ(body.location_world_m, truth.location_world_m);
+  EXPECT_EQ(body.location_ecef_m, truth.location_ecef_m);
   // and world_acceleration() puts the centripetal part back
-  EXPECT_LT((world_acceleration(body.orientation, body.velocity_mps, body.acceleration_mps2,
-                                body.body_rates_rps) -
-             truth.acceleration_world_mps2)
+  EXPECT_LT((world_acceleration(body.orientation, body.velocity_dr_axes_mps,
+                                body.acceleration_dr_axes_mps2, body.body_rates_rps) -
+             truth.acceleration_ecef_mps2)
                 .norm(),
             kEcefVectorTol);
 
   const DrKinematics world = kinematics_for_pdu(truth, DrAlgorithm::fvw);
-  EXPECT_EQ(world.velocity_mps, truth.velocity_world_mps);
-  EXPECT_EQ(world.acceleration_mps2, truth.acceleration_world_mps2);
+  EXPECT_EQ(world.velocity_dr_axes_mps, truth.velocity_ecef_mps);
+  EXPECT_EQ(world.acceleration_dr_axes_mps2, truth.acceleration_ecef_mps2);
 }
 
 TEST(SendPolicyEndToEnd, AReceiverStaysWithinTheThresholds) {
@@ -291,8 +291,8 @@ TEST(SendPolicyEndToEnd, AReceiverStaysWithinTheThresholds) {
         const EntityTruth truth = flight(k * kFrameStepS);
         if (sender.update(truth) != SendReason::none)
           receiver.reset(sender.last_sent(), kFrameStepS);
-        worst_m = std::max(worst_m,
-                           position_error_m(receiver.location_world_m(), truth.location_world_m));
+        worst_m =
+            std::max(worst_m, position_error_m(receiver.location_ecef_m(), truth.location_ecef_m));
         worst_deg =
             std::max(worst_deg,
                      orientation_error_rad(receiver.orientation(), truth.orientation) / kRadPerDeg);
@@ -331,10 +331,10 @@ AtThreshold decide_at_threshold(const SendPolicy& policy,
     const double t = 0.25;
     const EntityTruth truth = near(dead_reckon(scheduler.last_sent(), t), 2e-15 * unit(random));
     const SendReason due =
-        scheduler.due(t, truth.location_world_m, truth.orientation, truth.body_rates_rps);
+        scheduler.due(t, truth.location_ecef_m, truth.orientation, truth.body_rates_rps);
     const DrPose dr = dead_reckon(scheduler.last_sent(), t);
     const bool exact = policy.position_threshold_m > 0
-                           ? position_error_m(dr.location_world_m, truth.location_world_m) >
+                           ? position_error_m(dr.location_ecef_m, truth.location_ecef_m) >
                                  policy.position_threshold_m
                            : std::abs(dr.orientation.dot(truth.orientation.normalized())) <
                                  std::cos(0.5 * policy.orientation_threshold_deg * kRadPerDeg);
@@ -354,7 +354,7 @@ TEST(SendPolicyThresholds, PositionRightAtTheThresholdIsDecidedAsTheExactDistanc
                             .heartbeat_s = 0};
     const Eigen::Vector3d direction = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
     const AtThreshold counts = decide_at_threshold(policy, [&](const DrPose& dr, double r) {
-      return EntityTruth{0.25, dr.location_world_m + threshold_m * (1 + r) * direction};
+      return EntityTruth{0.25, dr.location_ecef_m + threshold_m * (1 + r) * direction};
     });
     EXPECT_GT(counts.over, 1000) << threshold_m;
     EXPECT_GT(counts.under, 1000) << threshold_m;
@@ -373,7 +373,7 @@ TEST(SendPolicyThresholds, OrientationRightAtTheThresholdIsDecidedAsTheExactAngl
       const Eigen::Quaterniond turned =
           dr.orientation *
           Eigen::Quaterniond(Eigen::AngleAxisd(threshold_deg * kRadPerDeg * (1 + 1e3 * r), axis));
-      EntityTruth truth{0.25, dr.location_world_m};
+      EntityTruth truth{0.25, dr.location_ecef_m};
       truth.orientation.coeffs() = 1.0003 * turned.coeffs();  // not of unit norm
       return truth;
     });

@@ -28,9 +28,9 @@ DrKinematics random_report(std::mt19937_64& rng, DrAlgorithm algorithm) {
   std::uniform_real_distribution<double> speed(100, 300), rate(-0.3, 0.3), accel(-3, 3);
   DrKinematics k;
   k.algorithm = algorithm;
-  k.location_world_m = 6.4e6 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-  k.velocity_mps = {speed(rng), rate(rng) * 10, rate(rng) * 10};
-  k.acceleration_mps2 = {accel(rng), accel(rng), accel(rng)};
+  k.location_ecef_m = 6.4e6 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+  k.velocity_dr_axes_mps = {speed(rng), rate(rng) * 10, rate(rng) * 10};
+  k.acceleration_dr_axes_mps2 = {accel(rng), accel(rng), accel(rng)};
   k.orientation =
       Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
   k.body_rates_rps = {rate(rng), rate(rng), rate(rng)};
@@ -93,9 +93,12 @@ void BM_SendSchedulerUpdate(benchmark::State& state) {
   std::mt19937_64 rng(42);
   const DrKinematics k = random_report(rng, DrAlgorithm::rvb);
   disnode::dyn::SendScheduler scheduler({});
-  disnode::dyn::EntityTruth truth{
-      0.0,           k.location_world_m, k.orientation * k.velocity_mps, Eigen::Vector3d::Zero(),
-      k.orientation, k.body_rates_rps};
+  disnode::dyn::EntityTruth truth{0.0,
+                                  k.location_ecef_m,
+                                  k.orientation * k.velocity_dr_axes_mps,
+                                  Eigen::Vector3d::Zero(),
+                                  k.orientation,
+                                  k.body_rates_rps};
   scheduler.update(truth);
   truth.time_s = 1e-3;
   for (auto _ : state) benchmark::DoNotOptimize(scheduler.update(truth));

@@ -314,7 +314,7 @@ TEST(NodeReceive, AReportFromTheFutureIsRefusedCountedAndSaidSoTheGenuineOnesKee
   ASSERT_EQ(node.entities().size(), 1u);
   const dis::RemoteEntity& e = node.entities().entities()[0];
   EXPECT_EQ(e.pdus, 5u);
-  EXPECT_NEAR(e.report.location_world_m.x(), kGenuineX + 4, 1e-6);
+  EXPECT_NEAR(e.report.location_ecef_m.x(), kGenuineX + 4, 1e-6);
   EXPECT_EQ(node.summary(kFirstFrameUnixS + 2.0)["future_timestamps"], 1);
   EXPECT_NE(log.text().find("2:1:7 from 127.0.0.1: timestamp"), std::string::npos) << log.text();
 }
