@@ -83,6 +83,10 @@ endif()
 # dpkg-query, apt-get, sudo and id)
 add_test(NAME scripts.setup COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/setup_test.py)
 set_tests_properties(scripts.setup PROPERTIES TIMEOUT 60)
+# no name defined twice in one target's anonymous namespaces (the sanitizers' unity batches)
+add_test(NAME scripts.unity_names
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/unity_names_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.unity_names PROPERTIES TIMEOUT 60)
 
 # the Python module's tests (pytest), where the module is built
 if(TARGET disnode_python)

@@ -10,6 +10,7 @@
 
 #include "dynamics/units.hpp"
 #include "test_files.hpp"
+#include "tests/config/imperial_units.hpp"
 
 namespace disnode::config {
 namespace {
@@ -20,11 +21,11 @@ using testing::parse_error_of;
 using testing::replace_line;
 
 // unit factors written out here from their definitions, not taken from the parser
-constexpr double kSlug = 14.59390294;        // kg, to 10 digits
-constexpr double kSlugFoot2 = 1.355817948;   // kg m^2, to 10 digits
-constexpr double kPound = 4.448221615;       // N, to 10 digits
+using testing::kPound;
+using testing::kSlug;
+using testing::kSlugFoot2;
 constexpr double kHorsepower = 745.6998716;  // W, to 10 digits
-constexpr double kRelTol = 1e-8;             // the factors above carry 10 digits
+constexpr double kRelTol = 1e-8;             // the file's factors carry 10 digits
 constexpr double kExact = 1e-12;
 
 void expect_rel(double actual, double expected) {

@@ -23,18 +23,17 @@
 #include "dynamics/linear_model.hpp"
 #include "dynamics/trim.hpp"
 #include "test_files.hpp"
+#include "tests/config/imperial_units.hpp"
 
 namespace disnode {
 namespace {
 
 using Complex = std::complex<double>;
 
-// units and constants, written out from their definitions
-constexpr double kFoot = 0.3048;                      // m
-constexpr double kSlug = 14.59390294;                 // kg
-constexpr double kSlugFoot2 = kSlug * kFoot * kFoot;  // kg m^2
-constexpr double kPound = 4.4482216152605;            // N
-constexpr double kG = 9.80665;                        // m/s^2
+using config::testing::kFoot;
+using config::testing::kPound;
+using config::testing::kSlugFoot2;
+constexpr double kG = config::testing::kStandardGravity;
 constexpr double kDeg = std::numbers::pi / 180;
 
 // A source's airplane at its flight condition: SI, derivatives per radian, in the stability axes

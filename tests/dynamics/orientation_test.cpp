@@ -14,9 +14,9 @@
 namespace disnode::dyn {
 namespace {
 
-constexpr double kMatrixTol = 1e-14;    // entries of two rotation matrices that must agree
-constexpr double kAngleTol = 1e-12;     // Euler angles (rad) from two well-conditioned forms
-constexpr double kAcosAngleTol = 1e-7;  // acos form near its worst (cos argument near +-1)
+constexpr double kMatrixEntryTol = 1e-14;  // entries of two rotation matrices that must agree
+constexpr double kAngleTol = 1e-12;        // Euler angles (rad) from two well-conditioned forms
+constexpr double kAcosAngleTol = 1e-7;     // acos form near its worst (cos argument near +-1)
 
 // angle difference wrapped into (-pi, pi]
 double angle_diff(double a, double b) {
@@ -61,7 +61,7 @@ TEST(Orientation, QuaternionRateIsHalfQTimesOmegaPlusLambdaQ) {
   const Eigen::Vector3d w{-0.3, 0.9, 1.7};
   const Quaternion pure{0, w[0], w[1], w[2]};
   const Quaternion expected = 0.5 * quaternion_product(q, pure) + (1 - q.squaredNorm()) * q;
-  EXPECT_LT((quaternion_derivative(q, w) - expected).cwiseAbs().maxCoeff(), kMatrixTol);
+  EXPECT_LT((quaternion_derivative(q, w) - expected).cwiseAbs().maxCoeff(), kMatrixEntryTol);
 }
 
 TEST(Orientation, LambdaPullsTheNormBackToOne) {
@@ -82,7 +82,7 @@ TEST(Orientation, DcmFromQuaternionEqualsDcmFromEuler) {
   for (int k = 0; k < 1000; ++k) {
     const EulerAngles e = random_euler(rng);
     const Eigen::Matrix3d from_q = dcm_from_quaternion(quaternion_from_euler(e));
-    EXPECT_LT((from_q - dcm_from_euler(e)).cwiseAbs().maxCoeff(), kMatrixTol);
+    EXPECT_LT((from_q - dcm_from_euler(e)).cwiseAbs().maxCoeff(), kMatrixEntryTol);
   }
 }
 
@@ -93,14 +93,15 @@ TEST(Orientation, DcmAgreesWithEigenAngleAxisAndRotatesBodyToNed) {
                                      Eigen::AngleAxisd(e.theta_rad, Eigen::Vector3d::UnitY()) *
                                      Eigen::AngleAxisd(e.phi_rad, Eigen::Vector3d::UnitX()))
                                         .toRotationMatrix();
-  EXPECT_LT((dcm_from_euler(e) - eigen_dcm).cwiseAbs().maxCoeff(), kMatrixTol);
+  EXPECT_LT((dcm_from_euler(e) - eigen_dcm).cwiseAbs().maxCoeff(), kMatrixEntryTol);
   const Quaternion q = quaternion_from_euler(e);
   const Eigen::Quaterniond eq(q[0], q[1], q[2], q[3]);
-  EXPECT_LT((dcm_from_quaternion(q) - eq.toRotationMatrix()).cwiseAbs().maxCoeff(), kMatrixTol);
+  EXPECT_LT((dcm_from_quaternion(q) - eq.toRotationMatrix()).cwiseAbs().maxCoeff(),
+            kMatrixEntryTol);
 
   // a nose pitched up 30 deg points north and up (negative down)
   const Eigen::Vector3d nose = dcm_from_euler({0, 30 * kRadPerDeg, 0}) * Eigen::Vector3d::UnitX();
-  EXPECT_NEAR(nose.z(), -0.5, kMatrixTol);
+  EXPECT_NEAR(nose.z(), -0.5, kMatrixEntryTol);
 }
 
 TEST(Orientation, EulerExtractionRoundTripsAndBothFormsAgree) {
@@ -157,7 +158,7 @@ TEST(Orientation, QuaternionEulerConversionsAgreeWithEigenAngleAxis) {
     EXPECT_NEAR(angle_diff(back.phi_rad, e.phi_rad), 0.0, kAngleTol);
     // a body vector rotates the same by the Vector4d's matrix and by the oracle
     const Eigen::Vector3d nose(1.0, 0.25, -0.5);
-    EXPECT_LT((dcm_from_quaternion(v) * nose - oracle * nose).norm(), kMatrixTol);
+    EXPECT_LT((dcm_from_quaternion(v) * nose - oracle * nose).norm(), kMatrixEntryTol);
   }
 
   // identity, a tiny angle, and 0.1 deg short of the vertical (where the atan2 pairs still hold)
@@ -181,7 +182,7 @@ TEST(Orientation, CanonicalFoldsPitchPastTheVertical) {
   const EulerAngles folded = canonical(past);
   EXPECT_LE(std::abs(folded.theta_rad), std::numbers::pi / 2);
   EXPECT_NEAR(folded.theta_rad, 80 * kRadPerDeg, kAngleTol);
-  EXPECT_LT((dcm_from_euler(folded) - dcm_from_euler(past)).cwiseAbs().maxCoeff(), kMatrixTol);
+  EXPECT_LT((dcm_from_euler(folded) - dcm_from_euler(past)).cwiseAbs().maxCoeff(), kMatrixEntryTol);
 }
 
 TEST(Orientation, EulerRatesMatchTheQuaternionPath) {

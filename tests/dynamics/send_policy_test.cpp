@@ -16,7 +16,7 @@
 namespace disnode::dyn {
 namespace {
 
-constexpr double kGravityMps2 = 9.80665;
+constexpr double kStandardGravityMps2 = 9.80665;
 constexpr double kFrameStepS = 1.0 / 60.0;
 constexpr double kSpeedMps = 200.0;
 
@@ -55,7 +55,7 @@ EntityTruth straight_flight(double t) {
 
 // a level coordinated turn at 200 m/s and 30 deg of bank: 1.6 deg/s, radius 7 km
 EntityTruth coordinated_turn(double t) {
-  const double bank = 30 * kRadPerDeg, rate = kGravityMps2 * std::tan(bank) / kSpeedMps;
+  const double bank = 30 * kRadPerDeg, rate = kStandardGravityMps2 * std::tan(bank) / kSpeedMps;
   const double heading0 = 30 * kRadPerDeg, heading = heading0 + rate * t;
   const double radius = kSpeedMps / rate;
   const Eigen::Vector3d position(radius * (std::sin(heading) - std::sin(heading0)),
@@ -87,7 +87,7 @@ struct Send {
   SendReason reason;
 };
 
-std::vector<Send> fly(const SendPolicy& policy, const Flight& flight, double duration_s) {
+std::vector<Send> fly_policy(const SendPolicy& policy, const Flight& flight, double duration_s) {
   SendScheduler scheduler(policy);
   std::vector<Send> sends;
   const int frames = static_cast<int>(std::lround(duration_s / kFrameStepS));
@@ -129,31 +129,31 @@ TEST(SendPolicyStraightFlight, SendsOnlyHeartbeats) {
   for (DrAlgorithm algorithm :
        {DrAlgorithm::rvb, DrAlgorithm::rpb, DrAlgorithm::fpw, DrAlgorithm::rvw}) {
     SCOPED_TRACE(static_cast<int>(algorithm));
-    expect_only_heartbeats(fly(announcing(algorithm), straight_flight, 30.0), 30.0, 5.0);
+    expect_only_heartbeats(fly_policy(announcing(algorithm), straight_flight, 30.0), 30.0, 5.0);
   }
 }
 
 TEST(SendPolicySteadyTurn, RotatingBodyAlgorithmsSendOnlyHeartbeats) {
   for (DrAlgorithm algorithm : {DrAlgorithm::rvb, DrAlgorithm::rpb}) {
     SCOPED_TRACE(static_cast<int>(algorithm));
-    expect_only_heartbeats(fly(announcing(algorithm), coordinated_turn, 60.0), 60.0, 5.0);
+    expect_only_heartbeats(fly_policy(announcing(algorithm), coordinated_turn, 60.0), 60.0, 5.0);
   }
 }
 
 TEST(SendPolicySteadyTurn, FpwSendsOften) {
-  const std::vector<Send> sends = fly(announcing(DrAlgorithm::fpw), coordinated_turn, 60.0);
+  const std::vector<Send> sends = fly_policy(announcing(DrAlgorithm::fpw), coordinated_turn, 60.0);
   const int position = count(sends, SendReason::position_error);
   const int orientation = count(sends, SendReason::orientation_error);
   std::printf("60 s coordinated turn: FPW sends %d times (%d position, %d orientation), RVB %zu\n",
               static_cast<int>(sends.size()), position, orientation,
-              fly(announcing(DrAlgorithm::rvb), coordinated_turn, 60.0).size());
+              fly_policy(announcing(DrAlgorithm::rvb), coordinated_turn, 60.0).size());
   // 1 m of error builds up in about 0.6 s at 5.7 m/s^2 of centripetal acceleration
   EXPECT_GT(position, 60);
   EXPECT_EQ(count(sends, SendReason::heartbeat), 0);
 }
 
 TEST(SendPolicyRateChange, RollRateStepTriggersASend) {
-  const std::vector<Send> sends = fly(announcing(DrAlgorithm::rvb), roll_step, 20.0);
+  const std::vector<Send> sends = fly_policy(announcing(DrAlgorithm::rvb), roll_step, 20.0);
   ASSERT_GE(sends.size(), 2u);
   EXPECT_EQ(sends[1].reason, SendReason::rate_change);
   EXPECT_NEAR(sends[1].time_s, kRollStepS, 1e-9);
@@ -167,7 +167,7 @@ TEST(SendPolicyRateChange, RollRateStepTriggersASend) {
 TEST(SendPolicyRateChange, SwitchedOffTheOrientationErrorCatchesTheRollLater) {
   SendPolicy policy = announcing(DrAlgorithm::rvb);
   policy.rate_change_threshold_dps = 0;
-  const std::vector<Send> sends = fly(policy, roll_step, 20.0);
+  const std::vector<Send> sends = fly_policy(policy, roll_step, 20.0);
   ASSERT_GE(sends.size(), 2u);
   EXPECT_EQ(count(sends, SendReason::rate_change), 0);
   // 3 deg at 10 deg/s: 0.3 s after the step
@@ -213,7 +213,7 @@ TEST(SendPolicyFixedRate, SendsAtThatRate) {
                     .rate_change_threshold_dps = 0,
                     .heartbeat_s = 0,
                     .fixed_rate_hz = 10.0};
-  std::vector<Send> sends = fly(policy, coordinated_turn, 10.0);
+  std::vector<Send> sends = fly_policy(policy, coordinated_turn, 10.0);
   ASSERT_EQ(sends.size(), 101u);
   for (std::size_t i = 1; i < sends.size(); ++i) {
     EXPECT_EQ(sends[i].reason, SendReason::fixed_rate);
@@ -222,13 +222,13 @@ TEST(SendPolicyFixedRate, SendsAtThatRate) {
 
   // a rate that is no divisor of the frame rate still averages out
   policy.fixed_rate_hz = 7.0;
-  sends = fly(policy, coordinated_turn, 60.0);
+  sends = fly_policy(policy, coordinated_turn, 60.0);
   EXPECT_EQ(count(sends, SendReason::fixed_rate), 420);
 
   // with the other rules on, the fixed rate keeps the heartbeat from ever firing
   policy = announcing(DrAlgorithm::rvb);
   policy.fixed_rate_hz = 2.0;
-  sends = fly(policy, straight_flight, 30.0);
+  sends = fly_policy(policy, straight_flight, 30.0);
   EXPECT_EQ(count(sends, SendReason::fixed_rate), 60);
   EXPECT_EQ(count(sends, SendReason::heartbeat), 0);
 }
@@ -236,25 +236,25 @@ TEST(SendPolicyFixedRate, SendsAtThatRate) {
 TEST(SendPolicySwitches, ZeroTurnsEachRuleOff) {
   SendPolicy policy = announcing(DrAlgorithm::rvb);
   policy.heartbeat_s = 0;
-  EXPECT_EQ(fly(policy, straight_flight, 30.0).size(), 1u);  // the initial send alone
+  EXPECT_EQ(fly_policy(policy, straight_flight, 30.0).size(), 1u);  // the initial send alone
 
   policy = announcing(DrAlgorithm::fpw);
   policy.position_threshold_m = 0;
-  std::vector<Send> sends = fly(policy, coordinated_turn, 30.0);
+  std::vector<Send> sends = fly_policy(policy, coordinated_turn, 30.0);
   EXPECT_EQ(count(sends, SendReason::position_error), 0);
   EXPECT_GT(count(sends, SendReason::orientation_error), 5);
 
   policy = announcing(DrAlgorithm::fpw);
   policy.orientation_threshold_deg = 0;
-  sends = fly(policy, coordinated_turn, 30.0);
+  sends = fly_policy(policy, coordinated_turn, 30.0);
   EXPECT_EQ(count(sends, SendReason::orientation_error), 0);
   EXPECT_GT(count(sends, SendReason::position_error), 30);
 
   policy.position_threshold_m = 0;
-  expect_only_heartbeats(fly(policy, coordinated_turn, 30.0), 30.0, 5.0);
+  expect_only_heartbeats(fly_policy(policy, coordinated_turn, 30.0), 30.0, 5.0);
 
   policy = announcing(DrAlgorithm::rvb);
-  EXPECT_EQ(count(fly(policy, coordinated_turn, 30.0), SendReason::fixed_rate), 0);
+  EXPECT_EQ(count(fly_policy(policy, coordinated_turn, 30.0), SendReason::fixed_rate), 0);
 }
 
 TEST(SendPolicyPduContent, BodyAlgorithmsCarryBodyAxesAndTheBodyDerivative) {

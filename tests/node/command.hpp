@@ -14,6 +14,9 @@
 
 namespace disnode::testing {
 
+// The shipped configuration folder (aircraft/, exercises/, scenarios/).
+inline const std::string kConfig = DISNODE_SOURCE_DIR "/config";
+
 struct CommandResult {
   int status = -1;     // exit status; -1 if it did not exit normally
   std::string output;  // stdout and stderr together

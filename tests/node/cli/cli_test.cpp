@@ -40,7 +40,7 @@ using disnode::testing::own_group;
 using disnode::testing::own_port;
 using disnode::testing::run_disnode;
 
-const std::string kConfig = DISNODE_SOURCE_DIR "/config";
+using disnode::testing::kConfig;
 const std::string kA4 = kConfig + "/aircraft/a4.dat";
 
 // what the struct default reads as in help: the shortest text of the number

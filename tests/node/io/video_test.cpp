@@ -48,7 +48,7 @@ class Video : public testing::ScratchDirectoryTest {
     return dir_ / name;
   }
 };
-using Child = Video;  // the child process under the video
+using ChildProgram = Video;  // the child process under the video
 
 // an executable script called ffmpeg in dir
 void write_fake_ffmpeg(const std::filesystem::path& dir, const std::string& body) {
@@ -62,7 +62,7 @@ std::string read_text(const std::filesystem::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TEST_F(Child, FindOnPathFindsExecutablesOnly) {
+TEST_F(ChildProgram, FindOnPathFindsExecutablesOnly) {
   const std::filesystem::path dir = fresh_dir("path-search");
   write_fake_ffmpeg(dir, "exit 0");
   std::ofstream(dir / "plain") << "not executable";
@@ -164,7 +164,7 @@ TEST_F(Video, FramesOfAnotherSizeAreRefused) {
   EXPECT_THROW(write(video, Image::filled(8, 8, {})), RunError);  // closed
 }
 
-TEST_F(Child, FedWhileItRunsGetsEveryByteAndGivesItsStatus) {
+TEST_F(ChildProgram, FedWhileItRunsGetsEveryByteAndGivesItsStatus) {
   // a child that copies its input to a file, then exits 7; written in pieces, with a timeout
   const std::filesystem::path copy = dir_ / "copy";
   ChildProcess child("/bin/sh", {"-c", "cat > '" + copy.string() + "'; exit 7"});
@@ -180,13 +180,13 @@ TEST_F(Child, FedWhileItRunsGetsEveryByteAndGivesItsStatus) {
   EXPECT_EQ(read_text(copy), sent);
 }
 
-TEST_F(Child, ThatCannotStartIsARunErrorAndRunChildSaysMinusOne) {
+TEST_F(ChildProgram, ThatCannotStartIsARunErrorAndRunChildSaysMinusOne) {
   EXPECT_THROW(ChildProcess(dir_ / "no-such-program", {}), RunError);
   EXPECT_EQ(run_child(dir_ / "no-such-program", {}), -1);
   EXPECT_EQ(run_child("/bin/sh", {"-c", "exit 4"}), 4);
 }
 
-TEST_F(Child, PastItsTimeoutIsStopped) {
+TEST_F(ChildProgram, PastItsTimeoutIsStopped) {
   // run_child's timeout: SIGTERM ends a sleeping shell, which is a signal's end (-1)
   EXPECT_EQ(
       run_child("/bin/sh", {"-c", "exec sleep 30"}, {.input = {}, .output = {}, .timeout_s = 0.2}),

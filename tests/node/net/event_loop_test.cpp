@@ -35,7 +35,7 @@ TransportSettings own_multicast(int k) {
 }
 
 // Datagram k (below 256): one byte holding k.
-std::vector<std::byte> numbered(std::uint32_t k) {
+std::vector<std::byte> numbered_datagram(std::uint32_t k) {
   return {static_cast<std::byte>(k)};
 }
 
@@ -43,7 +43,7 @@ std::uint32_t number_of(const Datagram& datagram) {
   return std::to_integer<std::uint32_t>(datagram.bytes.front());
 }
 
-double seconds_since(Clock::time_point start) {
+double seconds_from(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
@@ -61,7 +61,7 @@ TEST(StopSignals, SigintAndSigtermStopTheLoopAndAreKept) {
     const Clock::time_point start = Clock::now();
     io.run();
     EXPECT_EQ(signals.signal(), signal);
-    EXPECT_LT(seconds_since(start), 0.05 + kTickLateS);
+    EXPECT_LT(seconds_from(start), 0.05 + kTickLateS);
   }
 }
 
@@ -71,10 +71,10 @@ TEST(Listen, EndsAtItsDurationWithEveryDatagramAndATickEachSecond) {
   Transport sender(own_multicast(20));
 
   // three datagrams waiting before the loop runs, two sent half a second in
-  for (std::uint32_t k = 0; k < 3; ++k) ASSERT_FALSE(sender.send(numbered(k)));
+  for (std::uint32_t k = 0; k < 3; ++k) ASSERT_FALSE(sender.send(numbered_datagram(k)));
   asio::steady_timer later(io, 500ms);
   later.async_wait([&](const boost::system::error_code&) {
-    for (std::uint32_t k = 3; k < 5; ++k) ASSERT_FALSE(sender.send(numbered(k)));
+    for (std::uint32_t k = 3; k < 5; ++k) ASSERT_FALSE(sender.send(numbered_datagram(k)));
   });
 
   std::vector<std::uint32_t> received;
@@ -83,7 +83,7 @@ TEST(Listen, EndsAtItsDurationWithEveryDatagramAndATickEachSecond) {
   const double listened_s = listen(
       io, listener, 1.5, [&](const Datagram& d) { received.push_back(number_of(d)); },
       [&](double interval_s) { ticks_s.push_back(interval_s); });
-  const double elapsed_s = seconds_since(start);
+  const double elapsed_s = seconds_from(start);
 
   EXPECT_EQ(received, (std::vector<std::uint32_t>{0, 1, 2, 3, 4}));
   ASSERT_EQ(ticks_s.size(), 1u);
@@ -104,7 +104,7 @@ TEST(Listen, AStopSignalEndsItAndWhatWasQueuedIsStillRead) {
   // the burst and the signal in one handler: the stop may come before the socket's turn
   asio::steady_timer soon(io, 200ms);
   soon.async_wait([&](const boost::system::error_code&) {
-    for (std::uint32_t k = 0; k < kCount; ++k) ASSERT_FALSE(sender.send(numbered(k)));
+    for (std::uint32_t k = 0; k < kCount; ++k) ASSERT_FALSE(sender.send(numbered_datagram(k)));
     ::raise(SIGINT);
   });
 
@@ -127,7 +127,7 @@ TEST(Listen, AHoldUpGetsOneTickForTheWholeGap) {
   asio::io_context io;
   Transport listener(io, own_multicast(22));
   Transport sender(own_multicast(22));
-  ASSERT_FALSE(sender.send(numbered(0)));
+  ASSERT_FALSE(sender.send(numbered_datagram(0)));
 
   // the first datagram holds the loop for 1.3 s: the tick due at 1 s comes at 1.3 s for the
   // whole gap, the next at 2 s as due, for the 0.7 s since

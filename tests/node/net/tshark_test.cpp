@@ -150,9 +150,9 @@ const std::vector<std::string> kFields = {
 };
 
 // one line of tshark output, looked up by field name
-class Row {
+class TsharkRow {
  public:
-  explicit Row(std::vector<std::string> values) : values_(std::move(values)) {}
+  explicit TsharkRow(std::vector<std::string> values) : values_(std::move(values)) {}
   bool complete() const { return values_.size() == kFields.size(); }
   const std::string& text(const std::string& field) const {
     const auto at = std::find(kFields.begin(), kFields.end(), field);
@@ -175,17 +175,17 @@ std::vector<std::string> strings(const std::vector<T>& values) {
   return out;
 }
 
-void expect_f32(const Row& row, const std::string& field, float expected) {
+void expect_f32(const TsharkRow& row, const std::string& field, float expected) {
   const double tol = kF32PrintRelTol * std::max(1.0, std::fabs(static_cast<double>(expected)));
   EXPECT_NEAR(row.number(field), expected, tol) << field;
 }
 
-void expect_f64(const Row& row, const std::string& field, double expected) {
+void expect_f64(const TsharkRow& row, const std::string& field, double expected) {
   EXPECT_NEAR(row.number(field), expected, kF64PrintRelTol * std::max(1.0, std::fabs(expected)))
       << field;
 }
 
-void expect_row_matches(const Row& row, const EntityState& p, std::size_t index) {
+void expect_row_matches(const TsharkRow& row, const EntityState& p, std::size_t index) {
   SCOPED_TRACE("packet " + std::to_string(index + 1));
   const bool v7 = p.header.protocol_version == ProtocolVersion::v7;
 
@@ -308,7 +308,7 @@ TEST_F(Tshark, PrintsEveryFieldAsEncoded) {
   const std::vector<std::vector<std::string>> rows = tshark_fields(file_, kFields);
   ASSERT_EQ(rows.size(), pdus_.size());
   for (std::size_t i = 0; i < pdus_.size(); ++i) {
-    const Row row(rows[i]);
+    const TsharkRow row(rows[i]);
     ASSERT_TRUE(row.complete()) << "packet " << i + 1;
     expect_row_matches(row, pdus_[i], i);
   }

@@ -151,7 +151,7 @@ TEST_F(Sweep, RotatingBodyAxisInASteadyTurnSendsOnlyHeartbeatsWithNoError) {
 }
 
 // A datagram carrying only a sequence number.
-std::vector<std::byte> numbered(std::uint64_t n) {
+std::vector<std::byte> numbered_bytes(std::uint64_t n) {
   std::vector<std::byte> bytes(sizeof n);
   std::memcpy(bytes.data(), &n, sizeof n);
   return bytes;
@@ -163,7 +163,7 @@ TEST(SimulatedLink, LossDuplicationAndReorderingHappenAtTheirRates) {
   constexpr std::uint64_t kSent = 20000;
   std::vector<std::uint64_t> delivered;
   for (std::uint64_t n = 0; n < kSent; ++n) {
-    link.send(numbered(n), static_cast<double>(n));
+    link.send(numbered_bytes(n), static_cast<double>(n));
     link.deliver_until(static_cast<double>(n), [&](std::span<const std::byte> d) {
       std::uint64_t seq = 0;
       std::memcpy(&seq, d.data(), sizeof seq);
@@ -199,7 +199,7 @@ TEST(SimulatedLink, DelayIsLatencyPlusJitter) {
   int arrived_early = 0, arrived_in_window = 0;
   for (int n = 0; n < 200; ++n) {
     const double t = 10.0 * n;
-    link.send(numbered(static_cast<std::uint64_t>(n)), t);
+    link.send(numbered_bytes(static_cast<std::uint64_t>(n)), t);
     link.deliver_until(t + 0.0999, [&](std::span<const std::byte>) { ++arrived_early; });
     link.deliver_until(t + 0.15, [&](std::span<const std::byte>) { ++arrived_in_window; });
   }

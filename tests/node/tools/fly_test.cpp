@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kConfig = DISNODE_SOURCE_DIR "/config";
+using disnode::testing::kConfig;
 const std::string kHeader =
     "t,id,x_n,y_e,z_d,u,v,w,p,q,r,q0,q1,q2,q3,psi,theta,phi,alpha,beta,vt,rpm,thrust,"
     "elevator,aileron,rudder,throttle";

@@ -61,7 +61,7 @@ const std::map<int, std::string> kDrNames = {{1, "STATIC"}, {2, "FPW"}, {3, "RPW
 
 const std::string kDisnode = std::string(DISNODE_BIN_DIR) + "/disnode";
 
-TransportSettings multicast(const std::string& group, int port) {
+TransportSettings multicast_on(const std::string& group, int port) {
   TransportSettings settings;
   settings.group = group;
   settings.port = port;
@@ -231,7 +231,7 @@ TEST(Record, CapturesEveryDatagramByteForByte) {
   ASSERT_TRUE(record.wait_for("record: capturing")) << record.text();
 
   // the source the kernel shows is the sender's sending socket
-  Transport sender(multicast(group, port));
+  Transport sender(multicast_on(group, port));
   std::vector<std::vector<std::byte>> sent;
   const double before_s = unix_now_s();
   for (std::size_t k = 0; k < kCount; ++k) {
@@ -295,7 +295,7 @@ TEST(Record, SigintWritesEverythingReceived) {
   Child record("record --out " + out.string() + group_args(group, port));
   ASSERT_TRUE(record.wait_for("record: capturing")) << record.text();
   ASSERT_GT(record.pid(), 0);
-  Transport sender(multicast(group, port));
+  Transport sender(multicast_on(group, port));
   ASSERT_EQ(::kill(record.pid(), SIGSTOP), 0);
   int stop_status = 0;
   ASSERT_EQ(::waitpid(record.pid(), &stop_status, WUNTRACED), record.pid());
@@ -384,7 +384,7 @@ void check_replay(const std::string& group, int port, const std::vector<double>&
   ASSERT_EQ(recorded_s.size(), payloads.size());
 
   // the listener is joined before replay starts; its kernel stamps are the arrival times
-  Transport listener(multicast(group, port));
+  Transport listener(multicast_on(group, port));
   const auto replay = run_disnode("replay " + file.string() + group_args(group, port) +
                                   " --ttl 0 --speed " + std::to_string(speed));
   ASSERT_EQ(replay.status, 0) << replay.output;
@@ -426,7 +426,7 @@ TEST(Replay, SigintEndsItWithItsCounts) {
   write_spaced(file, 3, 10.0);
 
   // the first record goes at once, the second would 10 s later: the signal comes between
-  Transport listener(multicast(group, port));
+  Transport listener(multicast_on(group, port));
   Child replay("replay " + file.string() + group_args(group, port) + " --ttl 0");
   ASSERT_GT(replay.pid(), 0);
   ASSERT_EQ(receive_all(listener, 1).size(), 1u);
@@ -505,7 +505,7 @@ TEST(Inspect, JsonLinesReportEveryPdu) {
   std::vector<std::byte> wrong_length = encode(entities[0].pdu);
   wrong_length[9] = std::byte{0x91};  // length field 0x0091 = 145, datagram 144
   datagrams.push_back(wrong_length);
-  Transport sender(multicast(group, port));
+  Transport sender(multicast_on(group, port));
   const double before_s = unix_now_s();
   for (const auto& d : datagrams) ASSERT_FALSE(sender.send(d));
   const double after_s = unix_now_s();
@@ -585,7 +585,7 @@ TEST(Inspect, JsonLinesStayStrictJsonAtExtremes) {
   ASSERT_TRUE(inspect.wait_for("inspect: listening")) << inspect.text();
 
   // locations at the ends of a double, velocities at the ends of a float, hostile markings
-  Transport sender(multicast(group, port));
+  Transport sender(multicast_on(group, port));
   for (const double x : {1e308, -1e308, std::numeric_limits<double>::max(),
                          std::numeric_limits<double>::denorm_min()}) {
     SentEntity e = entity(1, pdu::ProtocolVersion::v7, 0);
@@ -633,7 +633,7 @@ TEST(Inspect, TextLinesAndExerciseFilter) {
   SentEntity mine = entity(4, pdu::ProtocolVersion::v7, 0);
   mine.pdu.header.exercise_id = 5;
   const SentEntity foreign = entity(5, pdu::ProtocolVersion::v7, 0);
-  Transport sender(multicast(group, port));
+  Transport sender(multicast_on(group, port));
   ASSERT_FALSE(sender.send(encode(mine.pdu)));
   ASSERT_FALSE(sender.send(encode(foreign.pdu)));
   ASSERT_FALSE(sender.send(std::vector<std::byte>(3, std::byte{0})));
@@ -661,7 +661,7 @@ TEST(Inspect, SigintEndsItWithItsTotal) {
   ASSERT_TRUE(inspect.wait_for("inspect: listening")) << inspect.text();
 
   // no duration: two datagrams shown, then only the signal ends it
-  Transport sender(multicast(group, port));
+  Transport sender(multicast_on(group, port));
   for (int k = 0; k < 2; ++k) {
     ASSERT_FALSE(sender.send(std::vector<std::byte>(3, std::byte{0})));
     ASSERT_TRUE(inspect.wait_for("malformed: shorter than the 12-byte header")) << inspect.text();

@@ -33,7 +33,7 @@ namespace {
 namespace fs = std::filesystem;
 using disnode::testing::run_disnode;
 
-const std::string kConfig = DISNODE_SOURCE_DIR "/config";
+using disnode::testing::kConfig;
 
 // each shipped aircraft at a condition it trims at: its data file's reference flight
 struct Shipped {
