@@ -55,7 +55,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const std::uint16_t id : {n.site, n.application}) {
       fuzz::check(id >= pdu::kMinIdNumber && id <= pdu::kMaxIdNumber);
     }
-    fuzz::check(n.transport.port >= 1 && n.exercise_id >= 1 && (n.dis_version == 6 || n.dis_version == 7));
+    fuzz::check(n.transport.port >= 1 && n.exercise_id >= 1 &&
+                (n.dis_version == 6 || n.dis_version == 7));
     const config::GeodeticOrigin& o = exercise.origin;
     fuzz::check(fuzz::finite(o.latitude_deg) && fuzz::finite(o.longitude_deg) &&
                 fuzz::finite(o.altitude_m));
