@@ -480,7 +480,7 @@ void Node::release(std::size_t i) {
   flight_.set_live_controls(i, std::nullopt);
 }
 
-void Node::snapshot(double unix_s, WorldSnapshot& world) {
+void Node::snapshot(double unix_s, SeatSnapshot& world) {
   seat_view_.take(flight_.fleet().time_s(), unix_s, flight_, announcer_, table_, plane_, world);
 }
 

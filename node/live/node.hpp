@@ -109,7 +109,7 @@ class Node : public SeatLink {
   void fly(std::size_t i, const PilotInput& input) override;
   void release(std::size_t i) override;
   std::uint64_t frames() const override { return counters_.frames; }
-  void snapshot(double unix_s, WorldSnapshot& world) override;
+  void snapshot(double unix_s, SeatSnapshot& world) override;
 
   const NodeCounters& counters() const { return counters_; }
   const dis::EntityTable& entities() const { return table_; }

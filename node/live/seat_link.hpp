@@ -1,6 +1,6 @@
 #pragma once
 // What a seat (the web seat, node/web/) may do with a node, and all it may: know its aircraft and
-// which may be piloted, fly one, read the world as one WorldSnapshot and the node's summary.
+// which may be piloted, fly one, read the world as one SeatSnapshot and the node's summary.
 // Node implements it; a seat reaches nothing else of the node.
 
 #include <cstddef>
@@ -11,7 +11,7 @@
 
 #include "dynamics/geodesy.hpp"
 #include "node/io/json_text.hpp"
-#include "node/live/world_snapshot.hpp"
+#include "node/live/seat_snapshot.hpp"
 #include "pdu/entity_state.hpp"
 
 namespace disnode::node {
@@ -19,7 +19,7 @@ namespace disnode::node {
 // One of the node's local aircraft, as a seat sees it.
 struct SeatAircraft {
   pdu::EntityId id;            // its DIS entity ID
-  std::uint64_t scene_id = 0;  // its id in WorldSnapshot::scene (render::EntitySnapshot::id)
+  std::uint64_t scene_id = 0;  // its id in SeatSnapshot::scene (render::EntitySnapshot::id)
   bool piloted = false;        // status 0 (piloted): a seat may fly it
 };
 
@@ -52,7 +52,7 @@ class SeatLink {
   // The world now, stamped unix_s, into `world` (its storage reused, so that a snapshot handed
   // back allocates nothing): every local aircraft (the first piloted one the camera's) and
   // every remote entity where dead reckoning puts it.
-  virtual void snapshot(double unix_s, WorldSnapshot& world) = 0;
+  virtual void snapshot(double unix_s, SeatSnapshot& world) = 0;
   // The exercise's tangent plane: the snapshot's NED frame.
   virtual const dyn::TangentPlane& plane() const = 0;
 

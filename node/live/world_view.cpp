@@ -109,7 +109,7 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
 
 void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
                      const dis::Announcer& announcer, const dis::EntityTable& remote,
-                     const dyn::TangentPlane& plane, WorldSnapshot& w) {
+                     const dyn::TangentPlane& plane, SeatSnapshot& w) {
   update(time_s, flight, &remote, plane);
   w.unix_s = unix_s;
   std::swap(w.scene, world_);

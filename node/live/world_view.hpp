@@ -11,7 +11,7 @@
 #include "dis/entity_table.hpp"
 #include "dynamics/geodesy.hpp"
 #include "node/live/local_flight.hpp"
-#include "node/live/world_snapshot.hpp"
+#include "node/live/seat_snapshot.hpp"
 #include "pdu/entity_type.hpp"
 #include "render/snapshot.hpp"
 
@@ -42,7 +42,7 @@ class WorldView {
   // snapshot. A snapshot handed back again allocates nothing.
   void take(double time_s, double unix_s, const LocalFlight& flight,
             const dis::Announcer& announcer, const dis::EntityTable& remote,
-            const dyn::TangentPlane& plane, WorldSnapshot& world);
+            const dyn::TangentPlane& plane, SeatSnapshot& world);
 
  private:
   void add(std::uint64_t id, render::EntitySnapshot entity, double time_s);

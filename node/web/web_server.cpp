@@ -357,14 +357,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 // Snapshots handed back, on the event loop or the serialising thread, for the next to reuse.
 class WebServer::SpareWorlds {
  public:
-  std::unique_ptr<WorldSnapshot> take() {
+  std::unique_ptr<SeatSnapshot> take() {
     std::lock_guard lock(mutex_);
-    if (spare_.empty()) return std::make_unique<WorldSnapshot>();
-    std::unique_ptr<WorldSnapshot> w = std::move(spare_.back());
+    if (spare_.empty()) return std::make_unique<SeatSnapshot>();
+    std::unique_ptr<SeatSnapshot> w = std::move(spare_.back());
     spare_.pop_back();
     return w;
   }
-  void give(std::unique_ptr<WorldSnapshot> w) {
+  void give(std::unique_ptr<SeatSnapshot> w) {
     std::lock_guard lock(mutex_);
     if (spare_.size() < kKept) spare_.push_back(std::move(w));
   }
@@ -372,7 +372,7 @@ class WebServer::SpareWorlds {
  private:
   static constexpr std::size_t kKept = 4;  // in use at once: the one served, a few serialised
   std::mutex mutex_;
-  std::vector<std::unique_ptr<WorldSnapshot>> spare_;
+  std::vector<std::unique_ptr<SeatSnapshot>> spare_;
 };
 
 WebServer::WebServer(asio::io_context& io, SeatLink& node, const WebOptions& options)
@@ -582,7 +582,7 @@ void WebServer::prepare(std::function<WebAnswer()> make, std::function<void(WebA
   });
 }
 
-std::shared_ptr<const WorldSnapshot> WebServer::world() {
+std::shared_ptr<const SeatSnapshot> WebServer::world() {
   // once a frame at most, however many ask, and the last one while it is young
   const std::uint64_t frame = node_.frames();
   if (world_ && (frame == world_frame_ || unix_now_s() - world_->unix_s < kFreshWorldS)) {
@@ -591,14 +591,14 @@ std::shared_ptr<const WorldSnapshot> WebServer::world() {
   // into a snapshot handed back (by whichever thread let it go last), so that the frame loop
   // neither allocates nor frees 10,000 entities' worth: on a busy machine that made it wait on
   // the memory locks other threads held
-  std::unique_ptr<WorldSnapshot> w = spare_worlds_->take();
+  std::unique_ptr<SeatSnapshot> w = spare_worlds_->take();
   node_.snapshot(unix_now_s(), *w);
   for (std::size_t i = 0; i < protocol_.aircraft_count(); ++i)
     w->facts[i].live = protocol_.flown(i);
-  world_ = std::shared_ptr<const WorldSnapshot>(w.release(),
-                                                [spare = spare_worlds_](WorldSnapshot* done) {
-                                                  spare->give(std::unique_ptr<WorldSnapshot>(done));
-                                                });
+  world_ =
+      std::shared_ptr<const SeatSnapshot>(w.release(), [spare = spare_worlds_](SeatSnapshot* done) {
+        spare->give(std::unique_ptr<SeatSnapshot>(done));
+      });
   world_frame_ = frame;
   return world_;
 }
@@ -700,7 +700,7 @@ void WebServer::offer_frame() {
              std::pair(static_cast<int>(b.view), b.tower_target_id);
     };
     std::sort(distinct.begin(), distinct.end(), order);
-    const std::shared_ptr<const WorldSnapshot> seat_world = world();
+    const std::shared_ptr<const SeatSnapshot> seat_world = world();
     const render::WorldSnapshot& world = seat_world->scene;
     std::vector<render::CameraSpec> cameras;
     const std::size_t count = std::min(distinct.size(), kMaxViewsPerFrame);

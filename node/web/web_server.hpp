@@ -129,7 +129,7 @@ class WebServer {
   // each message to its page
   void send(const std::vector<PageMessage>& messages);
   // the world now, taken once a frame
-  std::shared_ptr<const WorldSnapshot> world();
+  std::shared_ptr<const SeatSnapshot> world();
   // runs make() on the serialising thread and hands its answer to done on the event loop; 503
   // when too many are being prepared
   void prepare(std::function<WebAnswer()> make, std::function<void(WebAnswer)> done);
@@ -146,7 +146,7 @@ class WebServer {
   WebOptions options_;
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer update_timer_, frame_timer_;
-  std::shared_ptr<const WorldSnapshot> world_;
+  std::shared_ptr<const SeatSnapshot> world_;
   // snapshots no longer read, kept for the next ones to reuse their storage (web_server.cpp)
   class SpareWorlds;
   std::shared_ptr<SpareWorlds> spare_worlds_;

@@ -31,13 +31,13 @@ double heading_0_360_deg(double psi_rad) {
   return deg < 0 ? deg + 360.0 : deg;
 }
 
-std::vector<std::size_t> all_entities(const WorldSnapshot& world) {
+std::vector<std::size_t> all_entities(const SeatSnapshot& world) {
   std::vector<std::size_t> all(world.facts.size());
   std::iota(all.begin(), all.end(), std::size_t{0});
   return all;
 }
 
-std::vector<std::size_t> entities_shown(const WorldSnapshot& world,
+std::vector<std::size_t> entities_shown(const SeatSnapshot& world,
                                         const std::vector<std::uint64_t>& selected,
                                         std::size_t limit) {
   const std::vector<render::EntitySnapshot>& entities = world.scene.entities;
@@ -76,7 +76,7 @@ std::vector<std::size_t> entities_shown(const WorldSnapshot& world,
   return shown;
 }
 
-Json entities_json(const WorldSnapshot& world, const dyn::TangentPlane& plane,
+Json entities_json(const SeatSnapshot& world, const dyn::TangentPlane& plane,
                    const std::vector<std::size_t>& indices) {
   Json list = Json::array();
   for (const std::size_t k : indices) {

@@ -1,5 +1,5 @@
 #pragma once
-// The web seat's JSON of the world: a WorldSnapshot (node/live/world_snapshot.hpp, taken on the
+// The web seat's JSON of the world: a SeatSnapshot (node/live/seat_snapshot.hpp, taken on the
 // frame loop in one cheap pass) turned into the JSON of /api/entities and the WebSocket's updates
 // on the seat's serialising thread, never on the frame loop. docs/web.md describes the JSON.
 
@@ -11,7 +11,7 @@
 
 #include "dynamics/geodesy.hpp"
 #include "node/io/json_text.hpp"
-#include "node/live/world_snapshot.hpp"
+#include "node/live/seat_snapshot.hpp"
 
 namespace disnode::node {
 
@@ -22,15 +22,15 @@ double heading_0_360_deg(double psi_rad);
 // local aircraft and those with the given snapshot ids (the pages' selections), in the world's
 // order, then the remote entities nearest the first local aircraft (the origin when there is
 // none), nearest first.
-std::vector<std::size_t> entities_shown(const WorldSnapshot& world,
+std::vector<std::size_t> entities_shown(const SeatSnapshot& world,
                                         const std::vector<std::uint64_t>& selected,
                                         std::size_t limit);
 
 // The JSON array of /api/entities (docs/web.md) of the entities at `indices`, in that order.
-Json entities_json(const WorldSnapshot& world, const dyn::TangentPlane& plane,
+Json entities_json(const SeatSnapshot& world, const dyn::TangentPlane& plane,
                    const std::vector<std::size_t>& indices);
 
 // Every index of the world, in order.
-std::vector<std::size_t> all_entities(const WorldSnapshot& world);
+std::vector<std::size_t> all_entities(const SeatSnapshot& world);
 
 }  // namespace disnode::node

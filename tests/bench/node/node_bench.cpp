@@ -166,7 +166,7 @@ void run_frames(benchmark::State& state, const char* group, std::uint16_t port,
   }
 
   if (measure == Measure::seat_snapshots) {
-    WorldSnapshot world;
+    SeatSnapshot world;
     for (auto _ : state) {
       node.snapshot(unix_s, world);
       benchmark::DoNotOptimize(world);

@@ -166,7 +166,7 @@ TEST(NodeSnapshot, IntoTheStorageOfAnOlderOneIsTheSameAsAFreshOne) {
   take_until(node, 5);
   const double later = kFirstFrameUnixS + 0.5;
   node.frame(later);
-  WorldSnapshot reused;
+  SeatSnapshot reused;
   node.snapshot(later, reused);
   ASSERT_EQ(reused.facts.size(), 5u);
 
@@ -177,7 +177,7 @@ TEST(NodeSnapshot, IntoTheStorageOfAnOlderOneIsTheSameAsAFreshOne) {
   const double last = later + 0.5;
   node.frame(last);
   node.snapshot(last, reused);
-  WorldSnapshot fresh;
+  SeatSnapshot fresh;
   node.snapshot(last, fresh);
 
   ASSERT_EQ(fresh.facts.size(), 3u);

@@ -28,7 +28,7 @@ class RecordingNode : public SeatLink {
   void fly(std::size_t i, const PilotInput& input) override { flown.push_back({i, input}); }
   void release(std::size_t i) override { released.push_back(i); }
   std::uint64_t frames() const override { return 0; }
-  void snapshot(double, WorldSnapshot&) override {}
+  void snapshot(double, SeatSnapshot&) override {}
   const dyn::TangentPlane& plane() const override { return plane_; }
   Json summary(double, HistoryRange) const override { return Json::object(); }
   std::size_t history_size() const override { return 0; }

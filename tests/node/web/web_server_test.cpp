@@ -134,8 +134,8 @@ TEST(WebWorld, HeadingsFrom0To360AsTheHudShows) {
 }
 
 // a world of one local aircraft at the origin and remote ones east of it, entity k at k km
-WorldSnapshot world_of(std::size_t remote) {
-  WorldSnapshot w;
+SeatSnapshot world_of(std::size_t remote) {
+  SeatSnapshot w;
   for (std::size_t k = 0; k <= remote; ++k) {
     render::EntitySnapshot e;
     e.id = k + 100;
@@ -149,7 +149,7 @@ WorldSnapshot world_of(std::size_t remote) {
 }
 
 TEST(WebWorld, AnUpdateShowsTheLocalTheSelectedThenTheNearest) {
-  const WorldSnapshot w = world_of(10);  // index 10 is local, index 9 nearest, index 0 farthest
+  const SeatSnapshot w = world_of(10);  // index 10 is local, index 9 nearest, index 0 farthest
   EXPECT_EQ(entities_shown(w, {}, 4), (std::vector<std::size_t>{10, 9, 8, 7}));
   EXPECT_EQ(entities_shown(w, {100}, 4), (std::vector<std::size_t>{0, 10, 9, 8}));
   EXPECT_EQ(entities_shown(w, {}, 100).size(), 11u);

@@ -1,8 +1,9 @@
 #pragma once
-// The world at one frame, as the node knows it: what the renderer draws (render::WorldSnapshot:
-// each entity's place and attitude in the exercise's NED frame, the camera, the HUD) and, for
-// each of those entities, the facts the web seat serialises as JSON (docs/web.md). WorldView
-// builds both in one pass; the renderer reads `scene`, node/web/web_world.hpp writes the JSON.
+// The world at one frame as a seat gets it (SeatLink::snapshot): what the renderer draws
+// (render::WorldSnapshot, the one picture of the world: each entity's place and attitude in the
+// exercise's NED frame, the camera, the HUD) and, for each of those entities, the facts the web
+// seat serialises as JSON (docs/web.md). WorldView builds both in one pass; the renderer reads
+// `scene`, node/web/web_world.hpp writes the JSON.
 
 #include <cstdint>
 #include <optional>
@@ -30,9 +31,10 @@ struct EntityFacts {
   bool live = false;
 };
 
-// The world at one frame: entity k is scene.entities[k], its facts facts[k]. The node's local
-// aircraft come first, in its fleet's order (aircraft i is entity i), then the remote entities.
-struct WorldSnapshot {
+// The world at one frame for a seat: entity k is scene.entities[k], its facts facts[k]. The node's
+// local aircraft come first, in its fleet's order (aircraft i is entity i), then the remote
+// entities.
+struct SeatSnapshot {
   double unix_s = 0;
   render::WorldSnapshot scene;
   std::vector<EntityFacts> facts;
