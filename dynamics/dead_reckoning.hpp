@@ -4,8 +4,8 @@
 // Frames. "World" is ECEF, DIS's world coordinates (the maths holds in any Cartesian frame held
 // fixed), and names say `ecef`; the node converts to its local NED plane only for drawing. A
 // vector in the algorithm's own axes (ECEF for the W algorithms, body for the B ones) says
-// `dr_axes`. "Body" is x nose, y right wing, z belly. An attitude q
-// is an Eigen::Quaterniond (scalar first) taking body vectors to world vectors; R0 = C(q0)^T is
+// `dr_axes`. "Body" is x nose, y right wing, z belly. An orientation q
+// is an Eigen::Quaterniond (scalar first) taking body vectors to ECEF vectors; R0 = C(q0)^T is
 // the world-to-body matrix of dis.md. omega is the body angular velocity (rad/s about body axes).
 //
 // Rotation over dt: q(dt) = q0 * (cos(beta/2), omega_hat sin(beta/2)), beta = |omega| dt, which
@@ -67,14 +67,14 @@ struct DrKinematics {
   // body axes (B algorithms)
   Eigen::Vector3d velocity_dr_axes_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d acceleration_dr_axes_mps2 = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // q0, body to world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // q0, body to ECEF
   Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();         // omega, body axes
 };
 
-// A dead-reckoned location and attitude.
+// A dead-reckoned location and orientation.
 struct DrPose {
   Eigen::Vector3d location_ecef_m = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to ECEF
 };
 
 // The DR matrix of dis.md: the world-to-body matrix propagates as R(dt) = DR * R0.
@@ -100,7 +100,7 @@ inline Eigen::Vector3d ecef_displacement(const Eigen::Vector3d& velocity_ecef_mp
 DrPose dead_reckon(const DrKinematics& sent, double dt_s);
 
 // dead_reckon() of one report at many times: what does not depend on dt (the normalized
-// attitude, |omega|, the acceleration the algorithm uses) is worked out once. pose(dt) is
+// orientation, |omega|, the acceleration the algorithm uses) is worked out once. pose(dt) is
 // dead_reckon(sent, dt) bit for bit; the sender's send rules evaluate it every frame.
 class DrReckoner {
  public:
@@ -144,7 +144,7 @@ inline double rotation_angle_rad(double y, double x, double short_form) {
   return x > 0 && y <= kTanPi8 * x ? short_form : 2.0 * fast_atan2(y, x);
 }
 
-// Rotation angle between two attitudes, 2 acos(|qa . qb|) in [0, pi], evaluated as
+// Rotation angle between two orientations, 2 acos(|qa . qb|) in [0, pi], evaluated as
 // 2 atan2(|vec(qa* qb)|, |w(qa* qb)|), which is the same angle but stays accurate near 0
 // (fast_atan2: `disnode sweep` measures it for every aircraft every frame).
 inline double orientation_error_rad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
@@ -182,7 +182,7 @@ class DrTrack {
 
   // Dead-reckoned location now.
   Eigen::Vector3d location_ecef_m() const { return sent_location_ecef_m_ + displacement_ecef_m_; }
-  // Dead-reckoned attitude now (body to world); the reported one for the fixed algorithms.
+  // Dead-reckoned orientation now (body to ECEF); the reported one for the fixed algorithms.
   const Eigen::Quaterniond& orientation() const {
     return rotating_ ? path_orientation_ : sent_orientation_;
   }

@@ -15,7 +15,7 @@ struct DrErrorTerms {
 };
 
 // The errors of one entity, bit for bit those of position_error_m and orientation_error_rad
-// (dynamics/dead_reckoning.hpp) on the same locations and attitudes.
+// (dynamics/dead_reckoning.hpp) on the same locations and orientations.
 struct DrError {
   double position_m = 0;
   double orientation_rad = 0;

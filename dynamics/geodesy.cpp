@@ -88,28 +88,28 @@ Eigen::Quaterniond ned_to_ecef_rotation(double latitude_rad, double longitude_ra
       Eigen::AngleAxisd(-latitude_rad - 0.5 * std::numbers::pi, Eigen::Vector3d::UnitY()));
 }
 
-EulerAngles dis_orientation_from_ecef_attitude(const Eigen::Quaterniond& body_to_ecef) {
+EulerAngles dis_angles_from_orientation(const Eigen::Quaterniond& body_to_ecef) {
   // M = C^T, so M01, M00, M02, M12, M22 are C10, C00, C20, C21, C22: the 3-2-1 angles of C
   return euler_near_lock_safe(body_to_ecef.normalized().toRotationMatrix());
 }
 
-Eigen::Quaterniond ecef_attitude_from_dis_orientation(const EulerAngles& psi_theta_phi) {
+Eigen::Quaterniond orientation_from_dis_angles(const EulerAngles& psi_theta_phi) {
   return eigen_quaternion(quaternion_from_euler(psi_theta_phi));
 }
 
-EulerAngles dis_orientation_from_local(const EulerAngles& heading_pitch_roll, double latitude_rad,
-                                       double longitude_rad) {
+EulerAngles dis_angles_from_attitude(const EulerAngles& heading_pitch_roll, double latitude_rad,
+                                     double longitude_rad) {
   const Eigen::Quaterniond body_to_ned =
       eigen_quaternion(quaternion_from_euler(heading_pitch_roll));
-  return dis_orientation_from_ecef_attitude(ned_to_ecef_rotation(latitude_rad, longitude_rad) *
-                                            body_to_ned);
+  return dis_angles_from_orientation(ned_to_ecef_rotation(latitude_rad, longitude_rad) *
+                                     body_to_ned);
 }
 
-EulerAngles local_from_dis_orientation(const EulerAngles& psi_theta_phi, double latitude_rad,
-                                       double longitude_rad) {
+EulerAngles attitude_from_dis_angles(const EulerAngles& psi_theta_phi, double latitude_rad,
+                                     double longitude_rad) {
   const Eigen::Quaterniond body_to_ned =
       ned_to_ecef_rotation(latitude_rad, longitude_rad).conjugate() *
-      ecef_attitude_from_dis_orientation(psi_theta_phi);
+      orientation_from_dis_angles(psi_theta_phi);
   return euler_near_lock_safe(body_to_ned.normalized().toRotationMatrix());
 }
 
@@ -135,12 +135,12 @@ Eigen::Vector3d TangentPlane::ecef_vector_from_ned(const Eigen::Vector3d& vector
   return ecef_to_ned_.transpose() * vector_ned;
 }
 
-Eigen::Quaterniond TangentPlane::ecef_attitude_from_ned(
+Eigen::Quaterniond TangentPlane::orientation_from_attitude(
     const Eigen::Quaterniond& body_to_ned) const {
   return ned_to_ecef_ * body_to_ned;
 }
 
-Eigen::Quaterniond TangentPlane::ned_attitude_from_ecef(
+Eigen::Quaterniond TangentPlane::attitude_from_orientation(
     const Eigen::Quaterniond& body_to_ecef) const {
   return ned_to_ecef_.conjugate() * body_to_ecef;
 }

@@ -1,17 +1,17 @@
 #pragma once
-// WGS-84 coordinates: geodetic <-> ECEF, the exercise's local NED tangent plane, and attitudes
-// between local heading/pitch/roll and DIS psi/theta/phi.
+// WGS-84 coordinates: geodetic <-> ECEF, the exercise's local NED tangent plane, and rotations
+// between an attitude (local heading/pitch/roll) and an orientation (DIS psi/theta/phi).
 //
 // Frames. ECEF (the DIS world frame): origin at the earth's centre, x through the prime meridian
 // at the equator, y through 90 deg E, z through the north pole. NED at a point: x north, y east,
 // z down along the ellipsoid normal. Body: x out the nose, y out the right wing, z out the belly.
 //
-// Rotations. Attitudes are Eigen::Quaterniond (scalar first) rotating body vectors into the
-// reference frame (body-to-NED or body-to-ECEF). Euler angles are the 3-2-1 EulerAngles of
-// orientation.hpp (yaw psi about z, pitch theta about the new y, roll phi about the new x, the
-// same conventions; within cos(theta) < 1e-8 of gimbal lock the angles are read as locked,
-// theta = +-90 deg and phi = 0): local heading/pitch/roll are those angles relative to NED, DIS
-// psi/theta/phi the same sequence relative to ECEF.
+// Rotations (docs/architecture.md, "Names"). An attitude rotates body vectors into NED, an
+// orientation rotates them into ECEF; as quaternions both are Eigen::Quaterniond. Euler angles are
+// the 3-2-1 EulerAngles of orientation.hpp (yaw psi about z, pitch theta about the new y, roll phi
+// about the new x, the same conventions; within cos(theta) < 1e-8 of gimbal lock the angles are
+// read as locked, theta = +-90 deg and phi = 0): local heading/pitch/roll are those angles relative
+// to NED, DIS psi/theta/phi the same sequence relative to ECEF.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -54,20 +54,20 @@ Eigen::Matrix3d ecef_to_ned_matrix(double latitude_rad, double longitude_rad);
 // The rotation taking NED vectors at a latitude and longitude to ECEF vectors.
 Eigen::Quaterniond ned_to_ecef_rotation(double latitude_rad, double longitude_rad);
 
-// DIS psi/theta/phi of a body-to-ECEF attitude (dis.md: psi = atan2(M01, M00), theta =
+// DIS psi/theta/phi of an orientation (body to ECEF; dis.md: psi = atan2(M01, M00), theta =
 // -asin(M02), phi = atan2(M12, M22) with M the ECEF-to-body matrix).
-EulerAngles dis_orientation_from_ecef_attitude(const Eigen::Quaterniond& body_to_ecef);
+EulerAngles dis_angles_from_orientation(const Eigen::Quaterniond& body_to_ecef);
 
-// Body-to-ECEF attitude of DIS psi/theta/phi.
-Eigen::Quaterniond ecef_attitude_from_dis_orientation(const EulerAngles& psi_theta_phi);
+// The orientation (body to ECEF) of DIS psi/theta/phi.
+Eigen::Quaterniond orientation_from_dis_angles(const EulerAngles& psi_theta_phi);
 
 // DIS psi/theta/phi (body relative to ECEF) of a local heading/pitch/roll at a lat/lon.
-EulerAngles dis_orientation_from_local(const EulerAngles& heading_pitch_roll, double latitude_rad,
-                                       double longitude_rad);
+EulerAngles dis_angles_from_attitude(const EulerAngles& heading_pitch_roll, double latitude_rad,
+                                     double longitude_rad);
 
 // Local heading/pitch/roll at a lat/lon of DIS psi/theta/phi.
-EulerAngles local_from_dis_orientation(const EulerAngles& psi_theta_phi, double latitude_rad,
-                                       double longitude_rad);
+EulerAngles attitude_from_dis_angles(const EulerAngles& psi_theta_phi, double latitude_rad,
+                                     double longitude_rad);
 
 // The exercise's local frame: a flat NED tangent plane touching the ellipsoid normal at an origin.
 // Positions map by the exact rigid motion ECEF <-> plane, so an entity anywhere on the globe lands
@@ -92,10 +92,10 @@ class TangentPlane {
   // A free vector from the plane's NED axes into ECEF axes.
   Eigen::Vector3d ecef_vector_from_ned(const Eigen::Vector3d& vector_ned) const;
 
-  // Body-to-ECEF attitude of a body-to-plane-NED attitude.
-  Eigen::Quaterniond ecef_attitude_from_ned(const Eigen::Quaterniond& body_to_ned) const;
-  // Body-to-plane-NED attitude of a body-to-ECEF attitude.
-  Eigen::Quaterniond ned_attitude_from_ecef(const Eigen::Quaterniond& body_to_ecef) const;
+  // The orientation (body to ECEF) of an attitude in the plane's NED axes.
+  Eigen::Quaterniond orientation_from_attitude(const Eigen::Quaterniond& body_to_ned) const;
+  // The attitude (body to the plane's NED axes) of an orientation (body to ECEF).
+  Eigen::Quaterniond attitude_from_orientation(const Eigen::Quaterniond& body_to_ecef) const;
 
  private:
   Geodetic origin_;

@@ -4,7 +4,7 @@
 //
 // The sender runs the same dead reckoning as its receivers (dead_reckon() from what it last
 // sent) and compares it with the truth every frame. Frames: "world" as in dead_reckoning.hpp
-// (ECEF on the wire), body rates about body axes, attitudes body to world.
+// (ECEF on the wire), body rates about body axes, orientations body to ECEF.
 
 #include <cmath>
 #include <cstdint>
@@ -32,7 +32,7 @@ enum class SendReason : std::uint8_t {
   none,
   initial,            // nothing sent yet
   position_error,     // dead-reckoned location off by more than position_threshold_m
-  orientation_error,  // dead-reckoned attitude off by more than orientation_threshold_deg
+  orientation_error,  // dead-reckoned orientation off by more than orientation_threshold_deg
   rate_change,        // a body rate changed by more than rate_change_threshold_dps
   heartbeat,          // heartbeat_s without a send
   fixed_rate,         // the fixed_rate_hz schedule
@@ -47,7 +47,7 @@ struct EntityTruth {
   Eigen::Vector3d location_ecef_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_ecef_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d acceleration_ecef_mps2 = Eigen::Vector3d::Zero();  // d(velocity_world)/dt
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   // body to world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   // body to ECEF
   Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();
 };
 

@@ -246,10 +246,10 @@ void add_codec(py::module_& m) {
 }
 
 void add_dead_reckoning(py::module_& m) {
-  py::class_<dyn::DrPose>(m, "DeadReckonedPose", "A dead-reckoned location and attitude (ECEF).")
+  py::class_<dyn::DrPose>(m, "DeadReckonedPose", "A dead-reckoned location and orientation (ECEF).")
       .def_readonly("location_ecef_m", &dyn::DrPose::location_ecef_m)
       .def_property_readonly(
-          "attitude",
+          "orientation",
           [](const dyn::DrPose& p) {
             const Eigen::Quaterniond& q = p.orientation;
             const std::array<double, 4> wxyz{q.w(), q.x(), q.y(), q.z()};
@@ -259,7 +259,7 @@ void add_dead_reckoning(py::module_& m) {
       .def_property_readonly(
           "orientation_rad",
           [](const dyn::DrPose& p) {
-            const dyn::EulerAngles e = dyn::dis_orientation_from_ecef_attitude(p.orientation);
+            const dyn::EulerAngles e = dyn::dis_angles_from_orientation(p.orientation);
             const std::array<double, 3> angles{e.psi_rad, e.theta_rad, e.phi_rad};
             return read_only_array(angles.data(), angles.size());
           },

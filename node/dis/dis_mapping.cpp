@@ -33,7 +33,7 @@ dyn::EntityTruth ecef_truth(const NedState& state, const dyn::TangentPlane& plan
           .location_ecef_m = plane.ecef_from_ned(state.position_ned_m),
           .velocity_ecef_mps = plane.ecef_vector_from_ned(state.velocity_ned_mps),
           .acceleration_ecef_mps2 = plane.ecef_vector_from_ned(state.acceleration_ned_mps2),
-          .orientation = plane.ecef_attitude_from_ned(state.body_to_ned),
+          .orientation = plane.orientation_from_attitude(state.attitude),
           .body_rates_rps = state.body_rates_rps};
 }
 
@@ -42,7 +42,7 @@ dyn::EntityTruth ecef_truth(const dyn::Snapshot& aircraft, const dyn::TangentPla
   return ecef_truth(NedState{.position_ned_m = aircraft.position_ned_m,
                              .velocity_ned_mps = aircraft.velocity_ned_mps,
                              .acceleration_ned_mps2 = aircraft.acceleration_ned_mps2,
-                             .body_to_ned = dyn::eigen_quaternion(aircraft.attitude),
+                             .attitude = dyn::eigen_quaternion(aircraft.attitude),
                              .body_rates_rps = aircraft.body_rates_rps},
                     plane, time_s);
 }
@@ -52,7 +52,7 @@ void write_kinematics(const dyn::DrKinematics& report, pdu::EntityState& pdu) {
   const Eigen::Vector3d velocity_world = dyn::uses_body_axes(report.algorithm)
                                              ? report.orientation * report.velocity_dr_axes_mps
                                              : report.velocity_dr_axes_mps;
-  const dyn::EulerAngles e = dyn::dis_orientation_from_ecef_attitude(report.orientation);
+  const dyn::EulerAngles e = dyn::dis_angles_from_orientation(report.orientation);
   pdu.location_ecef_m = {report.location_ecef_m.x(), report.location_ecef_m.y(),
                          report.location_ecef_m.z()};
   pdu.linear_velocity_ecef_mps = to_f32(velocity_world);
@@ -69,7 +69,7 @@ dyn::DrKinematics read_kinematics(const pdu::EntityState& pdu) {
   k.algorithm =
       wire >= 1 && wire <= 9 ? static_cast<dyn::DrAlgorithm>(wire) : dyn::DrAlgorithm::static_;
   k.location_ecef_m = {pdu.location_ecef_m[0], pdu.location_ecef_m[1], pdu.location_ecef_m[2]};
-  k.orientation = dyn::ecef_attitude_from_dis_orientation(
+  k.orientation = dyn::orientation_from_dis_angles(
       {pdu.orientation_rad[0], pdu.orientation_rad[1], pdu.orientation_rad[2]});
   const Eigen::Vector3d velocity_world = to_f64(pdu.linear_velocity_ecef_mps);
   k.velocity_dr_axes_mps = dyn::uses_body_axes(k.algorithm)

@@ -25,7 +25,7 @@ struct NedState {
   Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d acceleration_ned_mps2 = Eigen::Vector3d::Zero();  // d(velocity_ned)/dt
-  Eigen::Quaterniond body_to_ned = Eigen::Quaterniond::Identity();  // attitude
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();     // body to NED
   Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();         // P, Q, R
 };
 

@@ -30,7 +30,7 @@ struct RemoteRow {
   double unix_s;
   pdu::EntityId id;
   Eigen::Vector3d location_ecef_m;
-  Eigen::Quaterniond orientation_ecef;
+  Eigen::Quaterniond orientation;
 };
 
 struct EventRow {
@@ -91,7 +91,7 @@ class RunLogs::Files {
       }
       const Eigen::Vector3d ned = plane_.ned_from_ecef(row.location_ecef_m);
       const dyn::EulerAngles euler =
-          dyn::euler_from_quaternion(plane_.ned_attitude_from_ecef(row.orientation_ecef));
+          dyn::euler_from_quaternion(plane_.attitude_from_orientation(row.orientation));
       remote_.field_fixed6(row.unix_s);
       remote_.field(row.id.site);
       remote_.field(row.id.application);
@@ -217,8 +217,8 @@ void RunLogs::local(double unix_s, const dyn::Snapshot& aircraft) {
 }
 
 void RunLogs::remote(double unix_s, const pdu::EntityId& id, const Eigen::Vector3d& location_ecef_m,
-                     const Eigen::Quaterniond& orientation_ecef) {
-  current_->remote.push_back({unix_s, id, location_ecef_m, orientation_ecef});
+                     const Eigen::Quaterniond& orientation) {
+  current_->remote.push_back({unix_s, id, location_ecef_m, orientation});
 }
 
 void RunLogs::event(double unix_s, EventKind kind, const pdu::EntityId& id, std::size_t bytes) {

@@ -84,7 +84,7 @@ class RunLogs {
   // Rows of the current frame (copied; formatted later on the writer thread).
   void local(double unix_s, const dyn::Snapshot& aircraft);
   void remote(double unix_s, const pdu::EntityId& id, const Eigen::Vector3d& location_ecef_m,
-              const Eigen::Quaterniond& orientation_ecef);
+              const Eigen::Quaterniond& orientation);
   void event(double unix_s, EventKind kind, const pdu::EntityId& id, std::size_t bytes);
 
   // Hands the current frame's rows to the writer. Throws RunError once the writer has failed

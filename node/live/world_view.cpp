@@ -99,7 +99,7 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
            .shape = shape_of(e.entity_type),
            .force_id = e.force_id,
            .position_ned_m = plane.ned_from_ecef(e.track.location_ecef_m()),
-           .attitude_body_to_ned = plane.ned_attitude_from_ecef(e.track.orientation()),
+           .attitude_body_to_ned = plane.attitude_from_orientation(e.track.orientation()),
            .trail_ned_m = {}},
           time_s);
     }

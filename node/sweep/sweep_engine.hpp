@@ -29,7 +29,7 @@ inline constexpr std::size_t kFrameOverheadBytes = 8 + 20 + 14;
 // frame (the send rules' dead-reckoning error, the receiver's error), in one cache line.
 struct TruthPose {
   Eigen::Vector3d location_ecef_m = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body to ECEF
 };
 
 // The rest of an aircraft's truth at one frame: what only a send or the rate-change rule reads.

@@ -67,7 +67,7 @@ TEST(DisMapping, TruthLandsAtTheLocalPositionAndAttitude) {
   EXPECT_LT((kNpsPlane.ned_from_ecef(truth.location_ecef_m) - s.position_ned_m).norm(), 1e-6);
   EXPECT_LT((kNpsPlane.ned_vector_from_ecef(truth.velocity_ecef_mps) - s.velocity_ned_mps).norm(),
             1e-9);
-  const Eigen::Quaterniond back = kNpsPlane.ned_attitude_from_ecef(truth.orientation);
+  const Eigen::Quaterniond back = kNpsPlane.attitude_from_orientation(truth.orientation);
   const Eigen::Quaterniond local(s.attitude[0], s.attitude[1], s.attitude[2], s.attitude[3]);
   EXPECT_LT(dyn::orientation_error_rad(back, local), 1e-12);
 }

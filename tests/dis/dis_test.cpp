@@ -39,7 +39,7 @@ NedState turning(double t_s, double speed_mps, double yaw_rate_rps) {
   s.velocity_ned_mps = {speed_mps * std::cos(psi), speed_mps * std::sin(psi), 0};
   s.acceleration_ned_mps2 = {-speed_mps * yaw_rate_rps * std::sin(psi),
                              speed_mps * yaw_rate_rps * std::cos(psi), 0};
-  s.body_to_ned = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ());
+  s.attitude = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ());
   s.body_rates_rps = {0, 0, yaw_rate_rps};
   return s;
 }
@@ -122,7 +122,7 @@ TEST(Dis, NedStateAndSnapshotGiveOneTruth) {
   s.position_ned_m = n.position_ned_m;
   s.velocity_ned_mps = n.velocity_ned_mps;
   s.acceleration_ned_mps2 = n.acceleration_ned_mps2;
-  s.attitude = {n.body_to_ned.w(), n.body_to_ned.x(), n.body_to_ned.y(), n.body_to_ned.z()};
+  s.attitude = {n.attitude.w(), n.attitude.x(), n.attitude.y(), n.attitude.z()};
   s.body_rates_rps = n.body_rates_rps;
   const dyn::EntityTruth a = ecef_truth(n, kPlane, kFirstFrameUnixS);
   const dyn::EntityTruth b = ecef_truth(s, kPlane, kFirstFrameUnixS);

@@ -40,13 +40,13 @@ constexpr std::array<DrAlgorithm, 9> kAllAlgorithms = {
 // an ECEF-sized location off the axes
 const Eigen::Vector3d kEcefLocation(-2707135.985, -4353750.737, 3781611.558);
 
-// rotation by angle |w| t about w, built by Eigen: the oracle for every attitude
+// rotation by angle |w| t about w, built by Eigen: the oracle for every orientation
 Eigen::Quaterniond exact_rotation(const Eigen::Vector3d& w, double t) {
   if (w.norm() == 0.0) return Eigen::Quaterniond::Identity();
   return Eigen::Quaterniond(Eigen::AngleAxisd(w.norm() * t, w.normalized()));
 }
 
-Eigen::Quaterniond attitude(double yaw_deg, double pitch_deg, double roll_deg) {
+Eigen::Quaterniond orientation_of(double yaw_deg, double pitch_deg, double roll_deg) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_deg * kRadPerDeg, Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(pitch_deg * kRadPerDeg, Eigen::Vector3d::UnitY()) *
                             Eigen::AngleAxisd(roll_deg * kRadPerDeg, Eigen::Vector3d::UnitX()));
@@ -234,7 +234,8 @@ TEST(DeadReckoningSeries, ZeroRateLimitIsContinuousForAllNine) {
   const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
   const double t = 4.0;
   for (DrAlgorithm algorithm : kAllAlgorithms) {
-    DrKinematics k{algorithm, kEcefLocation, {150, -20, 8}, {2, -1, 0.5}, attitude(30, 10, -20)};
+    DrKinematics k{
+        algorithm, kEcefLocation, {150, -20, 8}, {2, -1, 0.5}, orientation_of(30, 10, -20)};
     const DrPose at_zero = dead_reckon(k, t);
     for (double rate : {1e-2, 1e-4, 1e-6, 1e-9, 1e-15, 1e-200, 0.0}) {
       k.body_rates_rps = rate * axis;
@@ -253,7 +254,7 @@ TEST(DeadReckoningSeries, ZeroRateLimitIsContinuousForAllNine) {
 TEST(DeadReckoningQuaternion, RepeatedMultiplicationMatchesClosedFormFor60s) {
   const Eigen::Vector3d w(0.05, 0.1, 0.3);
   const double h = 1.0 / 60.0;
-  const Eigen::Quaterniond q0 = attitude(20, 10, 5);
+  const Eigen::Quaterniond q0 = orientation_of(20, 10, 5);
   const Eigen::Quaterniond dq = rotation_increment(w, h);
   Eigen::Quaterniond q = q0;
   double worst_angle = 0, worst_angle_vs_eigen = 0;
@@ -275,8 +276,8 @@ TEST(DeadReckoningQuaternion, RepeatedMultiplicationMatchesClosedFormFor60s) {
 }
 
 TEST(DeadReckoningAlgorithms, StaticStaysPut) {
-  const DrKinematics k{DrAlgorithm::static_, kEcefLocation,  {100, 0, 0}, {1, 1, 1},
-                       attitude(10, 20, 30), {0.1, 0.2, 0.3}};
+  const DrKinematics k{DrAlgorithm::static_,       kEcefLocation,  {100, 0, 0}, {1, 1, 1},
+                       orientation_of(10, 20, 30), {0.1, 0.2, 0.3}};
   const DrPose pose = dead_reckon(k, 17.0);
   EXPECT_EQ(pose.location_ecef_m, kEcefLocation);
   EXPECT_LT(orientation_error_rad(pose.orientation, k.orientation), kExactAngleTolRad);
@@ -284,8 +285,8 @@ TEST(DeadReckoningAlgorithms, StaticStaysPut) {
 
 TEST(DeadReckoningAlgorithms, FpwIsAStraightLineWithFixedAttitude) {
   const Eigen::Vector3d v(120, -35, 4);
-  const DrKinematics k{DrAlgorithm::fpw, kEcefLocation,        v,
-                       {5, 5, 5},        attitude(10, 20, 30), {0.1, 0.2, 0.3}};
+  const DrKinematics k{DrAlgorithm::fpw,           kEcefLocation,  v, {5, 5, 5},
+                       orientation_of(10, 20, 30), {0.1, 0.2, 0.3}};
   for (double t : {0.5, 5.0, 60.0}) {
     const DrPose pose = dead_reckon(k, t);
     EXPECT_LT((pose.location_ecef_m - (kEcefLocation + v * t)).norm(), kEcefPosTolM);
@@ -295,7 +296,8 @@ TEST(DeadReckoningAlgorithms, FpwIsAStraightLineWithFixedAttitude) {
 
 TEST(DeadReckoningAlgorithms, RpwIsAStraightLineWhileRotating) {
   const Eigen::Vector3d v(120, -35, 4), w(0.05, 0.1, 0.3);
-  const DrKinematics k{DrAlgorithm::rpw, kEcefLocation, v, {5, 5, 5}, attitude(10, 20, 30), w};
+  const DrKinematics k{
+      DrAlgorithm::rpw, kEcefLocation, v, {5, 5, 5}, orientation_of(10, 20, 30), w};
   for (double t : {0.5, 5.0, 60.0}) {
     const DrPose pose = dead_reckon(k, t);
     EXPECT_LT((pose.location_ecef_m - (kEcefLocation + v * t)).norm(), kEcefPosTolM);
@@ -307,7 +309,7 @@ TEST(DeadReckoningAlgorithms, RpwIsAStraightLineWhileRotating) {
 TEST(DeadReckoningAlgorithms, RvwAndFvwFollowABallisticParabola) {
   const Eigen::Vector3d v(80, 10, -60), g(0, 0, kGravityMps2), w(0.4, -0.2, 0.1);
   for (DrAlgorithm algorithm : {DrAlgorithm::rvw, DrAlgorithm::fvw}) {
-    const DrKinematics k{algorithm, kEcefLocation, v, g, attitude(-60, 35, 0), w};
+    const DrKinematics k{algorithm, kEcefLocation, v, g, orientation_of(-60, 35, 0), w};
     for (double t : {0.5, 5.0, 12.0}) {
       const DrPose pose = dead_reckon(k, t);
       EXPECT_LT((pose.location_ecef_m - (kEcefLocation + v * t + 0.5 * g * t * t)).norm(),
@@ -322,8 +324,12 @@ TEST(DeadReckoningAlgorithms, RvwAndFvwFollowABallisticParabola) {
 TEST(DeadReckoningAlgorithms, PAlgorithmsIgnoreTheAcceleration) {
   for (DrAlgorithm algorithm :
        {DrAlgorithm::fpw, DrAlgorithm::rpw, DrAlgorithm::fpb, DrAlgorithm::rpb}) {
-    DrKinematics k{algorithm,         kEcefLocation,     {100, 2, 3}, Eigen::Vector3d::Zero(),
-                   attitude(5, 6, 7), {0.02, 0.03, 0.04}};
+    DrKinematics k{algorithm,
+                   kEcefLocation,
+                   {100, 2, 3},
+                   Eigen::Vector3d::Zero(),
+                   orientation_of(5, 6, 7),
+                   {0.02, 0.03, 0.04}};
     const DrPose without = dead_reckon(k, 9.0);
     k.acceleration_dr_axes_mps2 = {50, -50, 9.8};
     EXPECT_EQ(dead_reckon(k, 9.0).location_ecef_m, without.location_ecef_m);
@@ -331,7 +337,7 @@ TEST(DeadReckoningAlgorithms, PAlgorithmsIgnoreTheAcceleration) {
 }
 
 TEST(DeadReckoningAlgorithms, FpbAndFvbAreStraightWithoutRotation) {
-  const Eigen::Quaterniond q0 = attitude(135, -10, 60);
+  const Eigen::Quaterniond q0 = orientation_of(135, -10, 60);
   const Eigen::Vector3d v_b(180, 5, -3), a_b(2, -1, 0.5);
   for (DrAlgorithm algorithm : {DrAlgorithm::fpb, DrAlgorithm::fvb}) {
     const DrKinematics k{algorithm, kEcefLocation, v_b, a_b, q0, Eigen::Vector3d::Zero()};
@@ -398,7 +404,7 @@ TEST(DeadReckoningRvbAcceleration, InertialBodyAccelerationWouldMissTheTurn) {
 }
 
 TEST(DeadReckoningError, OrientationAngle) {
-  const Eigen::Quaterniond a = attitude(10, 20, 30);
+  const Eigen::Quaterniond a = orientation_of(10, 20, 30);
   const Eigen::Vector3d axis = Eigen::Vector3d(1, -2, 0.5).normalized();
   // q and -q are one attitude
   EXPECT_LT(orientation_error_rad(a, Eigen::Quaterniond(-a.coeffs())), 1e-15);
@@ -425,8 +431,9 @@ TEST(DeadReckoningError, PositionDistance) {
 TEST(DeadReckoningTrack, MatchesTheClosedFormFor60sForAllNine) {
   const double h = 1.0 / 60.0, first_offset = 0.0137;
   for (DrAlgorithm algorithm : kAllAlgorithms) {
-    const DrKinematics k{algorithm,        kEcefLocation,       {180, -12, 6},
-                         {1.5, 0.4, -0.3}, attitude(20, 10, 5), {0.05, 0.1, 0.3}};
+    const DrKinematics k{
+        algorithm,       kEcefLocation, {180, -12, 6}, {1.5, 0.4, -0.3}, orientation_of(20, 10, 5),
+        {0.05, 0.1, 0.3}};
     DrTrack track;
     track.reset(k, h, first_offset);
     double worst_pos = 0, worst_angle = 0;

@@ -39,8 +39,8 @@ TEST(DrErrors, GiveTheBitsOfOneAtATime) {
   };
   const auto location = [&] { return Eigen::Vector3d(unit(random), unit(random), unit(random)); };
 
-  // random pairs of attitudes (mostly large angles), small ones (the sweep's usual) and the
-  // edges: the same attitude, half a turn (scalar part 0), the same location; an odd number of
+  // random pairs of orientations (mostly large angles), small ones (the sweep's usual) and the
+  // edges: the same orientation, half a turn (scalar part 0), the same location; an odd number of
   // them, so that the last is worked out beside itself
   std::vector<Case> cases;
   for (int k = 0; k < 2001; ++k) {

@@ -147,8 +147,8 @@ TEST(GeodesyEcef, EcefRoundTripRandomPoints) {
 
 TEST(GeodesyOrientation, DisMdCheckValue) {
   const EulerAngles dis =
-      dis_orientation_from_local({20 * kRadPerDeg, 10 * kRadPerDeg, 5 * kRadPerDeg},
-                                 36.5973 * kRadPerDeg, -121.8731 * kRadPerDeg);
+      dis_angles_from_attitude({20 * kRadPerDeg, 10 * kRadPerDeg, 5 * kRadPerDeg},
+                               36.5973 * kRadPerDeg, -121.8731 * kRadPerDeg);
   EXPECT_NEAR(dis.psi_rad / kRadPerDeg, 18.881, kCheckAngleTolDeg);
   EXPECT_NEAR(dis.theta_rad / kRadPerDeg, -57.832, kCheckAngleTolDeg);
   EXPECT_NEAR(dis.phi_rad / kRadPerDeg, -143.952, kCheckAngleTolDeg);
@@ -160,7 +160,7 @@ TEST(GeodesyOrientation, DisMdFormulaOnTheMatrices) {
   const EulerAngles hpr{-135 * kRadPerDeg, 25 * kRadPerDeg, -70 * kRadPerDeg};
   const Eigen::Matrix3d m =
       quaternion_of(hpr).toRotationMatrix().transpose() * ecef_to_ned_matrix(lat, lon);
-  const EulerAngles dis = dis_orientation_from_local(hpr, lat, lon);
+  const EulerAngles dis = dis_angles_from_attitude(hpr, lat, lon);
   EXPECT_NEAR(dis.psi_rad, std::atan2(m(0, 1), m(0, 0)), kAttitudeTolRad);
   EXPECT_NEAR(dis.theta_rad, -std::asin(m(0, 2)), kAttitudeTolRad);
   EXPECT_NEAR(dis.phi_rad, std::atan2(m(1, 2), m(2, 2)), kAttitudeTolRad);
@@ -176,9 +176,8 @@ TEST(GeodesyOrientation, LocalRoundTripEverywhere) {
   for (double lat : test_latitudes_deg()) {
     for (double lon : test_longitudes_deg()) {
       for (const EulerAngles& hpr : attitudes) {
-        const EulerAngles dis = dis_orientation_from_local(hpr, lat * kRadPerDeg, lon * kRadPerDeg);
-        const EulerAngles back =
-            local_from_dis_orientation(dis, lat * kRadPerDeg, lon * kRadPerDeg);
+        const EulerAngles dis = dis_angles_from_attitude(hpr, lat * kRadPerDeg, lon * kRadPerDeg);
+        const EulerAngles back = attitude_from_dis_angles(dis, lat * kRadPerDeg, lon * kRadPerDeg);
         // locked in the local frame (pitch 90) or in ECEF (e.g. heading north on the equator)
         const bool locked = std::abs(std::abs(hpr.theta_rad) - std::numbers::pi / 2) < 1e-9 ||
                             std::cos(dis.theta_rad) < 1e-7;
@@ -192,24 +191,22 @@ TEST(GeodesyOrientation, LocalRoundTripEverywhere) {
 
 TEST(GeodesyOrientation, GimbalLockAtNullIsland) {
   // at 0 N 0 E north is +z, east +y, down -x: a level aircraft heading north has theta = -90 deg
-  const EulerAngles north = dis_orientation_from_local({0, 0, 0}, 0, 0);
+  const EulerAngles north = dis_angles_from_attitude({0, 0, 0}, 0, 0);
   EXPECT_NEAR(north.theta_rad, -std::numbers::pi / 2, 1e-7);
   const Eigen::Quaterniond level_north = ned_to_ecef_rotation(0, 0);
-  EXPECT_LT(attitude_difference(ecef_attitude_from_dis_orientation(north), level_north),
-            kAttitudeTolRad);
+  EXPECT_LT(attitude_difference(orientation_from_dis_angles(north), level_north), kAttitudeTolRad);
 
   // flying north across the equator passes the lock: within 1e-12 rad of it the attitude survives
   for (double lat : {1e-15, -3e-13, 1e-12, 1e-9, 1e-6}) {
-    const EulerAngles dis = dis_orientation_from_local({0, 0, 15 * kRadPerDeg}, lat, 0.3);
+    const EulerAngles dis = dis_angles_from_attitude({0, 0, 15 * kRadPerDeg}, lat, 0.3);
     const Eigen::Quaterniond expected =
         ned_to_ecef_rotation(lat, 0.3) * quaternion_of({0, 0, 15 * kRadPerDeg});
-    EXPECT_LT(attitude_difference(ecef_attitude_from_dis_orientation(dis), expected),
-              kNearLockTolRad)
+    EXPECT_LT(attitude_difference(orientation_from_dis_angles(dis), expected), kNearLockTolRad)
         << lat;
   }
 
   // heading east there: body x = +y, body y (south) = -z, body z (down) = -x: psi 90, phi -90
-  const EulerAngles east = dis_orientation_from_local({90 * kRadPerDeg, 0, 0}, 0, 0);
+  const EulerAngles east = dis_angles_from_attitude({90 * kRadPerDeg, 0, 0}, 0, 0);
   EXPECT_NEAR(east.psi_rad, 90 * kRadPerDeg, kAttitudeTolRad);
   EXPECT_NEAR(east.theta_rad, 0, kAttitudeTolRad);
   EXPECT_NEAR(east.phi_rad, -90 * kRadPerDeg, kAttitudeTolRad);
@@ -286,9 +283,9 @@ TEST(GeodesyTangentPlane, RoundTripsOfPointsVectorsAttitudes) {
                     .norm(),
                 1e-8);
       const Eigen::Quaterniond q = quaternion_of({angle(rng), 0.5 * angle(rng), angle(rng)});
-      EXPECT_LT(
-          attitude_difference(plane.ned_attitude_from_ecef(plane.ecef_attitude_from_ned(q)), q),
-          kAttitudeTolRad);
+      EXPECT_LT(attitude_difference(
+                    plane.attitude_from_orientation(plane.orientation_from_attitude(q)), q),
+                kAttitudeTolRad);
     }
   }
 }
@@ -335,9 +332,9 @@ TEST(GeodesyTangentPlane, AttitudeAtTheOriginAgreesWithLocalConversion) {
   const TangentPlane plane(kNps);
   const EulerAngles hpr{20 * kRadPerDeg, 10 * kRadPerDeg, 5 * kRadPerDeg};
   const EulerAngles via_plane =
-      dis_orientation_from_ecef_attitude(plane.ecef_attitude_from_ned(quaternion_of(hpr)));
+      dis_angles_from_orientation(plane.orientation_from_attitude(quaternion_of(hpr)));
   const EulerAngles via_local =
-      dis_orientation_from_local(hpr, kNps.latitude_rad, kNps.longitude_rad);
+      dis_angles_from_attitude(hpr, kNps.latitude_rad, kNps.longitude_rad);
   EXPECT_NEAR(via_plane.psi_rad, via_local.psi_rad, kAttitudeTolRad);
   EXPECT_NEAR(via_plane.theta_rad, via_local.theta_rad, kAttitudeTolRad);
   EXPECT_NEAR(via_plane.phi_rad, via_local.phi_rad, kAttitudeTolRad);

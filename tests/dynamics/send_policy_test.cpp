@@ -37,7 +37,7 @@ EntityTruth from_plane(double t, const Eigen::Vector3d& position_ned,
           kPlane.ecef_from_ned(position_ned),
           kPlane.ecef_vector_from_ned(velocity_ned),
           kPlane.ecef_vector_from_ned(accel_ned),
-          kPlane.ecef_attitude_from_ned(body_to_ned),
+          kPlane.orientation_from_attitude(body_to_ned),
           body_rates};
 }
 

@@ -158,11 +158,11 @@ def body(checks):
             location, velocity, ecef_to_body = truth_on_the_wire(row[1], plane)
             wire_location = [float(f[f"dis.entity_location.{c}"]) for c in "xyz"]
             wire_velocity = [float(f[f"dis.entity_linear_velocity.{c}"]) for c in "xyz"]
-            wire_attitude = dcm_from_euler(*(float(f[f"dis.entity_orientation.{c}"])
+            wire_orientation = dcm_from_euler(*(float(f[f"dis.entity_orientation.{c}"])
                                              for c in ("psi", "theta", "phi")))
             worst[0] = max(worst[0], math.dist(location, wire_location))
             worst[1] = max(worst[1], math.dist(velocity, wire_velocity))
-            worst[2] = max(worst[2], angle_between(ecef_to_body, wire_attitude))
+            worst[2] = max(worst[2], angle_between(ecef_to_body, wire_orientation))
     checks.check(unmatched == 0, "every PDU's timestamp is a frame time of its owner's local.csv",
                  f"{unmatched} of {len(frames)} without a frame")
     checks.check(worst[0] <= LOCATION_TOL_M, "ECEF locations = the owners' truth",

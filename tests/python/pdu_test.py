@@ -139,7 +139,7 @@ def test_fpw_moves_in_a_straight_line(flown_pdus):
     # the same angles, each to within float32 rounding (phi near pi may come out as -pi)
     for got, sent in zip(pose.orientation_rad, pdu.orientation_rad):
         assert abs(math.remainder(got - sent, 2 * math.pi)) < 1e-6
-    assert math.isclose(np.linalg.norm(pose.attitude), 1.0, abs_tol=1e-12)
+    assert math.isclose(np.linalg.norm(pose.orientation), 1.0, abs_tol=1e-12)
 
 
 def test_read_pcap_gives_every_pdu_of_a_capture_as_columns(flown_pcap, flown_pdus):
@@ -187,7 +187,7 @@ def test_every_vector_is_a_read_only_numpy_array(flown_pdus):
     vectors = [pdu.location_ecef_m, pdu.linear_velocity_ecef_mps, pdu.orientation_rad,
                pdu.dead_reckoning.linear_acceleration_mps2,
                pdu.dead_reckoning.angular_velocity_body_rps, pose.location_ecef_m,
-               pose.orientation_rad, pose.attitude, exercise.aircraft[0].position_ned_m,
+               pose.orientation_rad, pose.orientation, exercise.aircraft[0].position_ned_m,
                exercise.aircraft[0].velocity_body_mps]
     snapshot = fleet.snapshot(0)
     vectors += [getattr(snapshot, name) for name in ("position_ned_m", "velocity_body_mps",
