@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "config/text.hpp"
+#include "dis/management.hpp"
 #include "dynamics/error.hpp"
 #include "node/cli/help.hpp"
 #include "node/cli/option_checks.hpp"
@@ -25,6 +26,7 @@
 #include "node/sweep/sweep.hpp"
 #include "node/tools/fly.hpp"
 #include "node/tools/inspect.hpp"
+#include "node/tools/manage.hpp"
 #include "node/tools/plot.hpp"
 #include "node/tools/record.hpp"
 #include "node/tools/replay.hpp"
@@ -320,6 +322,9 @@ void add_run(CLI::App& app, RunOptions& o, OutputFiles& outputs) {
   run->add_option("--site", o.node.site, "DIS site number, replaces [network] site")
       ->option_text("N")
       ->check(CLI::Range(disnode::pdu::kMinIdNumber, disnode::pdu::kMaxIdNumber));
+  run->add_flag("--wait-start", o.node.wait_start,
+                "Join frozen (the aircraft still, announced frozen) and fly on the first "
+                "Start/Resume (disnode manage EXERCISE start)");
   run->add_option("--application", o.node.application,
                   "DIS application number, replaces [network] application")
       ->option_text("N")
@@ -547,6 +552,127 @@ void add_report(CLI::App& app, ReportOptions& o) {
   report->add_option("logdir", o.log_dirs, "The --log folders of disnode run")->required();
 }
 
+namespace dis = disnode::dis;
+namespace pdu = disnode::pdu;
+
+// The frozen behaviour of "none" or a list of run_clock, transmit_updates, process_updates.
+pdu::FrozenBehavior frozen_behavior(const std::string& list) {
+  if (list == "none") return pdu::FrozenBehavior::none;
+  pdu::FrozenBehavior behavior = pdu::FrozenBehavior::none;
+  for (const std::string_view name : config::split_at(list, ',')) {
+    if (name == "run_clock") {
+      behavior = behavior | pdu::FrozenBehavior::run_simulation_clock;
+    } else if (name == "transmit_updates") {
+      behavior = behavior | pdu::FrozenBehavior::transmit_updates;
+    } else if (name == "process_updates") {
+      behavior = behavior | pdu::FrozenBehavior::process_updates;
+    } else {
+      throw CLI::ValidationError("--frozen-behavior",
+                                 "expected none or a list of run_clock, transmit_updates, "
+                                 "process_updates, got " +
+                                     config::in_quotes(std::string(name)));
+    }
+  }
+  return behavior;
+}
+
+// site:application:0 of "SITE:APPLICATION", each in 1..65533.
+pdu::EntityId application_address(const std::string& text) {
+  const std::vector<std::string_view> parts = config::split_at(text, ':');
+  const auto number = [](std::string_view part) -> std::optional<std::uint16_t> {
+    if (part.empty() || part.size() > 5 ||
+        part.find_first_not_of("0123456789") != std::string::npos) {
+      return std::nullopt;
+    }
+    const int n = std::stoi(std::string(part));
+    if (n < pdu::kMinIdNumber || n > pdu::kMaxIdNumber) return std::nullopt;
+    return static_cast<std::uint16_t>(n);
+  };
+  if (parts.size() == 2) {
+    const std::optional<std::uint16_t> site = number(parts[0]), application = number(parts[1]);
+    if (site && application) return pdu::simulation_address(*site, *application);
+  }
+  throw CLI::ValidationError(
+      "--to", "expected SITE:APPLICATION, each 1..65533, got " + config::in_quotes(text));
+}
+
+void add_manage(CLI::App& app, ManageOptions& o) {
+  CLI::App* manage = app.add_subcommand("manage");
+  describe(manage,
+           "Start, freeze, resume or stop an exercise: Simulation Management PDUs, acknowledged",
+           "Sends Start/Resume (start, resume) or Stop/Freeze (freeze; stop, whose reason is "
+           "termination: each node ends its run) on the exercise's group, from the exercise's "
+           "site and --application, to every application or to each --to. Sends it again each "
+           "second to whoever has not acknowledged, until all have or --timeout passes. Without "
+           "--to, it waits for every application heard (Entity State PDUs) or answering for at "
+           "least a heartbeat of the exercise. Prints each application: acknowledged (able or "
+           "unable to comply, and after how long) or never answered. Exit 0 when every one "
+           "complied, 1 otherwise.",
+           {"disnode manage config/exercises/node_a.toml freeze",
+            "disnode manage config/exercises/node_a.toml resume --to 1:2 --to 1:3 --timeout 5"});
+  add_file_argument(manage, "exercise", o.exercise, "Exercise file (.toml): its [network]");
+  manage
+      ->add_option_function<std::string>(
+          "action",
+          [&o](const std::string& name) {
+            const std::optional<ManageAction> action = manage_action(name);
+            if (!action) {
+              throw CLI::ValidationError("action", "expected start, freeze, resume or stop, got " +
+                                                       config::in_quotes(name));
+            }
+            o.action = *action;
+          },
+          "start, freeze, resume or stop")
+      ->option_text("ACTION")
+      ->required();
+  manage
+      ->add_option_function<std::string>(
+          "--reason",
+          [&o](const std::string& name) {
+            const std::optional<pdu::StopFreezeReason> reason = dis::stop_freeze_reason(name);
+            if (!reason || *reason == pdu::StopFreezeReason::termination) {
+              throw CLI::ValidationError(
+                  "--reason", "expected one of " + dis::freeze_reason_names() +
+                                  " (termination is manage stop), got " + config::in_quotes(name));
+            }
+            o.reason = *reason;
+          },
+          "Why the exercise is frozen (freeze only): " + dis::freeze_reason_names())
+      ->option_text("R")
+      ->default_str("recess");
+  manage
+      ->add_option_function<std::string>(
+          "--frozen-behavior",
+          [&o](const std::string& list) { o.frozen_behavior = frozen_behavior(list); },
+          "What a frozen application still does (freeze only): none, or a comma-separated list "
+          "of run_clock, transmit_updates, process_updates")
+      ->option_text("LIST")
+      ->default_str("transmit_updates,process_updates");
+  manage
+      ->add_option_function<std::vector<std::string>>(
+          "--to",
+          [&o](const std::vector<std::string>& texts) {
+            for (const std::string& text : texts) o.to.push_back(application_address(text));
+          },
+          "An application to ask, SITE:APPLICATION (1..65533 each); may be given again. "
+          "Without it, every application")
+      ->option_text("SITE:APP")
+      ->take_all();
+  manage
+      ->add_option("--timeout", o.timeout_s,
+                   "Give up on those that have not answered after "
+                   "this many seconds")
+      ->option_text("S")
+      ->capture_default_str()
+      ->check(number_in(config::within(0.5, 3600), "s"));
+  manage
+      ->add_option("--application", o.application,
+                   "This manager's own DIS application number, at the exercise's site")
+      ->option_text("N")
+      ->capture_default_str()
+      ->check(CLI::Range(disnode::pdu::kMinIdNumber, disnode::pdu::kMaxIdNumber));
+}
+
 // `disnode help [COMMAND]` (main prints it before the command line is parsed)
 void add_help(CLI::App& app) {
   CLI::App* help = app.add_subcommand("help");
@@ -666,6 +792,8 @@ int main(int argc, char** argv) {
   add_sweep(app, sweep_options);
   ReportOptions report_options;
   add_report(app, report_options);
+  ManageOptions manage_options;
+  add_manage(app, manage_options);
   add_help(app);
 
   // a word that names no command gets said so, with the list
@@ -689,6 +817,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("plot")) return plot(plot_options);
     if (app.got_subcommand("sweep")) return sweep(sweep_options);
     if (app.got_subcommand("report")) return report(report_options);
+    if (app.got_subcommand("manage")) return manage(manage_options);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -94,7 +94,7 @@ class FrameLoop {
     node_.frame(unix_s_, ran_ ? present - last_run_ : 1);
     ran_ = true;
     last_run_ = present;
-    if (present >= last_frame_) {
+    if (present >= last_frame_ || node_.stop_requested()) {
       stop();
       return;
     }

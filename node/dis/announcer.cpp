@@ -3,6 +3,7 @@
 #include <cassert>
 
 #include "dis/dis_mapping.hpp"
+#include "dis/management.hpp"
 
 namespace disnode::dis {
 
@@ -51,6 +52,13 @@ std::span<const std::byte> Announcer::destroy(std::size_t i, const dyn::EntityTr
   outgoing_[i].appearance =
       (outgoing_[i].appearance & ~kAppearanceDamageMask) | kAppearanceDestroyed;
   return encode(i, dyn::kinematics_for_pdu(truth, schedulers_[i].policy().algorithm), truth.time_s);
+}
+
+void Announcer::set_frozen(bool frozen) {
+  for (pdu::EntityState& pdu : outgoing_) {
+    pdu.appearance =
+        frozen ? pdu.appearance | kAppearanceFrozen : pdu.appearance & ~kAppearanceFrozen;
+  }
 }
 
 std::span<const std::byte> Announcer::encode(std::size_t i, const dyn::DrKinematics& report,

@@ -54,6 +54,9 @@ class Announcer {
   // bits 3-4 = 3), for right away: it crashed. Every later PDU of it stays marked.
   std::span<const std::byte> destroy(std::size_t i, const dyn::EntityTruth& truth);
 
+  // Marks every later PDU frozen (appearance bit 21) or no longer.
+  void set_frozen(bool frozen);
+
   // Makes aircraft i's first heartbeat come early_s sooner (dyn::SendScheduler).
   void stagger_first_heartbeat(std::size_t i, double early_s) {
     schedulers_[i].stagger_first_heartbeat(early_s);

@@ -19,6 +19,7 @@ void EntityTable::take(RemoteEntity& e, const pdu::EntityState& pdu,
   e.marking = pdu.marking;
   e.timestamp = pdu.header.timestamp;
   e.last_heard_unix_s = frame_unix_s;
+  e.across_freeze = false;
   ++e.pdus;
   e.report = report;
   // place the track at this frame: an absolute timestamp says how old the report is (a report
@@ -30,6 +31,13 @@ void EntityTable::take(RemoteEntity& e, const pdu::EntityState& pdu,
     age_s = std::max(-settings_.frame_step_s, timestamp_age_s(pdu.header.timestamp, frame_unix_s));
   }
   e.track.reset(e.report, settings_.frame_step_s, age_s);
+}
+
+void EntityTable::hold(double frozen_s) {
+  for (RemoteEntity& e : entities_) {
+    e.last_heard_unix_s += frozen_s;
+    e.across_freeze = true;
+  }
 }
 
 void EntityTable::remove(std::size_t i) {

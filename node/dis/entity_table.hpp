@@ -63,6 +63,7 @@ struct RemoteEntity {
   std::uint64_t pdus = 0;       // PDUs taken
   dyn::DrKinematics report;     // what the PDU held reports
   DrErrorStats error;
+  bool across_freeze = false;  // the next report comes after a freeze: no error sample of it
 };
 
 // What became of one PDU given to the table.
@@ -96,6 +97,11 @@ class EntityTable {
   // it on to the next frame's time: the two loops over the table in one.
   template <typename Visit, typename OnTimeout>
   void visit_and_advance(Visit&& visit, double next_frame_unix_s, OnTimeout&& on_timeout);
+
+  // The exercise was frozen for frozen_s and the tracks held still: the silence does not count
+  // towards the timeout, and the dead-reckoning error of the report after it, which the freeze
+  // makes meaningless, is not counted.
+  void hold(double frozen_s);
 
   std::span<const RemoteEntity> entities() const { return entities_; }
   std::size_t size() const { return entities_.size(); }
@@ -155,9 +161,11 @@ Arrival EntityTable::apply(const pdu::EntityState& pdu, double frame_unix_s, OnL
   if (newer_by_s == 0) return Arrival::duplicate;
   // how far off dead reckoning was, at the time of this report
   const dyn::DrKinematics next = read_kinematics(pdu);
-  const dyn::DrPose predicted = dyn::dead_reckon(e.report, newer_by_s);
-  e.error.add(dyn::position_error_m(predicted.location_ecef_m, next.location_ecef_m),
-              dyn::orientation_error_rad(predicted.orientation, next.orientation));
+  if (!e.across_freeze) {
+    const dyn::DrPose predicted = dyn::dead_reckon(e.report, newer_by_s);
+    e.error.add(dyn::position_error_m(predicted.location_ecef_m, next.location_ecef_m),
+                dyn::orientation_error_rad(predicted.orientation, next.orientation));
+  }
   take(e, pdu, next, frame_unix_s);
   return Arrival::updated;
 }

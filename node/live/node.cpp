@@ -6,9 +6,11 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <variant>
 
 #include "config/text.hpp"
 #include "dis/dis_mapping.hpp"
+#include "dis/management.hpp"
 #include "dynamics/error.hpp"
 #include "dynamics/units.hpp"
 #include "node/io/json_text.hpp"
@@ -65,6 +67,11 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
     world_view_.emplace(options.render->view, options.render->trail_s);
     render_period_s_ = 1.0 / options.render->fps;
   }
+  if (options.wait_start) {
+    freeze_.frozen = true;  // from the first frame, which sets since_unix_s
+    freeze_.behavior = pdu::FrozenBehavior::transmit_updates | pdu::FrozenBehavior::process_updates;
+    announcer_.set_frozen(true);
+  }
   spdlog::info("node {}:{} exercise {}: {} local aircraft, {} {}:{} on {}", network_.site,
                network_.application, network_.exercise_id, announcer_.size(),
                network_.transport.mode == TransportMode::multicast ? "multicast" : "datagrams",
@@ -78,7 +85,11 @@ void Node::frame(double unix_s, std::uint64_t frames) {
     start_unix_s_ = unix_s;
     started_ = true;
     flight_.apply_controls(flight_.fleet().time_s());
-  } else {
+    if (freeze_.frozen) {
+      freeze_.since_unix_s = unix_s;
+      spdlog::info("waiting for a Start/Resume (--wait-start): frozen");
+    }
+  } else if (!freeze_.frozen) {
     for (std::uint64_t k = 0; k < frames; ++k) {
       flight_.next_frame(frame_step_s_, flight_.fleet().time_s() + frame_step_s_);
     }
@@ -86,8 +97,8 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   const double sim_t_s = flight_.fleet().time_s();
   note_ground_contacts(unix_s);
 
-  // remote entities: dead reckoning to this frame; the silent ones go
-  for (std::uint64_t k = 0; k < frames; ++k) {
+  // remote entities: dead reckoning to this frame; the silent ones go (frozen, they stay put)
+  for (std::uint64_t k = 0; k < frames && !freeze_.frozen; ++k) {
     table_.advance(unix_s, [&](const dis::RemoteEntity& e) { note_left(e, unix_s, "timed out"); });
   }
   table_unix_s_ = unix_s;
@@ -95,13 +106,22 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   // what the network brought since the last look
   take_waiting();
 
-  // local aircraft: tell the others what changed
+  // local aircraft: tell the others what changed; frozen, they are still (no velocity, no
+  // turn), and heard only if the freeze says to transmit
   const dyn::Fleet& fleet = flight_.fleet();
+  const bool transmit =
+      !freeze_.frozen || pdu::has(freeze_.behavior, pdu::FrozenBehavior::transmit_updates);
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const dyn::Snapshot s = fleet.snapshot(i);
+    dyn::EntityTruth truth = dis::ecef_truth(s, plane_, unix_s);
+    if (freeze_.frozen) {
+      truth.velocity_ecef_mps.setZero();
+      truth.acceleration_ecef_mps2.setZero();
+      truth.body_rates_rps.setZero();
+    }
     dyn::SendReason reason{};
     const std::span<const std::byte> pdu =
-        announcer_.update(i, dis::ecef_truth(s, plane_, unix_s), reason);
+        transmit ? announcer_.update(i, truth, reason) : std::span<const std::byte>{};
     if (!pdu.empty() && !send(i, pdu, unix_s)) announcer_.take_back(i);
     if (const std::string outside = flight_.check_envelope(i, s); !outside.empty()) {
       spdlog::warn("aircraft {} left the model's envelope: {} (further excursions not reported)",
@@ -160,8 +180,20 @@ void Node::receive(const Datagram& datagram, double unix_s) {
     ++counters_.own;
     return;
   }
-  const pdu::DecodeResult result = pdu::decode_entity_state(datagram.bytes, incoming_);
+  pdu::DecodeResult result = pdu::decode_entity_state(datagram.bytes, incoming_);
   const pdu::EntityId& id = incoming_.entity_id;
+
+  // simulation management of this exercise: obeyed whatever the freeze
+  if (result.status == pdu::DecodeStatus::other_pdu_type &&
+      incoming_.header.exercise_id == network_.exercise_id &&
+      incoming_.header.protocol_family ==
+          static_cast<std::uint8_t>(pdu::ProtocolFamily::simulation_management)) {
+    result = pdu::decode_pdu(datagram.bytes, management_);
+    if (result.status == pdu::DecodeStatus::ok) {
+      obey(datagram, unix_s);
+      return;
+    }
+  }
 
   // what is not an Entity State PDU of this exercise from another node is counted and left
   if (result.status == pdu::DecodeStatus::other_pdu_type) {
@@ -208,6 +240,10 @@ void Node::receive(const Datagram& datagram, double unix_s) {
     return;
   }
 
+  if (freeze_.frozen && !pdu::has(freeze_.behavior, pdu::FrozenBehavior::process_updates)) {
+    ++counters_.updates_ignored_frozen;
+    return;
+  }
   ++counters_.pdus_received;
   counters_.bytes_received += datagram.bytes.size();
   if (logs_) logs_->event(unix_s, EventKind::received, id, datagram.bytes.size());
@@ -255,6 +291,95 @@ void Node::receive(const Datagram& datagram, double unix_s) {
     case dis::Arrival::left:
       break;
   }
+}
+
+void Node::obey(const Datagram& datagram, double unix_s) {
+  const auto addressed = [&](const pdu::EntityId& receiving) {
+    return pdu::addresses_application(receiving, network_.site, network_.application);
+  };
+  const std::string from = datagram.source.address().to_string();
+  if (const auto* stop = std::get_if<pdu::StopFreeze>(&management_)) {
+    if (!addressed(stop->receiving_id)) return;
+    ++counters_.management_requests;
+    const std::string asker = dis::application_text(stop->originating_id);
+    if (stop->reason == pdu::StopFreezeReason::termination) {
+      if (!freeze_.stopped_by) {
+        freeze_.stopped_by = "termination by " + asker;
+        spdlog::info("stop (termination) from {} ({}): ending the run", asker, from);
+        if (logs_) logs_->event(unix_s, EventKind::stopped, stop->originating_id, 0);
+      }
+    } else {
+      if (!freeze_.frozen) {
+        spdlog::info("freeze ({}) from {} ({}): the aircraft stop{}{}",
+                     pdu::to_string(stop->reason), asker, from,
+                     pdu::has(stop->frozen_behavior, pdu::FrozenBehavior::transmit_updates)
+                         ? ", still heard"
+                         : "",
+                     pdu::has(stop->frozen_behavior, pdu::FrozenBehavior::process_updates)
+                         ? ", still listening"
+                         : "");
+        if (logs_) logs_->event(unix_s, EventKind::frozen, stop->originating_id, 0);
+      }
+      freeze(stop->frozen_behavior, unix_s);
+    }
+    acknowledge(stop->header, stop->originating_id, pdu::AcknowledgeFlag::stop_freeze,
+                pdu::ResponseFlag::able_to_comply, stop->request_id, unix_s);
+  } else if (const auto* start = std::get_if<pdu::StartResume>(&management_)) {
+    if (!addressed(start->receiving_id)) return;
+    ++counters_.management_requests;
+    if (freeze_.frozen) {
+      spdlog::info("resume from {} ({}) after {:.1f} s frozen",
+                   dis::application_text(start->originating_id), from,
+                   unix_s - freeze_.since_unix_s);
+      if (logs_) logs_->event(unix_s, EventKind::resumed, start->originating_id, 0);
+      resume(unix_s);
+    }
+    acknowledge(start->header, start->originating_id, pdu::AcknowledgeFlag::start_resume,
+                pdu::ResponseFlag::able_to_comply, start->request_id, unix_s);
+  } else if (const auto* create = std::get_if<pdu::CreateEntity>(&management_)) {
+    if (!addressed(create->receiving_id)) return;
+    ++counters_.management_requests;
+    acknowledge(create->header, create->originating_id, pdu::AcknowledgeFlag::create_entity,
+                pdu::ResponseFlag::unable_to_comply, create->request_id, unix_s);
+  } else if (const auto* remove = std::get_if<pdu::RemoveEntity>(&management_)) {
+    if (!addressed(remove->receiving_id)) return;
+    ++counters_.management_requests;
+    acknowledge(remove->header, remove->originating_id, pdu::AcknowledgeFlag::remove_entity,
+                pdu::ResponseFlag::unable_to_comply, remove->request_id, unix_s);
+  }
+}
+
+void Node::freeze(pdu::FrozenBehavior behavior, double unix_s) {
+  freeze_.behavior = behavior;
+  if (freeze_.frozen) return;
+  freeze_.frozen = true;
+  freeze_.since_unix_s = unix_s;
+  ++freeze_.freezes;
+  announcer_.set_frozen(true);
+}
+
+void Node::resume(double unix_s) {
+  const double frozen_s = unix_s - freeze_.since_unix_s;
+  freeze_.frozen_s += frozen_s;
+  freeze_.frozen = false;
+  table_.hold(frozen_s);
+  announcer_.set_frozen(false);
+}
+
+void Node::acknowledge(const pdu::PduHeader& request, const pdu::EntityId& asker,
+                       pdu::AcknowledgeFlag flag, pdu::ResponseFlag response,
+                       std::uint32_t request_id, double unix_s) {
+  const pdu::Acknowledge ack =
+      dis::acknowledgement(request, pdu::simulation_address(network_.site, network_.application),
+                           asker, flag, response, request_id);
+  std::array<std::byte, pdu::kAcknowledgeSize> bytes{};
+  pdu::encode_acknowledge(ack, bytes);
+  if (transport_.send(bytes)) {
+    ++counters_.send_errors;
+    if (logs_) logs_->event(unix_s, EventKind::send_error, asker, bytes.size());
+    return;
+  }
+  ++counters_.acknowledgements_sent;
 }
 
 bool Node::send(std::size_t i, std::span<const std::byte> pdu, double unix_s) {
@@ -381,7 +506,17 @@ Json Node::summary(double unix_s, HistoryRange range) const {
       {"bad_entity_ids", c.bad_entity_ids},
       {"entities_seen", history_.size() + history_overflow_},
       {"entities_present", table_.size()},
+      {"management_requests", c.management_requests},
+      {"acknowledgements_sent", c.acknowledgements_sent},
+      {"updates_ignored_frozen", c.updates_ignored_frozen},
   };
+  // simulation management: frozen now or not, for how long in all, and why the run ended
+  const double frozen_now_s = freeze_.frozen && started_ ? unix_s - freeze_.since_unix_s : 0;
+  summary["management"] = {
+      {"frozen", freeze_.frozen},
+      {"freezes", freeze_.freezes},
+      {"frozen_s", freeze_.frozen_s + frozen_now_s},
+      {"ended_by", freeze_.stopped_by ? json(*freeze_.stopped_by) : json(nullptr)}};
   if (render_) {
     summary["frames_rendered"] = render_->frames_written();
     summary["frames_render_skipped"] = render_->frames_skipped();

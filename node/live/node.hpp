@@ -29,6 +29,7 @@
 #include "node/live/world_view.hpp"
 #include "node/net/transport.hpp"
 #include "pdu/entity_state.hpp"
+#include "pdu/pdu.hpp"
 
 namespace disnode::node {
 
@@ -51,8 +52,22 @@ struct NodeCounters {
   std::uint64_t own = 0;  // this node's own datagrams heard back (from its sending socket)
   std::uint64_t identity_conflicts = 0;  // PDUs of another sender with this node's site:application
   std::uint64_t duplicates = 0, stale = 0;
-  std::uint64_t future_timestamps = 0;  // stamped too far ahead of this clock: refused
-  std::uint64_t bad_entity_ids = 0;     // a 0, 0xFFFE or 0xFFFF in site, application or entity
+  std::uint64_t future_timestamps = 0;    // stamped too far ahead of this clock: refused
+  std::uint64_t bad_entity_ids = 0;       // a 0, 0xFFFE or 0xFFFF in site, application or entity
+  std::uint64_t management_requests = 0;  // simulation management PDUs addressed to this node
+  std::uint64_t acknowledgements_sent = 0;
+  std::uint64_t updates_ignored_frozen = 0;  // ESPDUs not processed while frozen
+};
+
+// Whether and how the node is frozen by simulation management (Stop/Freeze, Start/Resume).
+struct FreezeState {
+  bool frozen = false;
+  pdu::FrozenBehavior behavior = pdu::FrozenBehavior::none;  // what a frozen node still does
+  double since_unix_s = 0;                                   // when the freeze began
+  double frozen_s = 0;  // time spent frozen, the freezes before this one
+  std::uint64_t freezes = 0;
+  // a Stop/Freeze with reason termination ends the run: its reason and who sent it
+  std::optional<std::string> stopped_by;
 };
 
 // What the node remembers of a remote entity for its summary, also after it left.
@@ -93,6 +108,10 @@ class Node : public SeatLink {
   // when a log or the summary cannot be written.
   void finish(double unix_s);
 
+  // Whether a Stop/Freeze with reason termination has asked the run to end.
+  bool stop_requested() const { return freeze_.stopped_by.has_value(); }
+  const FreezeState& freeze_state() const { return freeze_; }
+
   // Counts a frame that started more than one frame period after its time.
   void count_late_frame() { ++counters_.late_frames; }
   // Counts frames that passed while the process was held up and were never run.
@@ -123,6 +142,13 @@ class Node : public SeatLink {
 
  private:
   void receive(const Datagram& datagram, double unix_s);
+  // a simulation management PDU of this exercise (already decoded into management_)
+  void obey(const Datagram& datagram, double unix_s);
+  void freeze(pdu::FrozenBehavior behavior, double unix_s);
+  void resume(double unix_s);
+  void acknowledge(const pdu::PduHeader& request, const pdu::EntityId& asker,
+                   pdu::AcknowledgeFlag flag, pdu::ResponseFlag response, std::uint32_t request_id,
+                   double unix_s);
   // reports, logs and announces the aircraft that reached the ground since the last frame
   void note_ground_contacts(double unix_s);
   // sends aircraft i's PDU; false (counted, logged) when the kernel refused it
@@ -149,6 +175,8 @@ class Node : public SeatLink {
   std::uint64_t history_overflow_ = 0;             // entities the history had no room for
   RemoteRecord spare_record_;
   pdu::EntityState incoming_;  // decode buffer, reused
+  pdu::Pdu management_;        // the same, for simulation management PDUs
+  FreezeState freeze_;
   double start_unix_s_ = 0;
   double table_unix_s_ = 0;  // the time the remote entities' tracks are at: the last frame's
   bool started_ = false;

@@ -19,6 +19,7 @@ struct NodeOptions {
   std::optional<std::uint16_t> site;                      // replaces [network] site
   std::optional<std::uint16_t> application;               // replaces [network] application
   std::optional<RenderOptions> render;                    // --render DIR and its settings
+  bool wait_start = false;  // --wait-start: join frozen, fly on the first Start/Resume
 };
 
 }  // namespace disnode::node

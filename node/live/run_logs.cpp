@@ -157,6 +157,12 @@ std::string_view to_string(EventKind kind) {
       return "landed";
     case EventKind::identity_conflict:
       return "identity_conflict";
+    case EventKind::frozen:
+      return "frozen";
+    case EventKind::resumed:
+      return "resumed";
+    case EventKind::stopped:
+      return "stopped";
   }
   return "unknown";
 }

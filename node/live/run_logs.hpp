@@ -46,6 +46,9 @@ enum class EventKind {
   crashed,            // a local aircraft hit the ground (frozen there, announced destroyed)
   landed,             // a local aircraft came down gently and stopped
   identity_conflict,  // an ESPDU of another sender with this node's site and application
+  frozen,             // a Stop/Freeze froze the node (id: who asked)
+  resumed,            // a Start/Resume set it going (id: who asked)
+  stopped,            // a Stop/Freeze with reason termination ended the run (id: who asked)
 };
 
 std::string_view to_string(EventKind kind);

@@ -18,12 +18,17 @@ Cases (one ctest test each; each its own namespaces, so they may run in parallel
   identity     two hosts started from one exercise file (interface eth0): both warn of the
                identity conflict; after --application sets them apart both see each other
                (identity.py)
+  manage       three hosts flying, a fourth whose cable is out, an instructor on a fifth:
+               `disnode manage` freeze, resume and stop are acknowledged by the three, positions
+               do not advance while frozen, the unreachable one is reported as never answering;
+               tshark decodes every management PDU
 Skipped (77) when not root or when namespaces cannot be made here.
 """
 
 import argparse
 import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -299,6 +304,98 @@ def case_identity(checks, lan):
     identity.scenario(checks, start_on, {k: lan.address(k) for k in (1, 2)})
 
 
+def manage(checks, lan, k, exercise, *arguments):
+    """`disnode manage` on host k: its exit status and output."""
+    done = subprocess.run(lan.on(k, [checks.disnode, "manage", str(exercise), *arguments]),
+                          capture_output=True, text=True, timeout=60)
+    print(done.stdout + done.stderr, flush=True)
+    return done.returncode, done.stdout
+
+
+def answers(output):
+    """{"site:application": "acknowledged: able to comply" | "never answered" | ...} of manage's
+    output."""
+    found = {}
+    for line in output.splitlines():
+        words = line.split(maxsplit=1)
+        if line.startswith("  ") and len(words) == 2 and ":" in words[0]:
+            found[words[0]] = words[1].split(" (")[0]
+    return found
+
+
+def case_manage(checks, lan):
+    able = "acknowledged: able to comply"
+    tshark, pcap = harness.start_capture(checks, "br0", PORT, wrap=lan.on_switch)
+    try:
+        # hosts 1-3 fly; host 5 runs a node whose cable is out; host 4 is the instructor
+        lan.set_link(5, False)
+        nodes = [start(checks, lan, k, duration_s=60) for k in (1, 2, 3, 5)]
+        for n in nodes:
+            n.wait_started()
+        time.sleep(2)
+        instructor = lan_exercise(checks, lan, 4, name="instructor")
+        rc, out = manage(checks, lan, 4, instructor, "freeze", "--timeout", "8")
+        checks.check(rc == 0 and answers(out) == {"1:1": able, "2:1": able, "3:1": able},
+                     "manage freeze: the three reachable nodes acknowledge, exit 0",
+                     f"exit {rc}, {answers(out)}")
+        time.sleep(3)
+        rc, out = manage(checks, lan, 4, instructor, "freeze", "--to", "1:1", "--to", "2:1",
+                         "--to", "3:1", "--to", "5:1", "--timeout", "3")
+        checks.check(rc == 1 and answers(out) == {"1:1": able, "2:1": able, "3:1": able,
+                                                  "5:1": "never answered"},
+                     "manage freeze --to four: the unreachable one never answered, exit 1",
+                     f"exit {rc}, {answers(out)}")
+        rc, out = manage(checks, lan, 4, instructor, "resume", "--timeout", "8")
+        checks.check(rc == 0 and answers(out) == {"1:1": able, "2:1": able, "3:1": able},
+                     "manage resume: the three acknowledge, exit 0", f"exit {rc}, {answers(out)}")
+        time.sleep(2)
+        rc, out = manage(checks, lan, 4, instructor, "stop", "--timeout", "8")
+        checks.check(rc == 0, "manage stop: exit 0", f"exit {rc}")
+        status = harness.wait_all(nodes[:3], timeout_s=10)
+        nodes[3].signal(signal.SIGINT)
+        nodes[3].wait()
+    finally:
+        time.sleep(0.5)
+        harness.stop_capture(tshark)
+
+    no_errors(checks, nodes[:3], status)
+    for n in nodes[:3]:
+        name = n.folder.name
+        checks.check(n.summary()["management"]["ended_by"] == "termination by 1:65533",
+                     f"{name}: summary.json says the stop ended its run",
+                     str(n.summary()["management"]))
+        frozen = [e["t"] for e in n.events() if e["kind"] == "frozen"]
+        resumed = [e["t"] for e in n.events() if e["kind"] == "resumed"]
+        if not checks.check(len(frozen) == 1 and len(resumed) == 1,
+                            f"{name}: one frozen and one resumed event", f"{frozen}, {resumed}"):
+            continue
+        rows = n.local()
+        still = [r for r in rows if frozen[0] < r["t"] < resumed[0]]
+        after = [r for r in rows if r["t"] > resumed[0] + 0.5]
+        moved_frozen = max((abs(r["x_n"] - still[0]["x_n"]) + abs(r["y_e"] - still[0]["y_e"])
+                            for r in still if r["id"] == still[0]["id"]), default=None)
+        checks.check(len(still) > 100 and moved_frozen == 0,
+                     f"{name}: positions do not advance while frozen",
+                     f"{len(still)} rows frozen, moved {moved_frozen} m")
+        checks.check(after and abs(after[-1]["x_n"] - after[0]["x_n"]) +
+                     abs(after[-1]["y_e"] - after[0]["y_e"]) > 10,
+                     f"{name}: they fly on after the resume", f"{len(after)} rows")
+
+    # Wireshark's decoder: every management PDU well formed, each acknowledgement answering one
+    # of the requests by its request ID
+    fields = subprocess.run(["tshark", "-r", str(pcap), "-d", f"udp.port=={PORT},dis", "-T",
+                             "fields", "-E", "separator=,", "-e", "dis.pdu_type", "-e",
+                             "dis.request_id", "-e", "dis.response_flag", "-e", "_ws.malformed"],
+                            capture_output=True, text=True, check=True).stdout.splitlines()
+    rows = [line.split(",") for line in fields if line and not line.startswith("1,")]
+    requests = {r[1] for r in rows if r[0] in ("13", "14")}
+    acks = [r for r in rows if r[0] == "15"]
+    malformed = [r for r in rows if r[3]]
+    checks.check(requests and acks and not malformed and all(a[1] in requests for a in acks),
+                 "tshark: the requests and acknowledgements decode, each ack names a request",
+                 f"{len(requests)} requests, {len(acks)} acks, {len(malformed)} malformed")
+
+
 CASES = {
     "four": (case_four, 5),
     "partition": (case_partition, 3),
@@ -306,6 +403,7 @@ CASES = {
     "late_joiner": (case_late_joiner, 3),
     "shared_host": (case_shared_host, 2),
     "identity": (case_identity, 2),
+    "manage": (case_manage, 5),
 }
 
 
