@@ -37,11 +37,12 @@ constexpr int kNumbersFontPx = 64;  // runway designators
 constexpr float kSkyMarginPx = 2;   // the sky pass reaches this far below the horizon
 const Colour kCaptionColour(0.95f, 0.95f, 0.95f, 1.0f);  // captions, the map's bar and arrow
 
-// the simulated time as the views show it: "t 20.0 s"
-std::string time_text(double time_s) {
+// the simulated time as the views show it: "t 20.0 s", and "t 20.0 s  FROZEN" while the
+// exercise is frozen
+std::string time_text(const WorldSnapshot& world) {
   char text[32];
-  std::snprintf(text, sizeof text, "t %.1f s", time_s);
-  return text;
+  std::snprintf(text, sizeof text, "t %.1f s", world.time_s);
+  return world.frozen ? std::string(text) + "  FROZEN" : text;
 }
 
 // per-instance data of the aircraft shader
@@ -490,7 +491,7 @@ struct Renderer::Gpu {
     if (f.pose.subject && !f.world.entities[*f.pose.subject].label.empty()) {
       text = f.world.entities[*f.pose.subject].label + "  ";
     }
-    text += time_text(f.world.time_s);
+    text += time_text(f.world);
     screen_batch.text(Canvas::screen(), text, corner_pad(), bottom_baseline(f), Align::left,
                       kCaptionColour);
   }
@@ -508,7 +509,7 @@ struct Renderer::Gpu {
     std::vector<Eigen::AlignedBox2f> placed;  // what labels keep off
 
     // the time
-    const std::string time = time_text(f.world.time_s);
+    const std::string time = time_text(f.world);
     screen_batch.text(screen, time, pad, top_baseline(), Align::left, kCaptionColour);
     placed.emplace_back(Vector2f(0, 0),
                         Vector2f(pad + text_width(time) + 2, top_baseline() + descent() + 2));
@@ -610,7 +611,7 @@ struct Renderer::Gpu {
   // range
   void build_tower_overlay(const Frame& f) {
     const Canvas screen = Canvas::screen();
-    screen_batch.text(screen, "TOWER  " + time_text(f.world.time_s), corner_pad(), top_baseline(),
+    screen_batch.text(screen, "TOWER  " + time_text(f.world), corner_pad(), top_baseline(),
                       Align::left, kCaptionColour);
     if (!f.pose.subject) return;
     const EntitySnapshot& e = f.world.entities[*f.pose.subject];

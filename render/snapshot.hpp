@@ -97,7 +97,8 @@ struct HudValues {
 
 // Everything one frame needs.
 struct WorldSnapshot {
-  double time_s = 0;  // simulated time, shown in a corner of every view
+  double time_s = 0;    // simulated time, shown in a corner of every view
+  bool frozen = false;  // the exercise is frozen (simulation management): FROZEN beside the time
   std::vector<EntitySnapshot> entities = {};
   CameraSpec camera = {};
   HudValues hud = {};

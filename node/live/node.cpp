@@ -70,7 +70,7 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
   if (options.wait_start) {
     freeze_.frozen = true;  // from the first frame, which sets since_unix_s
     freeze_.behavior = pdu::FrozenBehavior::transmit_updates | pdu::FrozenBehavior::process_updates;
-    announcer_.set_frozen(true);
+    set_views_frozen(true);
   }
   spdlog::info("node {}:{} exercise {}: {} local aircraft, {} {}:{} on {}", network_.site,
                network_.application, network_.exercise_id, announcer_.size(),
@@ -355,7 +355,7 @@ void Node::freeze(pdu::FrozenBehavior behavior, double unix_s) {
   freeze_.frozen = true;
   freeze_.since_unix_s = unix_s;
   ++freeze_.freezes;
-  announcer_.set_frozen(true);
+  set_views_frozen(true);
 }
 
 void Node::resume(double unix_s) {
@@ -363,7 +363,13 @@ void Node::resume(double unix_s) {
   freeze_.frozen_s += frozen_s;
   freeze_.frozen = false;
   table_.hold(frozen_s);
-  announcer_.set_frozen(false);
+  set_views_frozen(false);
+}
+
+void Node::set_views_frozen(bool frozen) {
+  announcer_.set_frozen(frozen);
+  seat_view_.set_frozen(frozen);
+  if (world_view_) world_view_->set_frozen(frozen);
 }
 
 void Node::acknowledge(const pdu::PduHeader& request, const pdu::EntityId& asker,

@@ -146,6 +146,8 @@ class Node : public SeatLink {
   void obey(const Datagram& datagram, double unix_s);
   void freeze(pdu::FrozenBehavior behavior, double unix_s);
   void resume(double unix_s);
+  // the announcer's PDUs and the views marked frozen, or no longer
+  void set_views_frozen(bool frozen);
   void acknowledge(const pdu::PduHeader& request, const pdu::EntityId& asker,
                    pdu::AcknowledgeFlag flag, pdu::ResponseFlag response, std::uint32_t request_id,
                    double unix_s);

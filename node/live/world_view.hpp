@@ -36,6 +36,9 @@ class WorldView {
   const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
                                       const dis::EntityTable* remote,
                                       const dyn::TangentPlane& plane);
+  // Whether the views say the exercise is frozen, from the next update() on.
+  void set_frozen(bool frozen) { world_.frozen = frozen; }
+
   // The world now as one snapshot stamped unix_s, into `world`: update()'s scene, swapped in
   // rather than copied (this view keeps world's old storage for its next update), and each
   // entity's facts, the local aircraft's from the PDUs and counts of `announcer`: the web seat's

@@ -35,6 +35,18 @@ Eigen::Vector3d rgb(const Rgba8& p) {
   return {double(p.r), double(p.g), double(p.b)};
 }
 
+// the pixels of a frame lighter in all than in the same frame without some text (over a pale
+// sky the text is not much brighter in every channel; its shadow only darkens)
+struct Lighter {
+  const Image& with;
+  const Image& without;
+  int width = with.width, height = with.height;
+  bool inked(int x, int y) const {
+    const Rgba8 a = with.at(x, y), b = without.at(x, y);
+    return (a.r + a.g + a.b) - (b.r + b.g + b.b) > 40;
+  }
+};
+
 // the fabricated exercise of the golden images and the README pictures (below)
 WorldSnapshot golden_world(View view);
 
@@ -349,6 +361,31 @@ TEST(Renderer, ChaseAndCockpitFramesCarryTheCallSignAndTimeBottomLeft) {
                               kHeight - 8)
                   .mismatch,
               test::kGoodMatch)
+        << view_name(view);
+  }
+}
+
+TEST(Renderer, AFrozenExerciseSaysSoBesideTheTimeInEveryView) {
+  Renderer& renderer = test::shared_renderer(kWidth, kHeight, true);
+  const GlyphAtlas atlas(kHudFont, renderer.hud_scale().font_px);
+  const test::TextMask frozen_mask(atlas, "FROZEN");
+  for (const View view : {View::chase, View::cockpit, View::map, View::tower}) {
+    WorldSnapshot world = golden_world(view);
+    world.time_s = 20.04;
+    const Image running = renderer.render(world);
+    world.frozen = true;
+    const Image& frozen = renderer.render(world);
+    // what the frozen frame has and the running one has not: the word, after the time, in the
+    // bottom corner (chase, cockpit) or the top one (map, tower)
+    const bool bottom = view == View::chase || view == View::cockpit;
+    const Lighter added{frozen, running};
+    const test::Match found = test::find_text(added, frozen_mask, 4, kWidth / 2,
+                                              bottom ? kHeight - 24 : 0, bottom ? kHeight - 8 : 40);
+    // (over the tower view's pale sky the word's anti-aliased rim matches the mask less well:
+    // 0.15 of its pixels, against under 0.1 over the ground; nothing at all matches 1.0)
+    EXPECT_LT(found.mismatch, 2 * test::kGoodMatch) << view_name(view);
+    const Lighter none{running, running};
+    EXPECT_EQ(test::find_text(none, frozen_mask, 4, kWidth / 2, 0, kHeight - 8).mismatch, 1.0)
         << view_name(view);
   }
 }

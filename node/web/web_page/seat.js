@@ -80,6 +80,8 @@ async function pollSummary() {
       ["PDUs/s sent", rate("pdus_sent")], ["PDUs/s received", rate("pdus_received")],
       ["remote entities", s.entities_present], ["malformed", s.malformed],
       ["identity conflicts", s.identity_conflicts],
+      ["exercise", s.management.frozen ? `FROZEN (${s.management.freezes} freezes)`
+        : s.management.ended_by ? `stopped: ${s.management.ended_by}` : "running"],
       ["dropped", s.dropped], ["late frames", `${s.late_frames} of ${s.frames}`],
       ["skipped frames", s.frames_skipped],
       ["frames to this seat", s.web.frames_sent], ["frames dropped", s.web.frames_dropped],
