@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <string>
 #include <unordered_set>
+#include <variant>
 
 #include "config/text.hpp"
 #include "dis/dis_mapping.hpp"
+#include "dis/management.hpp"
 #include "dynamics/dead_reckoning.hpp"
 #include "dynamics/geodesy.hpp"
 #include "dynamics/units.hpp"
@@ -20,6 +22,7 @@
 #include "node/net/transport.hpp"
 #include "node/net/unix_clock.hpp"
 #include "pdu/entity_state.hpp"
+#include "pdu/pdu.hpp"
 #include "pdu/timestamp.hpp"
 
 namespace disnode::node {
@@ -53,6 +56,129 @@ std::string dr_name(std::uint8_t wire) {
   if (wire >= 1 && wire <= 9) return dyn::to_string(static_cast<dyn::DrAlgorithm>(wire));
   return std::to_string(wire);
 }
+
+// "site:application:entity"; "all" for 0xFFFF in all three
+std::string id_text(const pdu::EntityId& id) {
+  if (id == pdu::kAllEntities) return "all";
+  return std::to_string(id.site) + ":" + std::to_string(id.application) + ":" +
+         std::to_string(id.entity);
+}
+
+// "site:application" of a simulation management address; "all" for 0xFFFF in both
+std::string application_id_text(const pdu::EntityId& id) {
+  if (id.site == pdu::kAllIdNumbers && id.application == pdu::kAllIdNumbers) return "all";
+  return dis::application_text(id);
+}
+
+std::string event_text(const pdu::EventId& e) {
+  return std::to_string(e.site) + ":" + std::to_string(e.application) + ":" +
+         std::to_string(e.event_number);
+}
+
+Json id_json(const pdu::EntityId& id) {
+  return {id.site, id.application, id.entity};
+}
+
+// The frozen behaviour's bits by name: "none" or "transmit_updates,process_updates".
+std::string behavior_text(pdu::FrozenBehavior behavior) {
+  std::string text;
+  const auto add = [&](pdu::FrozenBehavior bit, const char* name) {
+    if (pdu::has(behavior, bit)) text += (text.empty() ? "" : ",") + std::string(name);
+  };
+  add(pdu::FrozenBehavior::run_simulation_clock, "run_clock");
+  add(pdu::FrozenBehavior::transmit_updates, "transmit_updates");
+  add(pdu::FrozenBehavior::process_updates, "process_updates");
+  return text.empty() ? "none" : text;
+}
+
+// An interaction or simulation management PDU as inspect shows it: a line's words after the
+// type's name, and the same facts as JSON fields.
+struct Described {
+  std::string text;
+  Json fields = Json::object();
+};
+
+struct Describe {
+  Described operator()(const pdu::PduHeader&) const { return {}; }
+  Described operator()(const pdu::EntityState&) const { return {}; }
+  Described operator()(const pdu::Fire& p) const {
+    return {id_text(p.firing_entity_id) + " at " + id_text(p.target_entity_id) + " munition " +
+                pdu::to_string(p.burst.munition) + " x" + std::to_string(p.burst.quantity) +
+                " event " + event_text(p.event_id) + " range " + fixed(p.range_m, 0) + " m",
+            {{"firing", id_json(p.firing_entity_id)},
+             {"target", id_json(p.target_entity_id)},
+             {"munition_id", id_json(p.munition_id)},
+             {"munition_type", pdu::to_string(p.burst.munition)},
+             {"quantity", p.burst.quantity},
+             {"event", event_text(p.event_id)},
+             {"range_m", p.range_m}}};
+  }
+  Described operator()(const pdu::Detonation& p) const {
+    const double miss_m =
+        Eigen::Vector3d(p.location_entity_m[0], p.location_entity_m[1], p.location_entity_m[2])
+            .norm();
+    return {id_text(p.firing_entity_id) + " at " + id_text(p.target_entity_id) + " event " +
+                event_text(p.event_id) + " result " + std::string(pdu::to_string(p.result)) + ", " +
+                fixed(miss_m, 1) + " m from the target",
+            {{"firing", id_json(p.firing_entity_id)},
+             {"target", id_json(p.target_entity_id)},
+             {"munition_id", id_json(p.munition_id)},
+             {"event", event_text(p.event_id)},
+             {"result", pdu::to_string(p.result)},
+             {"miss_distance_m", miss_m}}};
+  }
+  Described operator()(const pdu::Collision& p) const {
+    const double speed_mps =
+        Eigen::Vector3d(p.velocity_ecef_mps[0], p.velocity_ecef_mps[1], p.velocity_ecef_mps[2])
+            .norm();
+    return {id_text(p.issuing_entity_id) + " with " + id_text(p.colliding_entity_id) + " event " +
+                event_text(p.event_id) + " at " + fixed(speed_mps, 1) + " m/s",
+            {{"issuing", id_json(p.issuing_entity_id)},
+             {"colliding", id_json(p.colliding_entity_id)},
+             {"event", event_text(p.event_id)},
+             {"speed_mps", speed_mps},
+             {"mass_kg", p.mass_kg}}};
+  }
+  Described operator()(const pdu::CreateEntity& p) const {
+    return request(p.originating_id, p.receiving_id, p.request_id, "");
+  }
+  Described operator()(const pdu::RemoveEntity& p) const {
+    return request(p.originating_id, p.receiving_id, p.request_id, "");
+  }
+  Described operator()(const pdu::StartResume& p) const {
+    return request(p.originating_id, p.receiving_id, p.request_id, "");
+  }
+  Described operator()(const pdu::StopFreeze& p) const {
+    Described d = request(p.originating_id, p.receiving_id, p.request_id,
+                          " reason " + std::string(pdu::to_string(p.reason)) + ", frozen " +
+                              behavior_text(p.frozen_behavior));
+    d.fields["reason"] = pdu::to_string(p.reason);
+    d.fields["frozen_behavior"] = behavior_text(p.frozen_behavior);
+    return d;
+  }
+  Described operator()(const pdu::Acknowledge& p) const {
+    Described d = request(p.originating_id, p.receiving_id, p.request_id,
+                          " " + std::string(pdu::to_string(p.acknowledge_flag)) + ": " +
+                              std::string(pdu::to_string(p.response_flag)));
+    d.fields["acknowledges"] = pdu::to_string(p.acknowledge_flag);
+    d.fields["response"] = pdu::to_string(p.response_flag);
+    return d;
+  }
+
+  static Described request(const pdu::EntityId& from, const pdu::EntityId& to,
+                           std::uint32_t request_id, const std::string& more) {
+    return {application_id_text(from) + " -> " + application_id_text(to) + more + " request " +
+                std::to_string(request_id),
+            {{"from", application_id_text(from)},
+             {"to", application_id_text(to)},
+             {"request_id", request_id}}};
+  }
+  static std::string fixed(double value, int decimals) {
+    char text[48];
+    std::snprintf(text, sizeof text, "%.*f", decimals, value);
+    return text;
+  }
+};
 
 // Datagrams and bytes over some time.
 struct Tally {
@@ -92,6 +218,17 @@ class Monitor {
     if (options_.exercise_id && pdu_.header.exercise_id != *options_.exercise_id) {
       ++interval_.foreign;
       ++total_.foreign;
+      return;
+    }
+    if (result.status == pdu::DecodeStatus::other_pdu_type &&
+        pdu::is_known_pdu_type(pdu_.header.pdu_type)) {
+      const pdu::DecodeResult known = pdu::decode_pdu(datagram.bytes, interaction_);
+      if (known.status != pdu::DecodeStatus::ok) {
+        show_malformed(t_s, source, size, pdu::to_string(known.status), known.offset);
+        return;
+      }
+      count(size);
+      show_interaction(t_s, source, size);
       return;
     }
     count(size);
@@ -204,6 +341,28 @@ class Monitor {
     std::fflush(stdout);
   }
 
+  // a Fire, Detonation, Collision or simulation management PDU: who did what to whom
+  void show_interaction(double t_s, const std::string& source, std::size_t size) {
+    const pdu::PduHeader& h = pdu::header_of(interaction_);
+    const std::string name(pdu::to_string(static_cast<pdu::PduType>(h.pdu_type)));
+    const Described d = std::visit(Describe{}, interaction_);
+    if (options_.json) {
+      Json line = {{"kind", "interaction"},
+                   {"t", t_s},
+                   {"source", source},
+                   {"size", size},
+                   {"pdu", name},
+                   {"version", version_of(h)},
+                   {"exercise", h.exercise_id}};
+      line.update(d.fields);
+      print_json(line);
+    } else {
+      std::printf("%s %s %s %s v%d ex %d, %zu B\n", time_of_day(t_s).c_str(), source.c_str(),
+                  name.c_str(), d.text.c_str(), version_of(h), h.exercise_id, size);
+    }
+    std::fflush(stdout);
+  }
+
   void show_entity_state(double t_s, const std::string& source, std::size_t size) {
     const pdu::EntityState& p = pdu_;
     const dyn::Geodetic where = dyn::ecef_to_geodetic(
@@ -257,6 +416,7 @@ class Monitor {
   const InspectOptions& options_;
   Transport& transport_;
   pdu::EntityState pdu_;  // decode buffer, reused
+  pdu::Pdu interaction_;  // the same, for the other PDUs this library knows
   Tally interval_, total_;
   std::unordered_set<std::uint64_t> interval_entities_;  // bounded by the PDUs of one second
   std::unordered_set<std::uint64_t> all_entities_;       // at most kInspectMaxEntities

@@ -53,7 +53,8 @@ pdu::Pdu request_of(const ManageOptions& o, const config::NetworkSettings& netwo
   stop.receiving_id = to;
   stop.real_world_time = dis::clock_time(unix_s);
   stop.reason = o.action == ManageAction::stop ? pdu::StopFreezeReason::termination : o.reason;
-  stop.frozen_behavior = o.frozen_behavior;
+  stop.frozen_behavior =
+      o.action == ManageAction::stop ? pdu::FrozenBehavior::none : o.frozen_behavior;
   stop.request_id = request_id;
   return stop;
 }

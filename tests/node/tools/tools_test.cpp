@@ -21,6 +21,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -31,9 +32,11 @@
 #include "node/net/transport.hpp"
 #include "node/net/unix_clock.hpp"
 #include "pdu/entity_state.hpp"
+#include "pdu/pdu.hpp"
 #include "pdu/timestamp.hpp"
 #include "tests/node/command.hpp"
 #include "tests/node/own_network.hpp"
+#include "tests/pdu/samples.hpp"
 
 namespace disnode::node {
 namespace {
@@ -498,7 +501,7 @@ TEST(Inspect, JsonLinesReportEveryPdu) {
   std::vector<std::vector<std::byte>> datagrams;
   for (const SentEntity& e : entities) datagrams.push_back(encode(e.pdu));
   std::vector<std::byte> other = encode(entities[0].pdu);
-  other[2] = std::byte{2};  // a Fire PDU's type, same header otherwise
+  other[2] = std::byte{20};  // a Data PDU's type (not decoded here), same header otherwise
   datagrams.push_back(other);
   const std::vector<std::byte> too_short(5, std::byte{7});
   datagrams.push_back(too_short);
@@ -558,7 +561,7 @@ TEST(Inspect, JsonLinesReportEveryPdu) {
   EXPECT_EQ(shell_output("jq -r 'select(.kind == \"other_pdu\") | [.pdu_type, .version, .size] "
                          "| map(tostring) | join(\" \")' " +
                          lines.string()),
-            "2 7 144\n");
+            "20 7 144\n");
   const std::string malformed = shell_output(
       "jq -r 'select(.kind == \"malformed\") | [.reason, .offset, .size] | map(tostring) | "
       "join(\",\")' " +
@@ -575,6 +578,69 @@ TEST(Inspect, JsonLinesReportEveryPdu) {
                          ".malformed, .foreign, .dropped] | map(tostring) | join(\" \")' " +
                          lines.string()),
             "6 " + std::to_string(144 + 160 + 176 + 144 + 5 + 144) + " 3 2 0 0\n");
+}
+
+TEST(Inspect, InteractionAndManagementPdusSayWhoDidWhatToWhom) {
+  const std::string group = own_group(19);
+  const int port = own_port(19);
+  Child inspect("inspect --json --duration 1.5" + group_args(group, port));
+  ASSERT_TRUE(inspect.wait_for("inspect: listening")) << inspect.text();
+
+  namespace samples = pdu::testing;
+  const std::vector<pdu::Pdu> sent = {
+      samples::known_fire(),          samples::known_detonation(),    samples::known_collision(),
+      samples::known_create_entity(), samples::known_remove_entity(), samples::known_start_resume(),
+      samples::known_stop_freeze(),   samples::known_acknowledge()};
+  Transport sender(multicast_on(group, port));
+  for (const pdu::Pdu& p : sent) {
+    std::vector<std::byte> bytes(pdu::encoded_size(p));
+    ASSERT_EQ(pdu::encode_pdu(p, bytes), bytes.size());
+    ASSERT_FALSE(sender.send(bytes));
+  }
+  std::vector<std::byte> cut(pdu::encoded_size(sent[0]));
+  pdu::encode_pdu(sent[0], cut);
+  cut.resize(cut.size() - 4);  // a Fire PDU 4 bytes short of its length
+  ASSERT_FALSE(sender.send(cut));
+  ASSERT_EQ(inspect.finish(), 0) << inspect.text();
+
+  std::vector<nlohmann::json> shown, malformed;
+  for (const std::string& line : inspect.lines()) {
+    if (line.empty() || line.front() != '{') continue;
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (j["kind"] == "interaction") shown.push_back(j);
+    if (j["kind"] == "malformed") malformed.push_back(j);
+  }
+  ASSERT_EQ(shown.size(), sent.size()) << inspect.text();
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    const pdu::PduHeader& h = pdu::header_of(sent[i]);
+    EXPECT_EQ(shown[i]["pdu"], pdu::to_string(static_cast<pdu::PduType>(h.pdu_type))) << i;
+    EXPECT_EQ(shown[i]["exercise"], h.exercise_id) << i;
+    EXPECT_EQ(shown[i]["size"], pdu::encoded_size(sent[i])) << i;
+  }
+  const auto id = [](const pdu::EntityId& e) {
+    return nlohmann::json::array({e.site, e.application, e.entity});
+  };
+  const auto& fire = std::get<pdu::Fire>(sent[0]);
+  EXPECT_EQ(shown[0]["firing"], id(fire.firing_entity_id));
+  EXPECT_EQ(shown[0]["target"], id(fire.target_entity_id));
+  EXPECT_EQ(shown[0]["munition_type"], pdu::to_string(fire.burst.munition));
+  EXPECT_FLOAT_EQ(shown[0]["range_m"].get<float>(), fire.range_m);
+  const auto& detonation = std::get<pdu::Detonation>(sent[1]);
+  EXPECT_EQ(shown[1]["result"], pdu::to_string(detonation.result));
+  EXPECT_EQ(shown[1]["event"], std::to_string(detonation.event_id.site) + ":" +
+                                   std::to_string(detonation.event_id.application) + ":" +
+                                   std::to_string(detonation.event_id.event_number));
+  EXPECT_EQ(shown[2]["colliding"], id(std::get<pdu::Collision>(sent[2]).colliding_entity_id));
+  const auto& stop = std::get<pdu::StopFreeze>(sent[6]);
+  EXPECT_EQ(shown[6]["reason"], pdu::to_string(stop.reason));
+  EXPECT_EQ(shown[6]["request_id"], stop.request_id);
+  const auto& ack = std::get<pdu::Acknowledge>(sent[7]);
+  EXPECT_EQ(shown[7]["acknowledges"], pdu::to_string(ack.acknowledge_flag));
+  EXPECT_EQ(shown[7]["response"], pdu::to_string(ack.response_flag));
+  EXPECT_EQ(shown[7]["from"], std::to_string(ack.originating_id.site) + ":" +
+                                  std::to_string(ack.originating_id.application));
+  ASSERT_EQ(malformed.size(), 1u) << inspect.text();
+  EXPECT_EQ(malformed[0]["reason"], pdu::to_string(pdu::DecodeStatus::too_short_for_body));
 }
 
 TEST(Inspect, JsonLinesStayStrictJsonAtExtremes) {
