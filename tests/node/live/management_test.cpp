@@ -92,6 +92,21 @@ class Manager {
   Transport transport_;
 };
 
+// A node of node_a.toml (or a listener of its network, without the aircraft) and its manager.
+struct Managed {
+  explicit Managed(int k, NodeOptions options = {}, bool listener = false)
+      : exercise(exercise_of(k, listener)), node(io, exercise, options), manager(exercise) {}
+  static config::Exercise exercise_of(int k, bool listener) {
+    config::Exercise e = managed_exercise(k);
+    if (listener) e.aircraft.clear();
+    return e;
+  }
+  const config::Exercise exercise;
+  boost::asio::io_context io;
+  Node node;
+  Manager manager;
+};
+
 // Runs frames from unix_s for seconds, taking what arrives; returns the time reached.
 double run_frames(Node& node, double unix_s, double seconds) {
   const double end_s = unix_s + seconds;
@@ -115,10 +130,9 @@ double frames_until_requests(Node& node, double unix_s, std::uint64_t requests) 
 }
 
 TEST(NodeManagement, FreezeHoldsTheAircraftAndIsAcknowledgedResumeGoesOnFromThere) {
-  const config::Exercise exercise = managed_exercise(20);
-  boost::asio::io_context io;
-  Node node(io, exercise, NodeOptions{});
-  Manager manager(exercise);
+  Managed m(20);
+  Node& node = m.node;
+  Manager& manager = m.manager;
 
   double t = run_frames(node, kStartUnixS, 1.0);
   manager.freeze(pdu::FrozenBehavior::transmit_updates | pdu::FrozenBehavior::process_updates, 41);
@@ -165,10 +179,9 @@ TEST(NodeManagement, FreezeHoldsTheAircraftAndIsAcknowledgedResumeGoesOnFromTher
 }
 
 TEST(NodeManagement, ARequestForAnotherExerciseOrApplicationChangesNothing) {
-  const config::Exercise exercise = managed_exercise(21);
-  boost::asio::io_context io;
-  Node node(io, exercise, NodeOptions{});
-  Manager manager(exercise);
+  Managed m(21);
+  Node& node = m.node;
+  Manager& manager = m.manager;
 
   double t = run_frames(node, kStartUnixS, 0.5);
   manager.freeze(pdu::FrozenBehavior::none, 7, pdu::StopFreezeReason::recess,
@@ -193,14 +206,12 @@ TEST(NodeManagement, ARequestForAnotherExerciseOrApplicationChangesNothing) {
 }
 
 TEST(NodeManagement, FrozenWithoutProcessingTheTracksStayAndOutliveTheFreeze) {
-  config::Exercise exercise = managed_exercise(22);
-  exercise.aircraft.clear();  // a listener
-  boost::asio::io_context io;
-  Node node(io, exercise, NodeOptions{});
-  Manager manager(exercise);
+  Managed m(22, NodeOptions{}, true);
+  Node& node = m.node;
+  Manager& manager = m.manager;
   TransportSettings peer_settings;
-  peer_settings.group = exercise.network.transport.group;
-  peer_settings.port = exercise.network.transport.port;
+  peer_settings.group = m.exercise.network.transport.group;
+  peer_settings.port = m.exercise.network.transport.port;
   Transport peer(peer_settings);
 
   // a remote entity flying east at 100 m/s
@@ -235,13 +246,12 @@ TEST(NodeManagement, TerminationEndsTheRunAndTheSummarySaysWhoEndedIt) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("disnode_node_stop_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  const config::Exercise exercise = managed_exercise(23);
-  boost::asio::io_context io;
   NodeOptions options;
   options.log_dir = dir;
   options.wait_start = true;
-  Node node(io, exercise, options);
-  Manager manager(exercise);
+  Managed m(23, options);
+  Node& node = m.node;
+  Manager& manager = m.manager;
 
   // --wait-start: frozen from the first frame, still heard
   double t = run_frames(node, kStartUnixS, 1.0);
@@ -268,10 +278,9 @@ TEST(NodeManagement, TerminationEndsTheRunAndTheSummarySaysWhoEndedIt) {
 }
 
 TEST(NodeManagement, CreateAndRemoveEntityAreAnsweredUnableToComply) {
-  const config::Exercise exercise = managed_exercise(24);
-  boost::asio::io_context io;
-  Node node(io, exercise, NodeOptions{});
-  Manager manager(exercise);
+  Managed m(24);
+  Node& node = m.node;
+  Manager& manager = m.manager;
   pdu::CreateEntity create;
   create.originating_id = kManager;
   create.receiving_id = pdu::simulation_address(1, 1);
