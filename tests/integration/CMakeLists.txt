@@ -6,11 +6,25 @@
 #   python3 tests/integration/loopback_test.py --disnode build/bin/disnode --keep
 set(integration_tests loopback loopback_identity tshark exercises flood bad_config restart stall
   log_failure sweep_live hostile_input web web_browser web_load)
+# Under the sanitizers (scripts/sanitize) the tests that feed the node hostile or bad input, its
+# failure paths and the seat's server run; the others (label release_only) drive the same code
+# with well-formed input, as the unit tests under the sanitizers do, and would only add minutes:
+# a browser, 10,000 entities, a sweep, tshark
+set(release_only_tests loopback_identity tshark exercises stall sweep_live web_browser web_load)
+# a sanitized program is two to three times slower
+set(integration_timeout 120)
+if(DISNODE_SANITIZE)
+  set(integration_timeout 300)
+endif()
 foreach(test IN LISTS integration_tests)
   add_test(NAME integration.${test}
     COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.py --disnode $<TARGET_FILE:disnode>)
+  set(labels integration)
+  if(test IN_LIST release_only_tests)
+    list(APPEND labels release_only)
+  endif()
   set_tests_properties(integration.${test} PROPERTIES
-    TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS integration)
+    TIMEOUT ${integration_timeout} SKIP_RETURN_CODE 77 LABELS "${labels}")
 endforeach()
 
 # The web seat in Firefox ESR too (web_browser_test.py drives Chromium by default); label
