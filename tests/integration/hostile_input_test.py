@@ -13,7 +13,6 @@ write failures answer at once, in one line, with the right exit status.
 Nothing here joins a group or sends: every bad input is refused before the network is touched.
 """
 
-import concurrent.futures
 import os
 import subprocess
 
@@ -73,27 +72,14 @@ def answer(checks, args):
     return done.returncode, done.stderr
 
 
-# the cases expect_one_line() has been given, run together by check_all()
-CASES = []
-
-
 def expect_one_line(checks, what, args, status, words):
-    """disnode args is to exit `status` with exactly one stderr line `error: ...` holding words
-    (checked by check_all)."""
-    CASES.append((what, args, status, words))
-
-
-def check_all(checks):
-    """Runs every case, as many at once as there are CPUs (each is a process of its own that
-    answers at once), and checks them in the order given."""
-    with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
-        answers = list(pool.map(lambda case: answer(checks, case[1]), CASES))
-    for (what, _, status, words), (code, err) in zip(CASES, answers):
-        lines = err.splitlines()
-        clear = (len(lines) == 1 and lines[0].startswith("error: ") and len(lines[0]) < 400 and
-                 all(w in lines[0] for w in words))
-        checks.check(code == status and clear, f"{what}: exit {status} with one error line",
-                     f"exit {code}: {err.strip()[:300]!r}")
+    """disnode args exits `status` with exactly one stderr line `error: ...` holding words."""
+    code, err = answer(checks, args)
+    lines = err.splitlines()
+    clear = (len(lines) == 1 and lines[0].startswith("error: ") and len(lines[0]) < 400 and
+             all(w in lines[0] for w in words))
+    checks.check(code == status and clear, f"{what}: exit {status} with one error line",
+                 f"exit {code}: {err.strip()[:300]!r}")
 
 
 def numeric_options(checks):
@@ -169,7 +155,6 @@ def body(checks):
     expect_one_line(checks, "fly --duration 0 says what it expects", ["fly", SOLO, "--duration",
                                                                       "0"], 2,
                     ["--duration", "(0, 1e+07] s", "'0'"])
-    check_all(checks)
 
 
 harness.run_test("hostile_input", __doc__, body)
