@@ -22,9 +22,11 @@ function(disnode_test lib)
   target_link_libraries(${lib}_test PRIVATE disnode::${lib} GTest::gtest GTest::gtest_main ${ARGN})
   target_compile_definitions(${lib}_test PRIVATE
     DISNODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DISNODE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-  # under the sanitizers the tests' own code is compiled without optimisation (-O0 after the
-  # build type's -O1): it is checked all the same, and compiles in 40 % less time
-  if(DISNODE_SANITIZE)
+  # under ASan the tests' own code is compiled without optimisation (-O0 after the build type's
+  # -O1): it is checked all the same, and compiles in 40 % less time. Not render_test's, whose
+  # pixel loops are its work (four times slower at -O0), and not under TSan, which instruments
+  # every access of unoptimised code (render_test ran minutes instead of seconds)
+  if(DISNODE_SANITIZE AND NOT DISNODE_SANITIZE STREQUAL "thread" AND NOT lib STREQUAL "render")
     target_compile_options(${lib}_test PRIVATE -O0)
   endif()
   gtest_discover_tests(${lib}_test DISCOVERY_MODE PRE_TEST
