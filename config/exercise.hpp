@@ -19,6 +19,7 @@
 #include "dynamics/aircraft.hpp"
 #include "dynamics/send_policy.hpp"
 #include "pdu/entity_type.hpp"
+#include "pdu/header.hpp"
 
 namespace disnode::config {
 
@@ -42,6 +43,11 @@ struct NetworkSettings {
   std::uint8_t dis_version = 7;      // 6 or 7
   std::size_t entity_limit = 10000;  // remote entities held, 0..kMaxEntityLimit
   dyn::SendPolicy send_policy;  // thresholds, heartbeat, fixed rate; algorithm = the default DR
+
+  // dis_version as the wire names it.
+  pdu::ProtocolVersion protocol_version() const {
+    return dis_version == 6 ? pdu::ProtocolVersion::v6 : pdu::ProtocolVersion::v7;
+  }
 };
 
 // One aircraft this node flies: how it starts and what it announces.

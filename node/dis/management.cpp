@@ -72,6 +72,9 @@ std::string freeze_reason_names() {
 }
 
 std::string application_text(const pdu::EntityId& address) {
+  if (address.site == pdu::kAllIdNumbers && address.application == pdu::kAllIdNumbers) {
+    return "all";
+  }
   return std::to_string(address.site) + ":" + std::to_string(address.application);
 }
 

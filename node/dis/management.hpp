@@ -34,7 +34,7 @@ std::optional<pdu::StopFreezeReason> stop_freeze_reason(std::string_view name);
 // comma-separated, for help and error messages.
 std::string freeze_reason_names();
 
-// "site:application" of an address, for logs and reports.
+// "site:application" of an address, for logs and reports; "all" for 0xFFFF in both.
 std::string application_text(const pdu::EntityId& address);
 
 }  // namespace disnode::dis

@@ -117,12 +117,10 @@ dis::Announcer make_announcer(const LocalFlight& flight, const config::NetworkSe
                         .marking = setup.marking,
                         .algorithm = algorithm.value_or(setup.dr_algorithm)});
   }
-  return dis::Announcer(
-      entities, {.protocol_version =
-                     network.dis_version == 6 ? pdu::ProtocolVersion::v6 : pdu::ProtocolVersion::v7,
-                 .exercise_id = network.exercise_id,
-                 .send_policy = network.send_policy,
-                 .time_reference = time_reference});
+  return dis::Announcer(entities, {.protocol_version = network.protocol_version(),
+                                   .exercise_id = network.exercise_id,
+                                   .send_policy = network.send_policy,
+                                   .time_reference = time_reference});
 }
 
 }  // namespace disnode::node

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <type_traits>
 #include <variant>
 
 #include "config/text.hpp"
@@ -37,6 +39,23 @@ dis::DrErrorStats combined(dis::DrErrorStats a, const dis::DrErrorStats& b) {
   a.sum_sq_orientation_rad2 += b.sum_sq_orientation_rad2;
   a.max_orientation_rad = std::max(a.max_orientation_rad, b.max_orientation_rad);
   return a;
+}
+
+// The Acknowledge flag of the requests a node answers (simulation management's), none for the
+// other PDUs.
+template <class Pdu>
+constexpr std::optional<pdu::AcknowledgeFlag> acknowledge_flag() {
+  if constexpr (std::is_same_v<Pdu, pdu::StopFreeze>) {
+    return pdu::AcknowledgeFlag::stop_freeze;
+  } else if constexpr (std::is_same_v<Pdu, pdu::StartResume>) {
+    return pdu::AcknowledgeFlag::start_resume;
+  } else if constexpr (std::is_same_v<Pdu, pdu::CreateEntity>) {
+    return pdu::AcknowledgeFlag::create_entity;
+  } else if constexpr (std::is_same_v<Pdu, pdu::RemoveEntity>) {
+    return pdu::AcknowledgeFlag::remove_entity;
+  } else {
+    return std::nullopt;
+  }
 }
 
 }  // namespace
@@ -294,59 +313,63 @@ void Node::receive(const Datagram& datagram, double unix_s) {
 }
 
 void Node::obey(const Datagram& datagram, double unix_s) {
-  const auto addressed = [&](const pdu::EntityId& receiving) {
-    return pdu::addresses_application(receiving, network_.site, network_.application);
-  };
-  const std::string from = datagram.source.address().to_string();
-  if (const auto* stop = std::get_if<pdu::StopFreeze>(&management_)) {
-    if (!addressed(stop->receiving_id)) return;
-    ++counters_.management_requests;
-    const std::string asker = dis::application_text(stop->originating_id);
-    if (stop->reason == pdu::StopFreezeReason::termination) {
-      if (!freeze_.stopped_by) {
-        freeze_.stopped_by = "termination by " + asker;
-        spdlog::info("stop (termination) from {} ({}): ending the run", asker, from);
-        if (logs_) logs_->event(unix_s, EventKind::stopped, stop->originating_id, 0);
-      }
-    } else {
-      if (!freeze_.frozen) {
-        spdlog::info("freeze ({}) from {} ({}): the aircraft stop{}{}",
-                     pdu::to_string(stop->reason), asker, from,
-                     pdu::has(stop->frozen_behavior, pdu::FrozenBehavior::transmit_updates)
-                         ? ", still heard"
-                         : "",
-                     pdu::has(stop->frozen_behavior, pdu::FrozenBehavior::process_updates)
-                         ? ", still listening"
-                         : "");
-        if (logs_) logs_->event(unix_s, EventKind::frozen, stop->originating_id, 0);
-      }
-      freeze(stop->frozen_behavior, unix_s);
+  std::visit(
+      [&]<class Pdu>(const Pdu& request) {
+        constexpr std::optional<pdu::AcknowledgeFlag> flag = acknowledge_flag<Pdu>();
+        if constexpr (flag.has_value()) {
+          if (!pdu::addresses_application(request.receiving_id, network_.site,
+                                          network_.application)) {
+            return;
+          }
+          ++counters_.management_requests;
+          // Create/Remove Entity: a node flies the aircraft of its exercise file, no others
+          pdu::ResponseFlag response = pdu::ResponseFlag::unable_to_comply;
+          const std::string from = datagram.source.address().to_string();
+          if constexpr (std::is_same_v<Pdu, pdu::StopFreeze>) {
+            response = stop_or_freeze(request, from, unix_s);
+          } else if constexpr (std::is_same_v<Pdu, pdu::StartResume>) {
+            response = start_or_resume(request, from, unix_s);
+          }
+          acknowledge(request.header, request.originating_id, *flag, response, request.request_id,
+                      unix_s);
+        }
+      },
+      management_);
+}
+
+pdu::ResponseFlag Node::stop_or_freeze(const pdu::StopFreeze& stop, const std::string& from,
+                                       double unix_s) {
+  const std::string asker = dis::application_text(stop.originating_id);
+  if (stop.reason == pdu::StopFreezeReason::termination) {
+    if (!freeze_.stopped_by) {
+      freeze_.stopped_by = "termination by " + asker;
+      spdlog::info("stop (termination) from {} ({}): ending the run", asker, from);
+      if (logs_) logs_->event(unix_s, EventKind::stopped, stop.originating_id, 0);
     }
-    acknowledge(stop->header, stop->originating_id, pdu::AcknowledgeFlag::stop_freeze,
-                pdu::ResponseFlag::able_to_comply, stop->request_id, unix_s);
-  } else if (const auto* start = std::get_if<pdu::StartResume>(&management_)) {
-    if (!addressed(start->receiving_id)) return;
-    ++counters_.management_requests;
-    if (freeze_.frozen) {
-      spdlog::info("resume from {} ({}) after {:.1f} s frozen",
-                   dis::application_text(start->originating_id), from,
-                   unix_s - freeze_.since_unix_s);
-      if (logs_) logs_->event(unix_s, EventKind::resumed, start->originating_id, 0);
-      resume(unix_s);
-    }
-    acknowledge(start->header, start->originating_id, pdu::AcknowledgeFlag::start_resume,
-                pdu::ResponseFlag::able_to_comply, start->request_id, unix_s);
-  } else if (const auto* create = std::get_if<pdu::CreateEntity>(&management_)) {
-    if (!addressed(create->receiving_id)) return;
-    ++counters_.management_requests;
-    acknowledge(create->header, create->originating_id, pdu::AcknowledgeFlag::create_entity,
-                pdu::ResponseFlag::unable_to_comply, create->request_id, unix_s);
-  } else if (const auto* remove = std::get_if<pdu::RemoveEntity>(&management_)) {
-    if (!addressed(remove->receiving_id)) return;
-    ++counters_.management_requests;
-    acknowledge(remove->header, remove->originating_id, pdu::AcknowledgeFlag::remove_entity,
-                pdu::ResponseFlag::unable_to_comply, remove->request_id, unix_s);
+    return pdu::ResponseFlag::able_to_comply;
   }
+  if (!freeze_.frozen) {
+    spdlog::info(
+        "freeze ({}) from {} ({}): the aircraft stop{}{}", pdu::to_string(stop.reason), asker, from,
+        pdu::has(stop.frozen_behavior, pdu::FrozenBehavior::transmit_updates) ? ", still heard"
+                                                                              : "",
+        pdu::has(stop.frozen_behavior, pdu::FrozenBehavior::process_updates) ? ", still listening"
+                                                                             : "");
+    if (logs_) logs_->event(unix_s, EventKind::frozen, stop.originating_id, 0);
+  }
+  freeze(stop.frozen_behavior, unix_s);
+  return pdu::ResponseFlag::able_to_comply;
+}
+
+pdu::ResponseFlag Node::start_or_resume(const pdu::StartResume& start, const std::string& from,
+                                        double unix_s) {
+  if (freeze_.frozen) {
+    spdlog::info("resume from {} ({}) after {:.1f} s frozen",
+                 dis::application_text(start.originating_id), from, unix_s - freeze_.since_unix_s);
+    if (logs_) logs_->event(unix_s, EventKind::resumed, start.originating_id, 0);
+    resume(unix_s);
+  }
+  return pdu::ResponseFlag::able_to_comply;
 }
 
 void Node::freeze(pdu::FrozenBehavior behavior, double unix_s) {

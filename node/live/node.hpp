@@ -142,8 +142,14 @@ class Node : public SeatLink {
 
  private:
   void receive(const Datagram& datagram, double unix_s);
-  // a simulation management PDU of this exercise (already decoded into management_)
+  // a simulation management PDU of this exercise (already decoded into management_): carried
+  // out and acknowledged if it is addressed to this node
   void obey(const Datagram& datagram, double unix_s);
+  // a Stop/Freeze or Start/Resume carried out, from the address `from`; the answer
+  pdu::ResponseFlag stop_or_freeze(const pdu::StopFreeze& stop, const std::string& from,
+                                   double unix_s);
+  pdu::ResponseFlag start_or_resume(const pdu::StartResume& start, const std::string& from,
+                                    double unix_s);
   void freeze(pdu::FrozenBehavior behavior, double unix_s);
   void resume(double unix_s);
   // the announcer's PDUs and the views marked frozen, or no longer

@@ -64,12 +64,6 @@ std::string id_text(const pdu::EntityId& id) {
          std::to_string(id.entity);
 }
 
-// "site:application" of a simulation management address; "all" for 0xFFFF in both
-std::string application_id_text(const pdu::EntityId& id) {
-  if (id.site == pdu::kAllIdNumbers && id.application == pdu::kAllIdNumbers) return "all";
-  return dis::application_text(id);
-}
-
 std::string event_text(const pdu::EventId& e) {
   return std::to_string(e.site) + ":" + std::to_string(e.application) + ":" +
          std::to_string(e.event_number);
@@ -167,10 +161,10 @@ struct Describe {
 
   static Described request(const pdu::EntityId& from, const pdu::EntityId& to,
                            std::uint32_t request_id, const std::string& more) {
-    return {application_id_text(from) + " -> " + application_id_text(to) + more + " request " +
+    return {dis::application_text(from) + " -> " + dis::application_text(to) + more + " request " +
                 std::to_string(request_id),
-            {{"from", application_id_text(from)},
-             {"to", application_id_text(to)},
+            {{"from", dis::application_text(from)},
+             {"to", dis::application_text(to)},
              {"request_id", request_id}}};
   }
   static std::string fixed(double value, int decimals) {

@@ -24,7 +24,8 @@ constexpr const char* kActionNames[] = {"start", "freeze", "resume", "stop"};
 
 // What one application said, or that it was heard and has not answered (yet).
 struct Answer {
-  std::optional<pdu::ResponseFlag> response;
+  pdu::EntityId address;  // site:application:0
+  std::optional<pdu::ResponseFlag> response = std::nullopt;
   double after_s = 0;  // from the first request to the acknowledgement
 };
 
@@ -33,8 +34,7 @@ pdu::Pdu request_of(const ManageOptions& o, const config::NetworkSettings& netwo
                     const pdu::EntityId& me, const pdu::EntityId& to, std::uint32_t request_id,
                     double unix_s) {
   pdu::PduHeader header;
-  header.protocol_version =
-      network.dis_version == 6 ? pdu::ProtocolVersion::v6 : pdu::ProtocolVersion::v7;
+  header.protocol_version = network.protocol_version();
   header.exercise_id = network.exercise_id;
   header.timestamp = pdu::encode_timestamp(unix_s, pdu::TimeReference::absolute);
   if (o.action == ManageAction::start || o.action == ManageAction::resume) {
@@ -60,15 +60,7 @@ pdu::Pdu request_of(const ManageOptions& o, const config::NetworkSettings& netwo
 }
 
 std::string response_text(const std::optional<pdu::ResponseFlag>& response) {
-  if (!response) return "never answered";
-  switch (*response) {
-    case pdu::ResponseFlag::able_to_comply:
-      return "acknowledged: able to comply";
-    case pdu::ResponseFlag::unable_to_comply:
-      return "acknowledged: unable to comply";
-    default:
-      return "acknowledged: " + std::string(pdu::to_string(*response));
-  }
+  return response ? "acknowledged: " + std::string(pdu::to_string(*response)) : "never answered";
 }
 
 }  // namespace
@@ -98,13 +90,10 @@ int manage(const ManageOptions& options) {
                         : pdu::AcknowledgeFlag::stop_freeze;
 
   // who is awaited: those named, or every application heard or answering
-  std::map<std::uint64_t, Answer> answers;
-  std::map<std::uint64_t, pdu::EntityId> addresses;
+  std::map<std::uint64_t, Answer> answers;  // by entity_key of the address
   const auto await = [&](const pdu::EntityId& address) {
     const pdu::EntityId a = pdu::simulation_address(address.site, address.application);
-    if (a == me) return;
-    addresses.emplace(pdu::entity_key(a), a);
-    answers.try_emplace(pdu::entity_key(a));
+    if (a != me) answers.try_emplace(pdu::entity_key(a), Answer{.address = a});
   };
   for (const pdu::EntityId& to : options.to) await(to);
 
@@ -120,7 +109,7 @@ int manage(const ManageOptions& options) {
       return;
     }
     for (const auto& [key, answer] : answers) {
-      if (!answer.response) send_to(addresses.at(key));
+      if (!answer.response) send_to(answer.address);
     }
   };
   const auto all_answered = [&] {
@@ -178,9 +167,8 @@ int manage(const ManageOptions& options) {
 
   int complied = 0;
   for (const auto& [key, answer] : answers) {
-    const pdu::EntityId& a = addresses.at(key);
     if (answer.response == pdu::ResponseFlag::able_to_comply) ++complied;
-    std::printf("  %-12s %s", dis::application_text(a).c_str(),
+    std::printf("  %-12s %s", dis::application_text(answer.address).c_str(),
                 response_text(answer.response).c_str());
     if (answer.response) std::printf(" (%.2f s)", answer.after_s);
     std::printf("\n");
