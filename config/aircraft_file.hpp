@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "config/parse_error.hpp"
+#include "config/weapons.hpp"
 #include "dynamics/aircraft.hpp"
 #include "pdu/entity_type.hpp"
 
@@ -26,6 +27,7 @@ inline constexpr pdu::EntityType kDefaultEntityType{.kind = 1, .domain = 2};
 struct Specification {
   dyn::AircraftSpec spec;
   pdu::EntityType entity_type = kDefaultEntityType;
+  Weapons weapons;  // from the /gun/ and /missile/ lines; none without them
   std::string name;         // the type line's label less "type aircraft" ("A4"); else "type N"
   SourceLocation location;  // its type line
 };

@@ -11,6 +11,7 @@ namespace {
 
 constexpr std::array<std::string_view, 5> kColumns = {"t", "elevator", "aileron", "rudder",
                                                       "throttle"};
+constexpr std::string_view kFireColumn = "fire";  // optional, last
 constexpr std::uint8_t kAllFromBefore = 0b1111;
 constexpr std::string_view kTrim = "trim";
 
@@ -34,14 +35,19 @@ auto& control(C& controls, std::size_t column) {
 ControlSchedule parse_controls(std::string_view text, const std::filesystem::path& path) {
   LineReader lines(text);
 
-  // the header names the columns in this order
+  // the header names the columns in this order, `fire` after them or not at all
   const auto header = lines.next();
   const std::string expected_header = join({kColumns.begin(), kColumns.end()}, ",");
   if (!header) throw ParseError({path, 0}, "expected the header line " + expected_header);
-  const auto names = split_at(header->text, ',');
+  auto names = split_at(header->text, ',');
+  const bool has_fire = names.size() == kColumns.size() + 1 && names.back() == kFireColumn;
+  if (has_fire) names.pop_back();
   if (!std::equal(names.begin(), names.end(), kColumns.begin(), kColumns.end())) {
-    fail_expected({path, header->number}, "header", expected_header, in_quotes(header->text));
+    fail_expected({path, header->number}, "header",
+                  expected_header + " (and ," + std::string(kFireColumn) + " or not)",
+                  in_quotes(header->text));
   }
+  const std::size_t columns = kColumns.size() + (has_fire ? 1 : 0);
 
   // rows: a time, then four cells that may be empty
   std::vector<ControlSchedule::Step> steps;
@@ -50,8 +56,8 @@ ControlSchedule parse_controls(std::string_view text, const std::filesystem::pat
   while (const auto line = lines.next()) {
     const SourceLocation where{path, line->number};
     const auto cells = split_at(line->text, ',');
-    if (cells.size() != kColumns.size()) {
-      fail_expected(where, "row", std::to_string(kColumns.size()) + " comma-separated cells",
+    if (cells.size() != columns) {
+      fail_expected(where, "row", std::to_string(columns) + " comma-separated cells",
                     std::to_string(cells.size()));
     }
 
@@ -81,6 +87,13 @@ ControlSchedule parse_controls(std::string_view text, const std::filesystem::pat
       }
       control(step.controls, column) = *value;
       step.from_before &= static_cast<std::uint8_t>(~bit);
+    }
+
+    // a weapon fired once, or nothing
+    step.fire.reset();
+    if (has_fire && !cells.back().empty()) {
+      step.fire = parse_weapon(cells.back());
+      if (!step.fire) fail_expected(where, kFireColumn, "gun, missile or nothing", in_quotes(cells.back()));
     }
     steps.push_back(step);
   }

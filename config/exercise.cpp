@@ -73,6 +73,8 @@ class TableReader {
   }
   std::optional<std::vector<Text>> strings(std::string_view key);
   std::optional<TableReader> table(std::string_view key);
+  // An array of tables (inline or not), each read by its own reader.
+  std::optional<std::vector<TableReader>> tables(std::string_view key);
   // A number in range, or a non-empty list of them (an axis of a sweep).
   std::optional<std::vector<double>> numbers(std::string_view key, const Range& range);
 
@@ -207,6 +209,18 @@ std::optional<TableReader> TableReader::table(std::string_view key) {
   const auto* table = node->as_table();
   if (table == nullptr) fail_value(key, "a table");
   return TableReader(*table, path_of(key), file_);
+}
+
+std::optional<std::vector<TableReader>> TableReader::tables(std::string_view key) {
+  const toml::node* node = get(key);
+  if (node == nullptr) return std::nullopt;
+  const auto* array = node->as_array();
+  if (array == nullptr || !array->is_array_of_tables()) fail_value(key, "an array of tables");
+  std::vector<TableReader> tables;
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    tables.emplace_back(*array->get(i)->as_table(), element_path(key, i), file_);
+  }
+  return tables;
 }
 
 std::optional<std::vector<double>> TableReader::numbers(std::string_view key, const Range& range) {
@@ -489,6 +503,25 @@ void read_aircraft(TableReader& table, Context& context) {
     setup->marking = std::move(*marking);
   }
   pending.dr_algorithm = read_dr_algorithm(table);
+
+  // what it fires, when, at whom
+  if (auto orders = table.tables("fire")) {
+    for (TableReader& order : *orders) {
+      FireOrder o;
+      const auto t = order.number("t_s", at_least(0));
+      if (!t) order.fail_value("t_s", "a time >= 0 (s from the start)");
+      o.t_s = *t;
+      const auto word = order.string("weapon");
+      const std::optional<Weapon> weapon = word ? parse_weapon(*word) : std::nullopt;
+      if (!weapon) order.fail_value("weapon", "\"gun\" or \"missile\"");
+      o.weapon = *weapon;
+      o.target = order.string("target").value_or("");
+      order.finish();
+      setup->fire.push_back(std::move(o));
+    }
+    std::sort(setup->fire.begin(), setup->fire.end(),
+              [](const FireOrder& a, const FireOrder& b) { return a.t_s < b.t_s; });
+  }
 }
 
 // [sweep]: the axes of a network-load experiment; thresholds default to [network]'s

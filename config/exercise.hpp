@@ -51,6 +51,13 @@ struct NetworkSettings {
 };
 
 // One aircraft this node flies: how it starts and what it announces.
+// One shot an aircraft takes at a given time: what the exercise file's `fire` list says.
+struct FireOrder {
+  double t_s = 0;  // from the start
+  Weapon weapon = Weapon::missile;
+  std::string target;  // the call sign (marking) aimed at; empty: the seeker's choice
+};
+
 struct AircraftSetup {
   dyn::InitialState initial;
   std::filesystem::path controls_path;  // piloted: the controls CSV; empty if none
@@ -58,6 +65,7 @@ struct AircraftSetup {
   std::uint8_t force_id = 1;            // DIS force: 0 other, 1 friendly, 2 opposing, 3 neutral
   std::string marking;                  // call sign, at most 11 ASCII characters
   dyn::DrAlgorithm dr_algorithm = dyn::DrAlgorithm::rvb;  // from [network] unless set
+  std::vector<FireOrder> fire;                           // in time order
 };
 
 // A loaded exercise, in SI units and the NED frame of `origin`.

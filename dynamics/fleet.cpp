@@ -13,6 +13,14 @@ namespace disnode::dyn {
 
 Fleet::Fleet(FleetOptions options) : options_(options) {}
 
+auto Fleet::kept_in_order() const {
+  return [this](std::size_t x, std::size_t y) {
+    const Aircraft &ax = aircraft_[x], &ay = aircraft_[y];
+    return ax.airframe != ay.airframe ? ax.airframe < ay.airframe : ax.method < ay.method;
+  };
+}
+
+
 std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
                        OrientationMethod method) {
   Aircraft a;
@@ -48,18 +56,31 @@ std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
   a.inputs = frame_inputs(airframe, a.controls, -a.state.position_ned_m[2]);
 
   // aircraft of one airframe share it, and sit together in order_
-  const auto known = std::find(airframes_.begin(), airframes_.end(), airframe);
-  a.airframe = static_cast<std::size_t>(known - airframes_.begin());
-  if (known == airframes_.end()) airframes_.push_back(airframe);
+  a.airframe = airframe_index(airframe);
   const std::size_t index = aircraft_.size();
   aircraft_.push_back(a);
-  const auto after =
-      std::upper_bound(order_.begin(), order_.end(), index, [this](std::size_t x, std::size_t y) {
-        const Aircraft &ax = aircraft_[x], &ay = aircraft_[y];
-        return ax.airframe != ay.airframe ? ax.airframe < ay.airframe : ax.method < ay.method;
-      });
-  order_.insert(after, index);
+  order_.insert(std::upper_bound(order_.begin(), order_.end(), index, kept_in_order()), index);
   return index;
+}
+
+std::size_t Fleet::airframe_index(const Airframe& airframe) {
+  const auto index = static_cast<std::size_t>(
+      std::find(airframes_.begin(), airframes_.end(), airframe) - airframes_.begin());
+  if (index == airframes_.size()) airframes_.push_back(airframe);
+  return index;
+}
+
+void Fleet::disable(std::size_t i, const Controls& held) {
+  Aircraft& a = aircraft_[i];
+  Airframe free = airframes_[a.airframe];
+  free.scripted = false;
+  a.airframe = airframe_index(free);
+  std::stable_sort(order_.begin(), order_.end(), kept_in_order());
+  a.state.rpm = 0;
+  a.controls = {std::clamp(held.elevator, -1.0, 1.0), std::clamp(held.aileron, -1.0, 1.0),
+                std::clamp(held.rudder, -1.0, 1.0), 0.0};
+  a.inputs = frame_inputs(airframes_[a.airframe], a.controls, -a.state.position_ned_m[2]);
+  a.disabled = true;
 }
 
 void Fleet::set_controls(std::size_t i, const Controls& controls) {
@@ -68,6 +89,7 @@ void Fleet::set_controls(std::size_t i, const Controls& controls) {
     throw InputError("aircraft " + std::to_string(aircraft_[i].id) + ": controls must be finite");
   }
   Aircraft& a = aircraft_[i];
+  if (a.disabled) return;
   a.controls = {std::clamp(controls.elevator, -1.0, 1.0), std::clamp(controls.aileron, -1.0, 1.0),
                 std::clamp(controls.rudder, -1.0, 1.0), std::clamp(controls.throttle, 0.0, 1.0)};
   dyn::set_controls(airframes_[a.airframe], a.controls, a.inputs);

@@ -98,6 +98,12 @@ class Fleet {
   // ignore them. Throws InputError for a non-finite value.
   void set_controls(std::size_t i, const Controls& controls);
 
+  // From now on aircraft i flies the flight model, a scripted one too (from the state it is
+  // in), with its engine dead and its surfaces held at `held`'s stick and pedals; set_controls
+  // no longer moves it. What becomes of a destroyed aircraft: it falls.
+  void disable(std::size_t i, const Controls& held);
+  bool disabled(std::size_t i) const { return aircraft_[i].disabled; }
+
   // The controls of aircraft i; right after add() a piloted aircraft's trimmed controls.
   const Controls& controls(std::size_t i) const { return aircraft_[i].controls; }
 
@@ -133,7 +139,12 @@ class Fleet {
     State state;
     const char* freeze_reason = nullptr;
     GroundContact ground;
+    bool disabled = false;
   };
+  // the index of this airframe in airframes_, added if new
+  std::size_t airframe_index(const Airframe& airframe);
+  // the order of order_: by airframe, then method
+  auto kept_in_order() const;
   // refreshes the air of a and returns its sub-steps for this frame
   int prepare_frame(Aircraft& a) const;
   // marks a frozen: its next step would have been non-finite

@@ -7,6 +7,7 @@
 #   tools/  the offline tools: fly, workbench, plot, inspect, record, replay, report
 #   cli/    the command line (the disnode program) and `disnode run`'s wiring
 #   dis/    the DIS glue: send policy and dead-reckoned entity table (no sockets, no logging)
+#   battle/ weapons, collisions and damage by the DIS rule (pure logic over dis's tables)
 # Each library links only what it uses; io and net know no other room, live builds on them, and
 # web, sweep and tools on live. Only cli knows all.
 
@@ -37,6 +38,7 @@ endfunction()
 add_subdirectory(dis)
 add_subdirectory(io)
 add_subdirectory(net)
+add_subdirectory(battle)
 add_subdirectory(live)
 add_subdirectory(web)
 add_subdirectory(tools)
@@ -51,11 +53,11 @@ target_link_libraries(disnode_node INTERFACE disnode_live)
 set_target_properties(disnode_node PROPERTIES EXPORT_NAME node)
 target_include_directories(disnode_node INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/disnode>)
-foreach(room io net live)
+foreach(room io net battle live)
   set_target_properties(disnode_${room} PROPERTIES EXPORT_NAME node_${room})
   install(DIRECTORY ${room}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/disnode/node/${room}
           FILES_MATCHING PATTERN "*.hpp")
 endforeach()
-install(TARGETS disnode_node disnode_io disnode_net disnode_live EXPORT disnode-node-targets
+install(TARGETS disnode_node disnode_io disnode_net disnode_battle disnode_live EXPORT disnode-node-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT disnode-node-targets NAMESPACE disnode:: DESTINATION ${DISNODE_CMAKE_DIR})

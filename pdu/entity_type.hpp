@@ -8,6 +8,10 @@
 
 namespace disnode::pdu {
 
+// Entity kinds (SISO-REF-010): a platform (an aircraft: domain 2, air) and a munition.
+inline constexpr std::uint8_t kPlatformKind = 1, kMunitionKind = 2;
+inline constexpr std::uint8_t kAirDomain = 2;
+
 struct EntityType {
   std::uint8_t kind = 0;
   std::uint8_t domain = 0;

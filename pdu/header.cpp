@@ -116,4 +116,15 @@ DecodeResult check_frame(std::span<const std::byte> datagram, PduType type, std:
 }
 
 }  // namespace wire
+std::string to_string(const EntityId& id) {
+  if (id == kAllEntities) return "all";
+  return std::to_string(id.site) + ":" + std::to_string(id.application) + ":" +
+         std::to_string(id.entity);
+}
+
+std::string to_string(const EventId& event) {
+  return std::to_string(event.site) + ":" + std::to_string(event.application) + ":" +
+         std::to_string(event.event_number);
+}
+
 }  // namespace disnode::pdu

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace disnode::pdu {
@@ -138,6 +139,11 @@ struct EventId {
 
   friend bool operator==(const EventId&, const EventId&) = default;
 };
+
+// "site:application:entity" and "site:application:number", for logs and reports; "all" for
+// kAllEntities.
+std::string to_string(const EntityId& id);
+std::string to_string(const EventId& event);
 
 using Vec3f = std::array<float, 3>;
 using Vec3d = std::array<double, 3>;

@@ -18,8 +18,9 @@
 
 namespace disnode::render {
 
-// Which low-poly mesh draws an entity; the caller picks it from the aircraft type.
-enum class Shape { small_jet, light_propeller, large_jet, generic };
+// Which low-poly mesh draws an entity; the caller picks it from the entity type (a missile for
+// any munition, kind 2).
+enum class Shape { small_jet, light_propeller, large_jet, generic, missile };
 
 // DIS force IDs: the colour an aircraft is painted.
 enum ForceId : std::uint8_t {
@@ -38,6 +39,26 @@ struct EntitySnapshot {
   Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();                  // centre of gravity
   Eigen::Quaterniond attitude_body_to_ned = Eigen::Quaterniond::Identity();  // unit
   std::vector<Eigen::Vector3d> trail_ned_m = {};  // past positions, oldest first; empty: none
+  // DIS appearance: damage 0 none, 1 slight, 2 moderate, 3 destroyed; smoking and flaming
+  // draw a plume behind it
+  std::uint8_t damage = 0;
+  bool smoking = false, flaming = false;
+};
+
+// A detonation as it should be drawn: a short-lived fireball that grows and fades.
+struct ExplosionSnapshot {
+  Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();
+  double age_s = 0;       // since the detonation, 0 .. kExplosionLifetime_s
+  double radius_m = 10;   // at its largest
+};
+
+// How long an explosion is drawn, s.
+inline constexpr double kExplosionLifetime_s = 2.0;
+
+// One gun round in flight, drawn as a short bright streak from `tail` to `head`.
+struct TracerSnapshot {
+  Eigen::Vector3d head_ned_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tail_ned_m = Eigen::Vector3d::Zero();
 };
 
 // The four camera placements.
@@ -93,6 +114,9 @@ struct HudValues {
   double airspeed_mps = 0;
   double altitude_m = 0;     // above the ground (-z)
   double load_factor_g = 1;  // normal load factor, 1 in level flight
+  // its weapons left (none carried: nullopt) and its damage (0 none .. 3 destroyed)
+  std::optional<int> gun_rounds = {}, missiles = {};
+  std::uint8_t damage = 0;
 };
 
 // Everything one frame needs.
@@ -100,6 +124,8 @@ struct WorldSnapshot {
   double time_s = 0;    // simulated time, shown in a corner of every view
   bool frozen = false;  // the exercise is frozen (simulation management): FROZEN beside the time
   std::vector<EntitySnapshot> entities = {};
+  std::vector<ExplosionSnapshot> explosions = {};
+  std::vector<TracerSnapshot> tracers = {};
   CameraSpec camera = {};
   HudValues hud = {};
 };

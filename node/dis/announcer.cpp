@@ -48,9 +48,10 @@ std::span<const std::byte> Announcer::deactivate(std::size_t i, const dyn::Entit
   return encode(i, dyn::kinematics_for_pdu(truth, schedulers_[i].policy().algorithm), truth.time_s);
 }
 
-std::span<const std::byte> Announcer::destroy(std::size_t i, const dyn::EntityTruth& truth) {
-  outgoing_[i].appearance =
-      (outgoing_[i].appearance & ~kAppearanceDamageMask) | kAppearanceDestroyed;
+std::span<const std::byte> Announcer::set_appearance(std::size_t i, std::uint32_t mask,
+                                                     std::uint32_t bits,
+                                                     const dyn::EntityTruth& truth) {
+  outgoing_[i].appearance = (outgoing_[i].appearance & ~mask) | (bits & mask);
   return encode(i, dyn::kinematics_for_pdu(truth, schedulers_[i].policy().algorithm), truth.time_s);
 }
 

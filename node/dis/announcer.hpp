@@ -50,9 +50,11 @@ class Announcer {
   // The encoded last PDU of aircraft i, its appearance marked deactivated.
   std::span<const std::byte> deactivate(std::size_t i, const dyn::EntityTruth& truth);
 
-  // The encoded PDU of aircraft i at this truth with its appearance marked destroyed (damage
-  // bits 3-4 = 3), for right away: it crashed. Every later PDU of it stays marked.
-  std::span<const std::byte> destroy(std::size_t i, const dyn::EntityTruth& truth);
+  // The encoded PDU of aircraft i at this truth with its appearance bits under `mask` set to
+  // `bits`, for right away (it was hit, or crashed: peers should see it at once). Every later
+  // PDU of it keeps them.
+  std::span<const std::byte> set_appearance(std::size_t i, std::uint32_t mask, std::uint32_t bits,
+                                            const dyn::EntityTruth& truth);
 
   // Marks every later PDU frozen (appearance bit 21) or no longer.
   void set_frozen(bool frozen);

@@ -17,6 +17,7 @@ void EntityTable::take(RemoteEntity& e, const pdu::EntityState& pdu,
   e.entity_type = pdu.entity_type;
   e.force_id = pdu.force_id;
   e.marking = pdu.marking;
+  e.appearance = pdu.appearance;
   e.timestamp = pdu.header.timestamp;
   e.last_heard_unix_s = frame_unix_s;
   e.across_freeze = false;

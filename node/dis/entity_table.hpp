@@ -59,7 +59,8 @@ struct RemoteEntity {
   pdu::EntityType entity_type;
   std::uint8_t force_id = 0;
   pdu::Marking marking;
-  std::uint32_t timestamp = 0;  // of the PDU held
+  std::uint32_t appearance = 0;  // of the PDU held: damage, smoke, flaming, frozen
+  std::uint32_t timestamp = 0;   // of the PDU held
   std::uint64_t pdus = 0;       // PDUs taken
   dyn::DrKinematics report;     // what the PDU held reports
   DrErrorStats error;

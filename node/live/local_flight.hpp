@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -91,6 +92,22 @@ class LocalFlight {
   // The controls aircraft i was trimmed with.
   const dyn::Controls& trim_controls(std::size_t i) const { return trim_controls_[i]; }
 
+  // Calls shoot(i, weapon, target) for each shot that aircraft i's controls file (its `fire`
+  // column) or the exercise file (its `fire` list, which may name a target's call sign) asks
+  // for after after_s, up to and including upto_s (fleet time, s).
+  template <typename Shoot>
+  void shots_between(double after_s, double upto_s, Shoot&& shoot) const {
+    for (std::size_t i = 0; i < setups_.size(); ++i) {
+      if (schedules_[i]) {
+        schedules_[i]->fires_between(after_s, upto_s,
+                                     [&](config::Weapon weapon) { shoot(i, weapon, ""); });
+      }
+      for (const config::FireOrder& order : setups_[i].fire) {
+        if (order.t_s > after_s && order.t_s <= upto_s) shoot(i, order.weapon, order.target);
+      }
+    }
+  }
+
   // The first time aircraft i's snapshot leaves the model's envelope, what is outside it
   // (dyn::outside_envelope); an empty text otherwise and at every later call: one warning per
   // aircraft.
@@ -105,6 +122,7 @@ class LocalFlight {
   const dyn::Fleet& fleet() const { return fleet_; }
   // The setup of aircraft i, in the fleet's order.
   const config::AircraftSetup& setup(std::size_t i) const { return setups_[i]; }
+  std::span<const config::AircraftSetup> setups() const { return setups_; }
   const config::Specification& specification(std::size_t i) const { return *specs_[i]; }
 
  private:

@@ -24,6 +24,10 @@ namespace disnode::node {
 
 namespace {
 
+// What a destroyed aircraft's surfaces are left at: the stick a little to the right, so that
+// it rolls off into a spiral as it falls.
+constexpr dyn::Controls kWreckControls{.elevator = 0, .aileron = 0.3, .rudder = 0, .throttle = 0};
+
 config::NetworkSettings with_overrides(config::NetworkSettings n, const NodeOptions& o) {
   // the parser and the command line check their ranges
   if (o.site) n.site = *o.site;
@@ -71,7 +75,13 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
       transport_(io, network_.transport),
       table_(dis::EntityTableSettings{.entity_limit = network_.entity_limit,
                                       .frame_step_s = frame_step_s_,
-                                      .timeout_s = 2.4 * network_.send_policy.heartbeat_s}) {
+                                      .timeout_s = 2.4 * network_.send_policy.heartbeat_s}),
+      battle_(exercise, flight_.setups(), plane_,
+              {.site = network_.site,
+               .application = network_.application,
+               .protocol_version = network_.protocol_version(),
+               .exercise_id = network_.exercise_id,
+               .send_policy = network_.send_policy}) {
   if (network_.send_policy.heartbeat_s <= 0) {
     throw UsageError(
         "network.heartbeat_s: a node needs a heartbeat (peers time entities out "
@@ -99,7 +109,9 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
 
 void Node::frame(double unix_s, std::uint64_t frames) {
   // local aircraft: through the frames skipped, if any, then on to this one, each step taking
-  // the controls of the time it starts at
+  // the controls of the time it starts at; the shots of the time flown (on the first frame,
+  // those of its time and before)
+  const double before_s = started_ ? flight_.fleet().time_s() : -1;
   if (!started_) {
     start_unix_s_ = unix_s;
     started_ = true;
@@ -114,6 +126,12 @@ void Node::frame(double unix_s, std::uint64_t frames) {
     }
   }
   const double sim_t_s = flight_.fleet().time_s();
+  if (!freeze_.frozen) {
+    flight_.shots_between(before_s, sim_t_s,
+                          [&](std::size_t i, config::Weapon weapon, std::string_view target) {
+                            battle_.fire(i, weapon, std::string(target));
+                          });
+  }
   note_ground_contacts(unix_s);
 
   // remote entities: dead reckoning to this frame; the silent ones go (frozen, they stay put)
@@ -122,8 +140,15 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   }
   table_unix_s_ = unix_s;
 
-  // what the network brought since the last look
+  // what the network brought since the last look, then the battle's frame: shots, missiles,
+  // rounds arriving, collisions (frozen, nothing moves)
+  place_own();
   take_waiting();
+  if (!freeze_.frozen) {
+    battle_.frame(unix_s, frame_step_s_ * static_cast<double>(frames), own_, table_.entities(),
+                  outbox_, reports_);
+  }
+  carry_out(unix_s);
 
   // local aircraft: tell the others what changed; frozen, they are still (no velocity, no
   // turn), and heard only if the freeze says to transmit
@@ -152,7 +177,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   // the picture, when one is due; the drawing thread skips it if still busy
   if (render_ && sim_t_s >= next_render_s_) {
     next_render_s_ += render_period_s_;
-    render_->offer(world_view_->update(sim_t_s, flight_, &table_, plane_));
+    render_->offer(world_view_->update(sim_t_s, flight_, &table_, plane_, &battle_, unix_s));
   }
 
   // remote entities as this node draws them, and the frame's rows off to the log writer
@@ -177,7 +202,10 @@ void Node::note_ground_contacts(double unix_s) {
                  crashed ? "frozen where it hit, announced destroyed" : "stopped there");
     if (logs_) logs_->event(unix_s, crashed ? EventKind::crashed : EventKind::landed, id, 0);
     if (crashed) {
-      send(i, announcer_.destroy(i, dis::ecef_truth(fleet.snapshot(i), plane_, unix_s)), unix_s);
+      send(i,
+           announcer_.set_appearance(i, dis::kAppearanceDamageMask, dis::kAppearanceDestroyed,
+                                     dis::ecef_truth(fleet.snapshot(i), plane_, unix_s)),
+           unix_s);
     }
   }
 }
@@ -202,15 +230,29 @@ void Node::receive(const Datagram& datagram, double unix_s) {
   pdu::DecodeResult result = pdu::decode_entity_state(datagram.bytes, incoming_);
   const pdu::EntityId& id = incoming_.entity_id;
 
-  // simulation management of this exercise: obeyed whatever the freeze
+  // simulation management of this exercise: obeyed whatever the freeze; fire, detonation and
+  // collision: the battle's, unless frozen without processing
   if (result.status == pdu::DecodeStatus::other_pdu_type &&
-      incoming_.header.exercise_id == network_.exercise_id &&
-      incoming_.header.protocol_family ==
-          static_cast<std::uint8_t>(pdu::ProtocolFamily::simulation_management)) {
-    result = pdu::decode_pdu(datagram.bytes, management_);
-    if (result.status == pdu::DecodeStatus::ok) {
-      obey(datagram, unix_s);
-      return;
+      incoming_.header.exercise_id == network_.exercise_id) {
+    const auto family = static_cast<pdu::ProtocolFamily>(incoming_.header.protocol_family);
+    const auto type = static_cast<pdu::PduType>(incoming_.header.pdu_type);
+    const bool interaction = family == pdu::ProtocolFamily::warfare ||
+                             (family == pdu::ProtocolFamily::entity_information &&
+                              type == pdu::PduType::collision);
+    if (family == pdu::ProtocolFamily::simulation_management || interaction) {
+      result = pdu::decode_pdu(datagram.bytes, decoded_);
+      if (result.status == pdu::DecodeStatus::ok) {
+        if (!interaction) {
+          obey(datagram, unix_s);
+        } else if (freeze_.frozen &&
+                   !pdu::has(freeze_.behavior, pdu::FrozenBehavior::process_updates)) {
+          ++counters_.updates_ignored_frozen;
+        } else {
+          ++counters_.interactions_received;
+          heard(unix_s);
+        }
+        return;
+      }
     }
   }
 
@@ -334,7 +376,94 @@ void Node::obey(const Datagram& datagram, double unix_s) {
                       unix_s);
         }
       },
-      management_);
+      decoded_);
+}
+
+void Node::heard(double unix_s) {
+  if (const auto* fire = std::get_if<pdu::Fire>(&decoded_)) {
+    battle_.heard_fire(*fire, unix_s);
+    spdlog::info("fire: {} at {} (event {})", pdu::to_string(fire->firing_entity_id),
+                 pdu::to_string(fire->target_entity_id), pdu::to_string(fire->event_id));
+  } else if (const auto* d = std::get_if<pdu::Detonation>(&decoded_)) {
+    battle_.heard_detonation(*d, unix_s, own_, reports_);
+  } else if (const auto* c = std::get_if<pdu::Collision>(&decoded_)) {
+    battle_.heard_collision(*c, unix_s, own_, outbox_, reports_);
+  }
+}
+
+void Node::place_own() {
+  const dyn::Fleet& fleet = flight_.fleet();
+  own_.resize(fleet.size());
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const dyn::Snapshot s = fleet.snapshot(i);
+    const dyn::AircraftSpec& spec = flight_.specification(i).spec;
+    own_[i] = {.id = announcer_.pdu(i).entity_id,
+               .force_id = announcer_.pdu(i).force_id,
+               .position_ned_m = s.position_ned_m,
+               .velocity_ned_mps = s.velocity_ned_mps,
+               .attitude = dyn::eigen_quaternion(s.attitude),
+               .radius_m = 0.5 * spec.span_m,
+               .mass_kg = spec.mass_kg,
+               .flying = s.touchdown == dyn::Touchdown::none && !s.frozen};
+  }
+}
+
+void Node::carry_out(double unix_s) {
+  for (const battle::Outgoing& o : outbox_) send(o.about, o.bytes, unix_s);
+  outbox_.clear();
+  for (const battle::Report& r : reports_) report(r, unix_s);
+  reports_.clear();
+}
+
+void Node::report(const battle::Report& r, double unix_s) {
+  using Kind = battle::Report::Kind;
+  const std::string event = pdu::to_string(r.event);
+  const auto log = [&](EventKind kind) {
+    if (logs_) logs_->event(unix_s, kind, r.id, 0, r.event, r.other);
+  };
+  switch (r.kind) {
+    case Kind::fired:
+      spdlog::info("aircraft {} fired its {} at {} (event {})", r.id.entity,
+                   config::to_string(r.weapon), pdu::to_string(r.other), event);
+      log(EventKind::fired);
+      break;
+    case Kind::detonation:
+      spdlog::info("the {} of aircraft {} detonated: {}, {:.1f} m from {} (event {})",
+                   config::to_string(r.weapon), r.id.entity, pdu::to_string(r.result), r.miss_m,
+                   pdu::to_string(r.other), event);
+      log(EventKind::detonation);
+      break;
+    case Kind::hit: {
+      spdlog::warn("aircraft {} hit by {}: damage {} ({:.1f} m away; event {})", r.id.entity,
+                   pdu::to_string(r.other), battle::to_string(r.damage), r.miss_m, event);
+      log(EventKind::hit);
+      const std::size_t i = r.aircraft;
+      send(i,
+           announcer_.set_appearance(i, battle::kDamageAppearanceMask,
+                                     battle::appearance_bits(r.damage),
+                                     dis::ecef_truth(flight_.fleet().snapshot(i), plane_, unix_s)),
+           unix_s);
+      break;
+    }
+    case Kind::destroyed:
+      spdlog::warn("aircraft {} destroyed by {}: engine dead, it falls", r.id.entity,
+                   pdu::to_string(r.other));
+      log(EventKind::destroyed);
+      flight_.fleet().disable(r.aircraft, kWreckControls);
+      break;
+    case Kind::collision:
+      spdlog::warn("aircraft {} collided with {} at {:.1f} m/s (event {})", r.id.entity,
+                   pdu::to_string(r.other), r.speed_mps, event);
+      log(EventKind::collision);
+      break;
+    case Kind::no_lock:
+      spdlog::warn("aircraft {}: no aircraft of another force in the missile's seeker: not fired",
+                   r.id.entity);
+      break;
+    case Kind::empty:
+      spdlog::warn("aircraft {} has no {} left to fire", r.id.entity, config::to_string(r.weapon));
+      break;
+  }
 }
 
 pdu::ResponseFlag Node::stop_or_freeze(const pdu::StopFreeze& stop, const std::string& from,
@@ -391,6 +520,7 @@ void Node::resume(double unix_s) {
 
 void Node::set_views_frozen(bool frozen) {
   announcer_.set_frozen(frozen);
+  battle_.set_frozen(frozen);
   seat_view_.set_frozen(frozen);
   if (world_view_) world_view_->set_frozen(frozen);
 }
@@ -412,7 +542,10 @@ void Node::acknowledge(const pdu::PduHeader& request, const pdu::EntityId& asker
 }
 
 bool Node::send(std::size_t i, std::span<const std::byte> pdu, double unix_s) {
-  const pdu::EntityId& id = announcer_.pdu(i).entity_id;
+  return send(announcer_.pdu(i).entity_id, pdu, unix_s);
+}
+
+bool Node::send(const pdu::EntityId& id, std::span<const std::byte> pdu, double unix_s) {
   if (transport_.send(pdu)) {
     ++counters_.send_errors;
     if (logs_) logs_->event(unix_s, EventKind::send_error, id, pdu.size());
@@ -436,6 +569,13 @@ void Node::deactivate(double unix_s) {
       transport_.wait_writable(kWait);
     }
   }
+  battle_.deactivate(unix_s, outbox_);
+  for (const battle::Outgoing& o : outbox_) {
+    for (int attempt = 1; !send(o.about, o.bytes, unix_s) && attempt < kTries; ++attempt) {
+      transport_.wait_writable(kWait);
+    }
+  }
+  outbox_.clear();
   if (logs_) logs_->end_frame();
 }
 
@@ -538,7 +678,20 @@ Json Node::summary(double unix_s, HistoryRange range) const {
       {"management_requests", c.management_requests},
       {"acknowledgements_sent", c.acknowledgements_sent},
       {"updates_ignored_frozen", c.updates_ignored_frozen},
+      {"interactions_received", c.interactions_received},
   };
+  // the battle: shots, detonations, damage and collisions
+  const battle::BattleCounters& b = battle_.counters();
+  summary["battle"] = {{"shots", b.shots},
+                       {"missiles_fired", b.missiles_fired},
+                       {"bursts_fired", b.bursts_fired},
+                       {"rounds_fired", b.rounds_fired},
+                       {"detonations_sent", b.detonations_sent},
+                       {"detonations_received", b.detonations_received},
+                       {"hits_taken", b.hits_taken},
+                       {"destroyed", b.destroyed},
+                       {"collisions", b.collisions},
+                       {"detonations_not_ours", b.detonations_not_ours}};
   // simulation management: frozen now or not, for how long in all, and why the run ended
   const double frozen_now_s = freeze_.frozen && started_ ? unix_s - freeze_.since_unix_s : 0;
   summary["management"] = {
@@ -582,10 +735,14 @@ Json Node::summary(double unix_s, HistoryRange range) const {
           {"descent_rate_mps", g.descent_rate_mps},
           {"position_ned_m", {g.position_ned_m.x(), g.position_ned_m.y(), g.position_ned_m.z()}}};
     }
+    const std::optional<int> rounds = battle_.rounds_left(i), missiles = battle_.missiles_left(i);
     local.push_back({{"entity", pdu.entity_id.entity},
                      {"marking", json_bytes(pdu.marking.text())},
                      {"pdus_sent", announcer_.sent(i)},
-                     {"ground", ground}});
+                     {"ground", ground},
+                     {"damage", battle::to_string(battle_.damage(i))},
+                     {"rounds_left", rounds ? json(*rounds) : json(nullptr)},
+                     {"missiles_left", missiles ? json(*missiles) : json(nullptr)}});
   }
   json& remote = summary["remote"];
   remote = json::array();
@@ -644,8 +801,13 @@ void Node::release(std::size_t i) {
   flight_.set_live_controls(i, std::nullopt);
 }
 
+void Node::fire(std::size_t i, config::Weapon weapon) {
+  battle_.fire(i, weapon);
+}
+
 void Node::snapshot(double unix_s, SeatSnapshot& world) {
-  seat_view_.take(flight_.fleet().time_s(), unix_s, flight_, announcer_, table_, plane_, world);
+  seat_view_.take(flight_.fleet().time_s(), unix_s, flight_, announcer_, table_, plane_, battle_,
+                  world);
 }
 
 }  // namespace disnode::node

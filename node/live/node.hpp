@@ -19,6 +19,7 @@
 #include "dis/entity_table.hpp"
 #include "dynamics/geodesy.hpp"
 #include "dynamics/send_policy.hpp"
+#include "node/battle/battle.hpp"
 #include "node/io/json_text.hpp"
 #include "node/live/local_flight.hpp"
 #include "node/live/log_throttle.hpp"
@@ -56,7 +57,8 @@ struct NodeCounters {
   std::uint64_t bad_entity_ids = 0;       // a 0, 0xFFFE or 0xFFFF in site, application or entity
   std::uint64_t management_requests = 0;  // simulation management PDUs addressed to this node
   std::uint64_t acknowledgements_sent = 0;
-  std::uint64_t updates_ignored_frozen = 0;  // ESPDUs not processed while frozen
+  std::uint64_t updates_ignored_frozen = 0;  // ESPDUs (and interactions) not processed frozen
+  std::uint64_t interactions_received = 0;   // Fire, Detonation and Collision PDUs of others
 };
 
 // Whether and how the node is frozen by simulation management (Stop/Freeze, Start/Resume).
@@ -127,6 +129,7 @@ class Node : public SeatLink {
   std::vector<SeatAircraft> aircraft() const override;
   void fly(std::size_t i, const PilotInput& input) override;
   void release(std::size_t i) override;
+  void fire(std::size_t i, config::Weapon weapon) override;
   std::uint64_t frames() const override { return counters_.frames; }
   void snapshot(double unix_s, SeatSnapshot& world) override;
 
@@ -135,6 +138,7 @@ class Node : public SeatLink {
   const LocalFlight& flight() const { return flight_; }
   LocalFlight& flight() { return flight_; }
   const dis::Announcer& announcer() const { return announcer_; }
+  const battle::Battle& battle() const { return battle_; }
   const dyn::TangentPlane& plane() const override { return plane_; }
   Transport& transport() { return transport_; }
   // Frame period, s.
@@ -159,8 +163,17 @@ class Node : public SeatLink {
                    double unix_s);
   // reports, logs and announces the aircraft that reached the ground since the last frame
   void note_ground_contacts(double unix_s);
+  // a Fire, Detonation or Collision PDU of this exercise (already decoded into decoded_)
+  void heard(double unix_s);
+  // the local aircraft as the battle sees them this frame, into own_
+  void place_own();
+  // sends the battle's PDUs and carries out and logs what it reported
+  void carry_out(double unix_s);
+  void report(const battle::Report& r, double unix_s);
   // sends aircraft i's PDU; false (counted, logged) when the kernel refused it
   bool send(std::size_t i, std::span<const std::byte> pdu, double unix_s);
+  // sends a PDU about entity `about` (counted, logged)
+  bool send(const pdu::EntityId& about, std::span<const std::byte> pdu, double unix_s);
   void note_left(const dis::RemoteEntity& e, double unix_s, const char* state);
   RemoteRecord& record(const dis::RemoteEntity& e, double unix_s);
   void write_summary(const std::filesystem::path& path, double unix_s) const;
@@ -172,6 +185,10 @@ class Node : public SeatLink {
   dis::Announcer announcer_;
   Transport transport_;
   dis::EntityTable table_;
+  battle::Battle battle_;
+  std::vector<battle::Own> own_;             // the local aircraft this frame, for the battle
+  std::vector<battle::Outgoing> outbox_;     // the battle's PDUs, sent at the end of the frame
+  std::vector<battle::Report> reports_;      // what it reported, carried out then
   std::unique_ptr<RunLogs> logs_;
   std::unique_ptr<RenderWorker> render_;
   std::optional<WorldView> world_view_;         // --render's
@@ -183,7 +200,7 @@ class Node : public SeatLink {
   std::uint64_t history_overflow_ = 0;             // entities the history had no room for
   RemoteRecord spare_record_;
   pdu::EntityState incoming_;  // decode buffer, reused
-  pdu::Pdu management_;        // the same, for simulation management PDUs
+  pdu::Pdu decoded_;           // the same, for the PDUs that are not Entity State PDUs
   FreezeState freeze_;
   double start_unix_s_ = 0;
   double table_unix_s_ = 0;  // the time the remote entities' tracks are at: the last frame's

@@ -38,7 +38,15 @@ struct EventRow {
   EventKind kind;
   pdu::EntityId id;
   std::size_t bytes;
+  pdu::EventId event;
+  pdu::EntityId other;
 };
+
+// an ID as text, or nothing for none (all zero)
+template <class Id>
+std::string id_text(const Id& id) {
+  return id == Id{} ? std::string() : pdu::to_string(id);
+}
 
 constexpr auto kLocal = static_cast<std::size_t>(LogFile::local);
 constexpr auto kRemote = static_cast<std::size_t>(LogFile::remote);
@@ -69,7 +77,7 @@ class RunLogs::Files {
         local_(dir / kLogFileNames[kLocal], state_csv_header()),
         remote_(dir / kLogFileNames[kRemote],
                 "t,site,application,entity,x_n,y_e,z_d,psi,theta,phi"),
-        events_(dir / kLogFileNames[kEvents], "t,kind,site,application,entity,bytes") {}
+        events_(dir / kLogFileNames[kEvents], "t,kind,site,application,entity,bytes,event,other") {}
 
   // Writes the batch's rows while the files are under the limit; counts what it wrote and left.
   void write(const Batch& batch, std::uint64_t limit_bytes, LogCounts& counts) {
@@ -114,6 +122,8 @@ class RunLogs::Files {
       events_.field(row.id.application);
       events_.field(row.id.entity);
       events_.field(static_cast<long long>(row.bytes));
+      events_.field(id_text(row.event));
+      events_.field(id_text(row.other));
       events_.end_row();
       ++counts.written[kEvents];
     }
@@ -163,6 +173,16 @@ std::string_view to_string(EventKind kind) {
       return "resumed";
     case EventKind::stopped:
       return "stopped";
+    case EventKind::fired:
+      return "fired";
+    case EventKind::detonation:
+      return "detonation";
+    case EventKind::hit:
+      return "hit";
+    case EventKind::destroyed:
+      return "destroyed";
+    case EventKind::collision:
+      return "collision";
   }
   return "unknown";
 }
@@ -227,8 +247,9 @@ void RunLogs::remote(double unix_s, const pdu::EntityId& id, const Eigen::Vector
   current_->remote.push_back({unix_s, id, location_ecef_m, orientation});
 }
 
-void RunLogs::event(double unix_s, EventKind kind, const pdu::EntityId& id, std::size_t bytes) {
-  current_->events.push_back({unix_s, kind, id, bytes});
+void RunLogs::event(double unix_s, EventKind kind, const pdu::EntityId& id, std::size_t bytes,
+                    const pdu::EventId& event, const pdu::EntityId& other) {
+  current_->events.push_back({unix_s, kind, id, bytes, event, other});
 }
 
 void RunLogs::end_frame() {

@@ -4,7 +4,7 @@
 //   local.csv   truth of the local aircraft, the columns of `disnode fly`
 //   remote.csv  t,site,application,entity,x_n,y_e,z_d,psi,theta,phi: each remote entity each
 //               frame, as this node draws it (local NED of its exercise origin; radians)
-//   events.csv  t,kind,site,application,entity,bytes
+//   events.csv  t,kind,site,application,entity,bytes,event,other
 //   summary.json at exit (written by the node)
 //
 // The frame thread only copies each frame's rows into a batch; a writer thread of the logs'
@@ -33,7 +33,9 @@ namespace disnode::node {
 
 // Kinds of events.csv. `bytes` is the datagram's size; for `dropped` it is the number of
 // datagrams the kernel dropped since the last such event; for `send_error` the size of the PDU
-// the kernel refused.
+// the kernel refused. `event` is the DIS event ID (site:application:number) of a shot, a
+// detonation or a collision, the same in every node's log; `other` the entity on the other side
+// (site:application:entity: the target, the shooter, the collider); both empty for the rest.
 enum class EventKind {
   sent,
   send_error,
@@ -49,6 +51,11 @@ enum class EventKind {
   frozen,             // a Stop/Freeze froze the node (id: who asked)
   resumed,            // a Start/Resume set it going (id: who asked)
   stopped,            // a Stop/Freeze with reason termination ended the run (id: who asked)
+  fired,              // a local aircraft fired (other: its target, if one)
+  detonation,         // a munition of a local aircraft detonated (other: its target, if one)
+  hit,                // a local aircraft was damaged (other: who did it)
+  destroyed,          // a local aircraft was destroyed (other: who did it)
+  collision,          // a local aircraft collided (other: with what)
 };
 
 std::string_view to_string(EventKind kind);
@@ -88,7 +95,8 @@ class RunLogs {
   void local(double unix_s, const dyn::Snapshot& aircraft);
   void remote(double unix_s, const pdu::EntityId& id, const Eigen::Vector3d& location_ecef_m,
               const Eigen::Quaterniond& orientation);
-  void event(double unix_s, EventKind kind, const pdu::EntityId& id, std::size_t bytes);
+  void event(double unix_s, EventKind kind, const pdu::EntityId& id, std::size_t bytes,
+             const pdu::EventId& event = {}, const pdu::EntityId& other = pdu::kNoEntity);
 
   // Hands the current frame's rows to the writer. Throws RunError once the writer has failed
   // (a full disk, say), naming the file.

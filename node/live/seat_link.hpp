@@ -11,6 +11,7 @@
 
 #include "dynamics/geodesy.hpp"
 #include "node/io/json_text.hpp"
+#include "config/weapons.hpp"
 #include "node/live/seat_snapshot.hpp"
 #include "pdu/entity_state.hpp"
 
@@ -46,6 +47,8 @@ class SeatLink {
   virtual void fly(std::size_t i, const PilotInput& input) = 0;
   // Aircraft i back on its schedule (or its trim).
   virtual void release(std::size_t i) = 0;
+  // Aircraft i fires `weapon` at the next frame (a missile at what its seeker locks on).
+  virtual void fire(std::size_t i, config::Weapon weapon) = 0;
 
   // Frames run so far: a snapshot taken again before the next one shows the same world.
   virtual std::uint64_t frames() const = 0;

@@ -4,13 +4,16 @@
 #include <utility>
 
 #include "dynamics/atmosphere.hpp"
+#include "dynamics/intercept.hpp"
 #include "dynamics/orientation.hpp"
 
 namespace disnode::node {
 
 render::Shape shape_of(const pdu::EntityType& type) {
-  constexpr std::uint8_t kPlatform = 1, kAir = 2;
-  if (type.kind != kPlatform || type.domain != kAir) return render::Shape::generic;
+  if (type.kind == pdu::kMunitionKind) return render::Shape::missile;
+  if (type.kind != pdu::kPlatformKind || type.domain != pdu::kAirDomain) {
+    return render::Shape::generic;
+  }
   switch (type.category) {
     case 1:   // fighter
     case 2:   // attack
@@ -36,6 +39,13 @@ render::Shape shape_of(const pdu::EntityType& type) {
   }
 }
 
+void show_appearance(std::uint32_t appearance, render::EntitySnapshot& entity) {
+  // SISO-REF-010 platform appearance: damage bits 3-4, smoke 5-6, flaming 15
+  entity.damage = static_cast<std::uint8_t>((appearance >> 3) & 3);
+  entity.smoking = ((appearance >> 5) & 3) != 0;
+  entity.flaming = ((appearance >> 15) & 1) != 0;
+}
+
 render::HudValues hud_of(const dyn::Snapshot& s) {
   // specific force f = a - g in NED; its component along body -z, over g, is the load factor
   const Eigen::Vector3d specific_force_ned =
@@ -56,7 +66,8 @@ WorldView::WorldView(render::View view, double trail_s, double trail_step_s)
 
 const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight& flight,
                                                const dis::EntityTable* remote,
-                                               const dyn::TangentPlane& plane) {
+                                               const dyn::TangentPlane& plane,
+                                               const battle::Battle* battle, double unix_s) {
   world_.time_s = time_s;
   world_.entities.clear();
   world_.camera.piloted_id.reset();
@@ -76,41 +87,88 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
     const dyn::Snapshot s = fleet.snapshot(i);
     const config::AircraftSetup& setup = flight.setup(i);
     const auto id = static_cast<std::uint64_t>(setup.initial.id);
-    if (!world_.camera.piloted_id && setup.initial.status == dyn::FlightStatus::piloted) {
+    const bool camera = !world_.camera.piloted_id &&
+                        setup.initial.status == dyn::FlightStatus::piloted;
+    if (camera) {
       world_.camera.piloted_id = id;
       world_.hud = hud_of(s);
     }
-    add(id,
-        {.label = setup.marking,
-         .shape = shape_of(setup.entity_type),
-         .force_id = setup.force_id,
-         .position_ned_m = s.position_ned_m,
-         .attitude_body_to_ned = dyn::eigen_quaternion(s.attitude),
-         .trail_ned_m = {}},
-        time_s);
+    render::EntitySnapshot entity{.label = setup.marking,
+                                  .shape = shape_of(setup.entity_type),
+                                  .force_id = setup.force_id,
+                                  .position_ned_m = s.position_ned_m,
+                                  .attitude_body_to_ned = dyn::eigen_quaternion(s.attitude),
+                                  .trail_ned_m = {}};
+    if (battle != nullptr) {
+      show_appearance(battle::appearance_bits(battle->damage(i)), entity);
+      if (camera) {
+        world_.hud.gun_rounds = battle->rounds_left(i);
+        world_.hud.missiles = battle->missiles_left(i);
+        world_.hud.damage = static_cast<std::uint8_t>(battle->damage(i));
+      }
+    }
+    add(id, std::move(entity), time_s);
   }
 
   // remote entities where dead reckoning puts them
   if (remote != nullptr) {
     for (const dis::RemoteEntity& e : remote->entities()) {
-      const std::uint64_t id = pdu::entity_key(e.id);
-      add(id,
-          {.label = std::string(e.marking.text()),
-           .shape = shape_of(e.entity_type),
-           .force_id = e.force_id,
-           .position_ned_m = plane.ned_from_ecef(e.track.location_ecef_m()),
-           .attitude_body_to_ned = plane.attitude_from_orientation(e.track.orientation()),
-           .trail_ned_m = {}},
-          time_s);
+      render::EntitySnapshot entity{
+          .label = std::string(e.marking.text()),
+          .shape = shape_of(e.entity_type),
+          .force_id = e.force_id,
+          .position_ned_m = plane.ned_from_ecef(e.track.location_ecef_m()),
+          .attitude_body_to_ned = plane.attitude_from_orientation(e.track.orientation()),
+          .trail_ned_m = {}};
+      show_appearance(e.appearance, entity);
+      add(pdu::entity_key(e.id), std::move(entity), time_s);
     }
   }
+
+  world_.explosions.clear();
+  world_.tracers.clear();
+  if (battle != nullptr) show(*battle, unix_s, time_s);
   return world_;
+}
+
+void WorldView::show(const battle::Battle& battle, double unix_s, double time_s) {
+  // this node's missiles, after the aircraft
+  for (const battle::MissileView& m : battle.missiles()) {
+    add(pdu::entity_key(m.id),
+        {.label = std::string(battle::kMissileMarking),
+         .shape = render::Shape::missile,
+         .force_id = m.force_id,
+         .position_ned_m = m.position_ned_m,
+         .attitude_body_to_ned = m.attitude,
+         .trail_ned_m = {}},
+        time_s);
+  }
+  for (const battle::Explosion& e : battle.explosions()) {
+    const double age_s = unix_s - e.unix_s;
+    if (age_s < 0 || age_s > render::kExplosionLifetime_s) continue;
+    world_.explosions.push_back(
+        {.position_ned_m = e.position_ned_m, .age_s = age_s, .radius_m = e.radius_m});
+  }
+  // each round in flight, a streak of its last few hundredths of a second
+  constexpr double kStreakS = 0.03;
+  const Eigen::Vector3d gravity(0, 0, dyn::kGravityMps2);
+  for (const battle::Burst& b : battle.bursts()) {
+    for (int k = 0; k < b.rounds; ++k) {
+      const double t_s = unix_s - (b.unix_s + k * b.interval_s);
+      if (t_s < 0 || t_s > b.flight_time_s) continue;
+      world_.tracers.push_back(
+          {.head_ned_m = dyn::ballistic_position(b.muzzle_ned_m, b.velocity_ned_mps, gravity, t_s),
+           .tail_ned_m = dyn::ballistic_position(b.muzzle_ned_m, b.velocity_ned_mps, gravity,
+                                                 std::max(0.0, t_s - kStreakS))});
+    }
+  }
 }
 
 void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
                      const dis::Announcer& announcer, const dis::EntityTable& remote,
-                     const dyn::TangentPlane& plane, SeatSnapshot& w) {
-  update(time_s, flight, &remote, plane);
+                     const dyn::TangentPlane& plane, const battle::Battle& battle,
+                     SeatSnapshot& w) {
+  update(time_s, flight, &remote, plane, &battle, unix_s);
   w.unix_s = unix_s;
   std::swap(w.scene, world_);
   world_.camera = w.scene.camera;  // the view chosen at the start stays for the next ones
@@ -150,6 +208,20 @@ void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
                        .speed_mps = r.report.velocity_dr_axes_mps.norm(),
                        .pdus = r.pdus,
                        .last_heard_unix_s = r.last_heard_unix_s,
+                       .controls = std::nullopt,
+                       .trim = std::nullopt,
+                       .live = false});
+  }
+  for (const battle::MissileView& m : battle.missiles()) {
+    w.facts.push_back({.id = m.id,
+                       .marking = std::string(battle::kMissileMarking),
+                       .entity_type = m.entity_type,
+                       .dr_algorithm = static_cast<std::uint8_t>(dyn::DrAlgorithm::fpw),
+                       .local = true,
+                       .piloted = false,
+                       .speed_mps = m.speed_mps,
+                       .pdus = m.pdus,
+                       .last_heard_unix_s = unix_s,
                        .controls = std::nullopt,
                        .trim = std::nullopt,
                        .live = false});

@@ -10,6 +10,7 @@
 #include "dis/announcer.hpp"
 #include "dis/entity_table.hpp"
 #include "dynamics/geodesy.hpp"
+#include "node/battle/battle.hpp"
 #include "node/live/local_flight.hpp"
 #include "node/live/seat_snapshot.hpp"
 #include "pdu/entity_type.hpp"
@@ -19,6 +20,9 @@ namespace disnode::node {
 
 // The mesh that draws an aircraft of this DIS entity type (its air category).
 render::Shape shape_of(const pdu::EntityType& type);
+
+// An entity's damage, smoke and flames as its DIS appearance says.
+void show_appearance(std::uint32_t appearance, render::EntitySnapshot& entity);
 
 // HUD values of a local aircraft: its Euler angles, airspeed, height above the ground and the
 // normal load factor (the specific force along the body's -z axis, in g).
@@ -31,11 +35,14 @@ class WorldView {
   explicit WorldView(render::View view, double trail_s = 0, double trail_step_s = 0.5);
 
   // The world now: every local aircraft (the first piloted one is the camera's) and every
-  // remote entity, if a table is given, converted into the plane's NED frame. Local aircraft
-  // come first, so the tower's default subject is this node's first aircraft.
+  // remote entity, if a table is given, converted into the plane's NED frame, then, if a battle
+  // is given, this node's missiles in flight, and the explosions and gun rounds of UNIX time
+  // unix_s. Local aircraft come first, so the tower's default subject is this node's first
+  // aircraft.
   const render::WorldSnapshot& update(double time_s, const LocalFlight& flight,
                                       const dis::EntityTable* remote,
-                                      const dyn::TangentPlane& plane);
+                                      const dyn::TangentPlane& plane,
+                                      const battle::Battle* battle = nullptr, double unix_s = 0);
   // Whether the views say the exercise is frozen, from the next update() on.
   void set_frozen(bool frozen) { world_.frozen = frozen; }
 
@@ -45,10 +52,12 @@ class WorldView {
   // snapshot. A snapshot handed back again allocates nothing.
   void take(double time_s, double unix_s, const LocalFlight& flight,
             const dis::Announcer& announcer, const dis::EntityTable& remote,
-            const dyn::TangentPlane& plane, SeatSnapshot& world);
+            const dyn::TangentPlane& plane, const battle::Battle& battle, SeatSnapshot& world);
 
  private:
   void add(std::uint64_t id, render::EntitySnapshot entity, double time_s);
+  // the battle's missiles, explosions and gun rounds at unix_s
+  void show(const battle::Battle& battle, double unix_s, double time_s);
 
   render::WorldSnapshot world_;
   double trail_s_, trail_step_s_;

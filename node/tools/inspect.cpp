@@ -57,18 +57,6 @@ std::string dr_name(std::uint8_t wire) {
   return std::to_string(wire);
 }
 
-// "site:application:entity"; "all" for 0xFFFF in all three
-std::string id_text(const pdu::EntityId& id) {
-  if (id == pdu::kAllEntities) return "all";
-  return std::to_string(id.site) + ":" + std::to_string(id.application) + ":" +
-         std::to_string(id.entity);
-}
-
-std::string event_text(const pdu::EventId& e) {
-  return std::to_string(e.site) + ":" + std::to_string(e.application) + ":" +
-         std::to_string(e.event_number);
-}
-
 Json id_json(const pdu::EntityId& id) {
   return {id.site, id.application, id.entity};
 }
@@ -96,28 +84,28 @@ struct Describe {
   Described operator()(const pdu::PduHeader&) const { return {}; }
   Described operator()(const pdu::EntityState&) const { return {}; }
   Described operator()(const pdu::Fire& p) const {
-    return {id_text(p.firing_entity_id) + " at " + id_text(p.target_entity_id) + " munition " +
+    return {pdu::to_string(p.firing_entity_id) + " at " + pdu::to_string(p.target_entity_id) + " munition " +
                 pdu::to_string(p.burst.munition) + " x" + std::to_string(p.burst.quantity) +
-                " event " + event_text(p.event_id) + " range " + fixed(p.range_m, 0) + " m",
+                " event " + pdu::to_string(p.event_id) + " range " + fixed(p.range_m, 0) + " m",
             {{"firing", id_json(p.firing_entity_id)},
              {"target", id_json(p.target_entity_id)},
              {"munition_id", id_json(p.munition_id)},
              {"munition_type", pdu::to_string(p.burst.munition)},
              {"quantity", p.burst.quantity},
-             {"event", event_text(p.event_id)},
+             {"event", pdu::to_string(p.event_id)},
              {"range_m", p.range_m}}};
   }
   Described operator()(const pdu::Detonation& p) const {
     const double miss_m =
         Eigen::Vector3d(p.location_entity_m[0], p.location_entity_m[1], p.location_entity_m[2])
             .norm();
-    return {id_text(p.firing_entity_id) + " at " + id_text(p.target_entity_id) + " event " +
-                event_text(p.event_id) + " result " + std::string(pdu::to_string(p.result)) + ", " +
+    return {pdu::to_string(p.firing_entity_id) + " at " + pdu::to_string(p.target_entity_id) + " event " +
+                pdu::to_string(p.event_id) + " result " + std::string(pdu::to_string(p.result)) + ", " +
                 fixed(miss_m, 1) + " m from the target",
             {{"firing", id_json(p.firing_entity_id)},
              {"target", id_json(p.target_entity_id)},
              {"munition_id", id_json(p.munition_id)},
-             {"event", event_text(p.event_id)},
+             {"event", pdu::to_string(p.event_id)},
              {"result", pdu::to_string(p.result)},
              {"miss_distance_m", miss_m}}};
   }
@@ -125,11 +113,11 @@ struct Describe {
     const double speed_mps =
         Eigen::Vector3d(p.velocity_ecef_mps[0], p.velocity_ecef_mps[1], p.velocity_ecef_mps[2])
             .norm();
-    return {id_text(p.issuing_entity_id) + " with " + id_text(p.colliding_entity_id) + " event " +
-                event_text(p.event_id) + " at " + fixed(speed_mps, 1) + " m/s",
+    return {pdu::to_string(p.issuing_entity_id) + " with " + pdu::to_string(p.colliding_entity_id) + " event " +
+                pdu::to_string(p.event_id) + " at " + fixed(speed_mps, 1) + " m/s",
             {{"issuing", id_json(p.issuing_entity_id)},
              {"colliding", id_json(p.colliding_entity_id)},
-             {"event", event_text(p.event_id)},
+             {"event", pdu::to_string(p.event_id)},
              {"speed_mps", speed_mps},
              {"mass_kg", p.mass_kg}}};
   }

@@ -523,6 +523,56 @@ TEST_F(AircraftFileShapeTest, BadExtensionLines) {
                "x.dat", next, {"CDu: expected a number, got 'x'"});
 }
 
+TEST_F(AircraftFileShapeTest, WeaponLinesArmTheSpecificationInSiUnits) {
+  const std::string base(kPaperFigure);
+  const AircraftFile bare = parse_aircraft_file(base, "x.dat");
+  EXPECT_FALSE(bare.specifications[0].weapons.gun.has_value());
+  EXPECT_FALSE(bare.specifications[0].weapons.missile.has_value());
+
+  const AircraftFile armed = parse_aircraft_file(
+      base + "200 2000 3300 3000 /gun/\n2 2.1.225.1.1.0 1900 12 30 10 15 35 25 18000 /missile/\n",
+      "x.dat");
+  const Weapons& w = armed.specifications[0].weapons;
+  ASSERT_TRUE(w.gun && w.missile);
+  EXPECT_EQ(w.gun->rounds, 200);
+  EXPECT_DOUBLE_EQ(w.gun->rate_rpm, 2000);
+  EXPECT_DOUBLE_EQ(w.gun->muzzle_speed_mps, 3300 * 0.3048);
+  EXPECT_DOUBLE_EQ(w.gun->range_m, 3000 * 0.3048);
+  EXPECT_EQ(w.missile->count, 2);
+  EXPECT_EQ(w.missile->entity_type, (pdu::EntityType{.kind = 2, .domain = 1, .country = 225,
+                                                     .category = 1, .subcategory = 1}));
+  EXPECT_DOUBLE_EQ(w.missile->speed_mps, 1900 * 0.3048);
+  EXPECT_DOUBLE_EQ(w.missile->turn_limit_g, 12);
+  EXPECT_DOUBLE_EQ(w.missile->fuze_m, 30 * 0.3048);
+  EXPECT_DOUBLE_EQ(w.missile->flight_time_s, 10);
+  EXPECT_DOUBLE_EQ(w.missile->kill_radius_m, 15 * 0.3048);
+  EXPECT_DOUBLE_EQ(w.missile->damage_radius_m, 35 * 0.3048);
+  EXPECT_NEAR(w.missile->seeker_half_angle_rad, 25 * std::numbers::pi / 180, 1e-15);
+  EXPECT_DOUBLE_EQ(w.missile->seeker_range_m, 18000 * 0.3048);
+
+  const int next = kLimitsLine + 1;
+  expect_error(parse_error_of([&] { parse_aircraft_file(base + "200 2000 3300 /gun/\n", "x.dat"); }),
+               "x.dat", next, {"gun: expected 4 values before the /label/, got 3"});
+  expect_error(
+      parse_error_of([&] { parse_aircraft_file(base + "0 2000 3300 3000 /gun/\n", "x.dat"); }),
+      "x.dat", next, {"rounds: expected"});
+  expect_error(parse_error_of([&] {
+                 parse_aircraft_file(base + "2 1.2.225.1.1.0 1900 12 30 10 15 35 25 18000 /missile/\n",
+                                     "x.dat");
+               }),
+               "x.dat", next, {"entity_type: expected a munition's", "kind 2"});
+  expect_error(parse_error_of([&] {
+                 parse_aircraft_file(base + "2 2.1.225.1.1.0 1900 12 30 10 15 10 25 18000 /missile/\n",
+                                     "x.dat");
+               }),
+               "x.dat", next, {"damage_radius: expected at least the kill_radius"});
+  expect_error(parse_error_of([&] {
+                 parse_aircraft_file(base + "2 2.1.225.1.1.0 1900 12 30 10 15 35 95 18000 /missile/\n",
+                                     "x.dat");
+               }),
+               "x.dat", next, {"seeker_half_angle_deg: expected a number in (0, 90]"});
+}
+
 // Every piloted flight record of the shipped files can fly level in this linear model: lift and
 // pitching moment balance (alpha, elevator from (3.3) and (3.10) with q = alpha-dot = 0) with the
 // elevator inside its limit and alpha moderate, and full power exceeds the drag (3.4) there.

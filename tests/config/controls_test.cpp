@@ -33,6 +33,31 @@ constexpr std::string_view kSchedule =
     "3.5,trim,-1,,1\n"
     "4.0,,trim,trim,trim\n";
 
+TEST(ControlsTest, AFireColumnFiresOnceAtItsRowsTime) {
+  const ControlSchedule schedule = parse_controls(
+      "t,elevator,aileron,rudder,throttle,fire\n"
+      "0,,,,,\n"
+      "1.5,0.1,,,,gun\n"
+      "2.0,,,,,\n"
+      "3.0,,,,,missile\n",
+      "c.csv");
+  ASSERT_EQ(schedule.steps().size(), 4u);
+  const auto fired = [&](double after_s, double upto_s) {
+    std::vector<Weapon> weapons;
+    schedule.fires_between(after_s, upto_s, [&](Weapon w) { weapons.push_back(w); });
+    return weapons;
+  };
+  // each once, at its row's time: the interval is open below and closed above
+  EXPECT_EQ(fired(-1, 1.4), std::vector<Weapon>{});
+  EXPECT_EQ(fired(1.4, 1.5), std::vector<Weapon>{Weapon::gun});
+  EXPECT_EQ(fired(1.5, 2.9), std::vector<Weapon>{});
+  EXPECT_EQ(fired(-1, 10), (std::vector<Weapon>{Weapon::gun, Weapon::missile}));
+  // a row that fires still sets its controls; an empty fire cell fires nothing
+  ControlSchedule copy = schedule;
+  EXPECT_EQ(copy.at(1.6, kTrim).elevator, 0.1);
+  EXPECT_FALSE(schedule.steps()[2].fire.has_value());
+}
+
 TEST(ControlsTest, RowsHoldUntilTheNext) {
   ControlSchedule schedule = parse_controls(kSchedule, "c.csv");
   ASSERT_EQ(schedule.steps().size(), 4u);
@@ -151,8 +176,14 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadSchedule{"", 0, "expected the header line t,elevator,aileron,rudder,throttle"},
         BadSchedule{"time,elevator,aileron,rudder,throttle\n1,0,0,0,0\n", 1,
-                    "header: expected t,elevator,aileron,rudder,throttle, got "
+                    "header: expected t,elevator,aileron,rudder,throttle (and ,fire or not), got "
                     "'time,elevator,aileron,rudder,throttle'"},
+        BadSchedule{"t,elevator,aileron,rudder,throttle,shoot\n1,0,0,0,0,gun\n", 1,
+                    "header: expected"},
+        BadSchedule{"t,elevator,aileron,rudder,throttle,fire\n1,0,0,0,0\n", 2,
+                    "row: expected 6 comma-separated cells, got 5"},
+        BadSchedule{"t,elevator,aileron,rudder,throttle,fire\n1,0,0,0,0,bomb\n", 2,
+                    "fire: expected gun, missile or nothing, got 'bomb'"},
         BadSchedule{"t,elevator,aileron,throttle,rudder\n", 1, "header: expected"},
         BadSchedule{kHeader, 1, "expected at least one row"},
         BadSchedule{"t,elevator,aileron,rudder,throttle\n# c\n1,0,0,0\n", 3,

@@ -236,6 +236,29 @@ TEST_F(ExerciseTest, ForceIdTakesTheWholeByte) {
   }
 }
 
+TEST_F(ExerciseTest, AFireListOrdersShotsInTimeOrder) {
+  const Exercise e = load_exercise(exercise(R"([[aircraft]]
+id = 1
+fire = [{ t_s = 12.5, weapon = "gun" }, { t_s = 4, weapon = "missile", target = "BANDIT" }]
+)"));
+  ASSERT_EQ(e.aircraft[0].fire.size(), 2u);
+  EXPECT_EQ(e.aircraft[0].fire[0].t_s, 4);
+  EXPECT_EQ(e.aircraft[0].fire[0].weapon, Weapon::missile);
+  EXPECT_EQ(e.aircraft[0].fire[0].target, "BANDIT");
+  EXPECT_EQ(e.aircraft[0].fire[1].t_s, 12.5);
+  EXPECT_EQ(e.aircraft[0].fire[1].weapon, Weapon::gun);
+  EXPECT_EQ(e.aircraft[0].fire[1].target, "");
+
+  const auto bad = [&](std::string_view fire, std::string_view expected) {
+    const auto path = exercise("[[aircraft]]\nid = 1\nfire = " + std::string(fire) + "\n");
+    expect_error(parse_error_of([&] { load_exercise(path); }), path, 5, {expected});
+  };
+  bad("[{ t_s = 1, weapon = \"bomb\" }]", "aircraft[0].fire[0].weapon: expected \"gun\" or");
+  bad("[{ weapon = \"gun\" }]", "aircraft[0].fire[0].t_s: expected a time >= 0");
+  bad("[{ t_s = 1, weapon = \"gun\", at = 3 }]", "aircraft[0].fire[0].at: unknown key");
+  bad("\"gun\"", "aircraft[0].fire: expected an array of tables");
+}
+
 TEST_F(ExerciseTest, NewIdAddsAnAircraft) {
   const Exercise e = load_exercise(exercise(R"(
 [[aircraft]]

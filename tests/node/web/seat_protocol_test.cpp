@@ -20,6 +20,7 @@ class RecordingNode : public SeatLink {
   };
   std::vector<Flown> flown;
   std::vector<std::size_t> released;
+  std::vector<std::pair<std::size_t, config::Weapon>> fired;
   std::vector<SeatAircraft> list = {{.id = {1, 1, 1}, .scene_id = 1, .piloted = true},
                                     {.id = {1, 1, 2}, .scene_id = 2, .piloted = true},
                                     {.id = {1, 1, 3}, .scene_id = 3, .piloted = false}};
@@ -27,6 +28,7 @@ class RecordingNode : public SeatLink {
   std::vector<SeatAircraft> aircraft() const override { return list; }
   void fly(std::size_t i, const PilotInput& input) override { flown.push_back({i, input}); }
   void release(std::size_t i) override { released.push_back(i); }
+  void fire(std::size_t i, config::Weapon weapon) override { fired.emplace_back(i, weapon); }
   std::uint64_t frames() const override { return 0; }
   void snapshot(double, SeatSnapshot&) override {}
   const dyn::TangentPlane& plane() const override { return plane_; }
