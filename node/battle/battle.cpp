@@ -540,6 +540,8 @@ void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> o
       collide(i, self, other, contact, relative_velocity.norm(), unix_s, out, reports);
     };
     for (const dis::RemoteEntity& e : remote) {
+      // a munition touches by its detonation, which its shooter reports
+      if (e.entity_type.kind == pdu::kMunitionKind) continue;
       const Eigen::Vector3d at = plane_.ned_from_ecef(e.track.location_ecef_m());
       if ((at - self.position_ned_m).norm() > reach_m + self.radius_m + kDefaultRadiusM * 4) {
         continue;
