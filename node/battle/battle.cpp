@@ -517,11 +517,56 @@ void Battle::detonate(Missile& m, const Eigen::Vector3d& at_ned_m, pdu::Detonati
 void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> own,
                               std::span<const dis::RemoteEntity> remote,
                               std::vector<Outgoing>& out, std::vector<Report>& reports) {
+  // a grid of cubes as wide as anything can close in one frame (and touch): two that could
+  // touch during the frame are in neighbouring cubes at its end. Remote entities go in by
+  // index, own aircraft after them.
+  double fastest_own_mps = 0, widest_m = kDefaultRadiusM;
+  for (const Own& o : own) {
+    fastest_own_mps = std::max(fastest_own_mps, o.velocity_ned_mps.norm());
+    widest_m = std::max(widest_m, o.radius_m);
+  }
+  const double cell_m = (fastest_own_mps + kFastestMps) * dt_s + 2 * widest_m;
+  const auto cell_of = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d c = (p / cell_m).array().floor();
+    return Eigen::Vector3i(static_cast<int>(c.x()), static_cast<int>(c.y()),
+                           static_cast<int>(c.z()));
+  };
+  const auto key_of = [](const Eigen::Vector3i& c) {
+    // 21 bits a coordinate: cubes of a few tens of metres over 10^7 m either way
+    const auto bits = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF; };
+    return (bits(c.x()) << 42) | (bits(c.y()) << 21) | bits(c.z());
+  };
+  // only what lies within a cube of the box around the own aircraft goes in the grid
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d high = -low;
+  for (const Own& o : own) {
+    if (!o.flying) continue;
+    low = low.cwiseMin(o.position_ned_m);
+    high = high.cwiseMax(o.position_ned_m);
+  }
+  low.array() -= cell_m;
+  high.array() += cell_m;
+  grid_.clear();
+  for (std::size_t k = 0; k < remote.size(); ++k) {
+    const Eigen::Vector3d at = plane_.ned_from_ecef(remote[k].track.location_ecef_m());
+    // a munition touches by its detonation, which its shooter reports
+    if (remote[k].entity_type.kind == pdu::kMunitionKind ||
+        !((at.array() >= low.array()).all() && (at.array() <= high.array()).all())) {
+      continue;
+    }
+    grid_.emplace_back(key_of(cell_of(at)), static_cast<std::uint32_t>(k));
+  }
+  for (std::size_t j = 0; j < own.size(); ++j) {
+    if (!own[j].flying) continue;
+    grid_.emplace_back(key_of(cell_of(own[j].position_ned_m)),
+                       static_cast<std::uint32_t>(remote.size() + j));
+  }
+  std::sort(grid_.begin(), grid_.end());
+
   for (std::size_t i = 0; i < own.size(); ++i) {
     const Own& self = own[i];
     if (!self.flying) continue;
     const Eigen::Vector3d self_before = aircraft_[i].previous_ned_m.value_or(self.position_ned_m);
-    const double reach_m = (self.velocity_ned_mps.norm() + kFastestMps) * dt_s;
     const auto touch = [&](const pdu::EntityId& other, const Eigen::Vector3d& before,
                            const Eigen::Vector3d& now, double radius_m) {
       const dyn::Approach approach =
@@ -539,21 +584,25 @@ void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> o
           self.attitude.conjugate() * (r * (self.radius_m / (self.radius_m + radius_m)));
       collide(i, self, other, contact, relative_velocity.norm(), unix_s, out, reports);
     };
-    for (const dis::RemoteEntity& e : remote) {
-      // a munition touches by its detonation, which its shooter reports
-      if (e.entity_type.kind == pdu::kMunitionKind) continue;
-      const Eigen::Vector3d at = plane_.ned_from_ecef(e.track.location_ecef_m());
-      if ((at - self.position_ned_m).norm() > reach_m + self.radius_m + kDefaultRadiusM * 4) {
-        continue;
+    const Eigen::Vector3i centre = cell_of(self.position_ned_m);
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::uint64_t key = key_of(centre + Eigen::Vector3i(dx, dy, dz));
+          auto it = std::lower_bound(grid_.begin(), grid_.end(), std::pair{key, std::uint32_t{0}});
+          for (; it != grid_.end() && it->first == key; ++it) {
+            const std::size_t k = it->second;
+            if (k < remote.size()) {
+              if (const auto placed = place(remote[k], dt_s)) {
+                touch(remote[k].id, placed->before_ned_m, placed->now_ned_m, placed->radius_m);
+              }
+            } else if (const std::size_t j = k - remote.size(); j != i) {
+              touch(own[j].id, aircraft_[j].previous_ned_m.value_or(own[j].position_ned_m),
+                    own[j].position_ned_m, own[j].radius_m);
+            }
+          }
+        }
       }
-      if (const auto placed = place(e, dt_s)) {
-        touch(e.id, placed->before_ned_m, placed->now_ned_m, placed->radius_m);
-      }
-    }
-    for (std::size_t j = 0; j < own.size(); ++j) {
-      if (j == i || !own[j].flying) continue;
-      touch(own[j].id, aircraft_[j].previous_ned_m.value_or(own[j].position_ned_m),
-            own[j].position_ned_m, own[j].radius_m);
     }
   }
 }

@@ -288,6 +288,8 @@ class Battle {
   std::vector<Burst> bursts_;
   // pairs (own index, other's key) that collided, and when: not counted twice
   std::vector<std::tuple<std::size_t, std::uint64_t, double>> collided_;
+  // the collision test's grid (cube key, entity index), reused
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> grid_;
   std::uint16_t event_number_ = 0;
   std::uint16_t munition_number_ = pdu::kMaxIdNumber + 1;
   bool frozen_ = false;

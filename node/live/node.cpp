@@ -156,7 +156,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   const bool transmit =
       !freeze_.frozen || pdu::has(freeze_.behavior, pdu::FrozenBehavior::transmit_updates);
   for (std::size_t i = 0; i < fleet.size(); ++i) {
-    const dyn::Snapshot s = fleet.snapshot(i);
+    const dyn::Snapshot& s = snapshots_[i];
     dyn::EntityTruth truth = dis::ecef_truth(s, plane_, unix_s);
     if (freeze_.frozen) {
       truth.velocity_ecef_mps.setZero();
@@ -394,8 +394,9 @@ void Node::heard(double unix_s) {
 void Node::place_own() {
   const dyn::Fleet& fleet = flight_.fleet();
   own_.resize(fleet.size());
+  snapshots_.resize(fleet.size());
   for (std::size_t i = 0; i < fleet.size(); ++i) {
-    const dyn::Snapshot s = fleet.snapshot(i);
+    const dyn::Snapshot& s = snapshots_[i] = fleet.snapshot(i);
     const dyn::AircraftSpec& spec = flight_.specification(i).spec;
     own_[i] = {.id = announcer_.pdu(i).entity_id,
                .force_id = announcer_.pdu(i).force_id,

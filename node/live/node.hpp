@@ -165,7 +165,7 @@ class Node : public SeatLink {
   void note_ground_contacts(double unix_s);
   // a Fire, Detonation or Collision PDU of this exercise (already decoded into decoded_)
   void heard(double unix_s);
-  // the local aircraft as the battle sees them this frame, into own_
+  // the local aircraft this frame, into snapshots_ and (as the battle sees them) own_
   void place_own();
   // sends the battle's PDUs and carries out and logs what it reported
   void carry_out(double unix_s);
@@ -186,7 +186,8 @@ class Node : public SeatLink {
   Transport transport_;
   dis::EntityTable table_;
   battle::Battle battle_;
-  std::vector<battle::Own> own_;             // the local aircraft this frame, for the battle
+  std::vector<dyn::Snapshot> snapshots_;     // the local aircraft this frame
+  std::vector<battle::Own> own_;             // the same, for the battle
   std::vector<battle::Outgoing> outbox_;     // the battle's PDUs, sent at the end of the frame
   std::vector<battle::Report> reports_;      // what it reported, carried out then
   std::unique_ptr<RunLogs> logs_;

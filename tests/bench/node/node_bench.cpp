@@ -16,6 +16,7 @@
 
 #include "config/aircraft_file.hpp"
 #include "config/exercise.hpp"
+#include "dynamics/geodesy.hpp"
 #include "node/live/node.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/timestamp.hpp"
@@ -219,6 +220,77 @@ void BM_FrameWithLogs(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_FrameWithLogs)->Args({1000, 10000})->Unit(benchmark::kMillisecond)->Iterations(300);
+
+
+// One frame of a node whose 25 A-4s have fired both their missiles (range(1) = 50 in flight) at
+// range(0) remote aircraft of the opposing force 4.5 to 5 km ahead, spread across 3 km: each missile guided against
+// its target's dead-reckoned track and announced by the send rules, every local aircraft checked
+// against every remote one for collision, on top of BM_Frame's work. 300 frames (5 s), less than
+// the missiles' flight to their targets: all stay in flight. Items are frames.
+void BM_FrameWithMissiles(benchmark::State& state) {
+  const auto remote = static_cast<int>(state.range(0));
+  const auto missiles = static_cast<int>(state.range(1));
+  const int shooters = (missiles + 1) / 2;
+  config::Exercise exercise = bench_exercise(shooters, "239.77.2.5", 23214);
+  for (int i = 0; i < shooters; ++i) {  // abreast, 100 m apart, heading north
+    exercise.aircraft[static_cast<std::size_t>(i)].initial.position_ned_m = {0, 100.0 * i, -1000};
+  }
+  boost::asio::io_context io;
+  Node node(io, exercise, NodeOptions{});
+  TransportSettings sender_settings;
+  sender_settings.group = "239.77.2.5";
+  sender_settings.port = 23214;
+  sender_settings.receive_buffer_bytes = 1;
+  Transport sender(sender_settings);
+
+  // the targets: A-4s of force 2 flying north, spread 4.5 to 5 km north of the shooters
+  const dyn::TangentPlane plane(dyn::geodetic_from_deg(exercise.origin.latitude_deg,
+                                                       exercise.origin.longitude_deg,
+                                                       exercise.origin.altitude_m));
+  double unix_s = kStartUnixS;
+  std::vector<std::vector<std::byte>> reports;
+  pdu::EntityState pdu;
+  pdu.entity_id = {2, 1, 0};
+  pdu.force_id = 2;
+  pdu.entity_type = exercise.specifications.front().entity_type;
+  pdu.dead_reckoning.algorithm = 2;  // FPW
+  pdu.header.timestamp = pdu::encode_timestamp(unix_s, pdu::TimeReference::absolute);
+  const Eigen::Vector3d velocity = plane.ecef_vector_from_ned({150, 0, 0});
+  pdu.linear_velocity_ecef_mps = {static_cast<float>(velocity.x()),
+                                  static_cast<float>(velocity.y()),
+                                  static_cast<float>(velocity.z())};
+  for (int e = 0; e < remote; ++e) {
+    const Eigen::Vector3d at =
+        plane.ecef_from_ned({4500.0 + 0.5 * e, 60.0 * (e % 50) - 200, -1000.0 - e % 7});
+    pdu.entity_id.entity = static_cast<std::uint16_t>(e + 1);
+    pdu.location_ecef_m = {at.x(), at.y(), at.z()};
+    std::vector<std::byte> bytes(pdu::kEntityStateSize);
+    pdu::encode_entity_state(pdu, bytes);
+    reports.push_back(std::move(bytes));
+  }
+  send_all(sender, reports);
+  node.transport().wait_readable(kStallTimeout);
+  node.frame(unix_s);
+  if (node.entities().size() != static_cast<std::size_t>(remote)) {
+    state.SkipWithError("remote aircraft did not all join");
+    return;
+  }
+  for (int k = 0; k < missiles; ++k) node.fire(static_cast<std::size_t>(k / 2), config::Weapon::missile);
+  unix_s += node.frame_step_s();
+  node.frame(unix_s);
+  if (node.battle().missiles().size() != static_cast<std::size_t>(missiles)) {
+    state.SkipWithError("not every missile was fired");
+    return;
+  }
+
+  for (auto _ : state) {
+    unix_s += node.frame_step_s();
+    node.frame(unix_s);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["missiles_in_flight"] = static_cast<double>(node.battle().missiles().size());
+}
+BENCHMARK(BM_FrameWithMissiles)->Args({1000, 50})->Unit(benchmark::kMillisecond)->Iterations(300);
 
 }  // namespace
 }  // namespace disnode::node
