@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "dynamics/format.hpp"
 #include "dynamics/units.hpp"
@@ -26,6 +27,11 @@ constexpr double kHeadingHalfSpan = 165, kHeadingLabelRow = 32, kHeadingTickTop 
 // airspeed and altitude tapes: distance from the centre, half length, ticks
 constexpr double kTapeOffset = 210, kTapeHalfLength = 120, kTapeMajorTick = 10, kTapeMinorTick = 5,
                  kTapeLabelGap = 14;
+
+// the weapons and damage lines: the first baseline this far below the centre, under the
+// ladder's field (its horizon ends 35 units short of the altitude tape, too near for the lines
+// to sit beside it), and this far inside the frame's right edge
+constexpr double kStoresBaseline = kLadderHalfHeight + 20, kStoresMargin = 12;
 
 // the largest magnitudes shown: angles (any more is meaningless) and tape values
 constexpr double kMaxAngle_rad = 1e3, kMaxTape = 1e6;
@@ -188,6 +194,34 @@ void add_tape(Pen& p, double value, double px_per_unit, int minor_step, int labe
   p.batch.text(screen, caption, x_line, p.cy - half - p.px(10), Align::centre, p.colour);
 }
 
+// the weapons left ("GUN 200  MSL 2", each only when carried) and any damage, lines centred
+// under the altitude tape below the ladder's field, kept inside the frame
+void add_stores(Pen& p, const HudValues& hud) {
+  std::vector<std::string> lines;
+  std::string weapons;
+  if (hud.gun_rounds) weapons = format_int("GUN %ld", std::max(0L, long{*hud.gun_rounds}));
+  if (hud.missiles) {
+    if (!weapons.empty()) weapons += "  ";
+    weapons += format_int("MSL %ld", std::max(0L, long{*hud.missiles}));
+  }
+  if (!weapons.empty()) lines.push_back(weapons);
+  if (hud.damage > 0) {
+    static constexpr const char* kDamage[] = {"SLIGHT", "MODERATE", "DESTROYED"};
+    lines.push_back(std::string("DAMAGE ") + kDamage[std::min<int>(hud.damage, 3) - 1]);
+  }
+
+  const Canvas screen = Canvas::screen();
+  const float line_px = static_cast<float>(p.batch.atlas().pixel_size()) + p.px(4);
+  const float right = static_cast<float>(p.scale.width) - p.px(kStoresMargin);
+  float baseline = p.cy + p.px(kStoresBaseline);
+  for (const std::string& text : lines) {
+    const float half = 0.5f * static_cast<float>(p.batch.atlas().text_width(text));
+    p.batch.text(screen, text, std::min(p.cx + p.px(kTapeOffset), right - half), baseline,
+                 Align::centre, p.colour);
+    baseline += line_px;
+  }
+}
+
 }  // namespace
 
 double HudScale::ladder_offset_px(double pitch_rad, double elevation_rad) const {
@@ -257,6 +291,7 @@ void build_hud(const HudValues& values, const HudScale& scale, OverlayBatch& bat
   const Canvas screen = Canvas::screen();
   batch.text(screen, format_number("G %.1f", hud.load_factor_g), pen.cx - pen.px(kTapeOffset),
              pen.cy + pen.px(kTapeHalfLength + 30), Align::centre, pen.colour);
+  add_stores(pen, values);
 }
 
 }  // namespace disnode::render

@@ -56,8 +56,9 @@ Colour hud_shadow_colour();
 
 // Builds the HUD into batch (which is cleared first), in screen pixels: pitch ladder and
 // horizon (clipped to the central field), waterline mark, heading tape with pointer and
-// readout, airspeed and altitude tapes with boxed readouts, load factor. batch's atlas must
-// be the HUD font at scale.font_px. Non-finite values read 0; tapes stop at +-1e6.
+// readout, airspeed and altitude tapes with boxed readouts, load factor; under the altitude
+// tape the weapons carried and the damage, if any. batch's atlas must be the HUD font at
+// scale.font_px. Non-finite values read 0; tapes stop at +-1e6; negative stores read 0.
 void build_hud(const HudValues& hud, const HudScale& scale, OverlayBatch& batch);
 
 }  // namespace disnode::render

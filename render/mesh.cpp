@@ -29,13 +29,15 @@ struct Body {
   bool minor = false;
 };
 
-// a lifting surface: planform corners, thickness along axis (z for wings, y for fins)
+// a lifting surface: planform corners, thickness along axis (z for wings, y for fins); minor
+// surfaces (a missile's canards) are left out of the far mesh
 struct Surface {
   Vector3f root_le, root_te, tip_le, tip_te;
   float root_thickness_m = 0, tip_thickness_m = 0;
   bool vertical = false;  // a fin: thickness along y
   bool mirrored = false;  // also its mirror image in the x-z plane
   float paint = kPaint;
+  bool minor = false;
 };
 
 // one shape
@@ -157,6 +159,7 @@ class Builder {
     }
     const Vector3f mirror(1, -1, 1);
     for (const Surface& s : a.surfaces) {
+      if (detail == Detail::far && s.minor) continue;
       const auto build = [&](const Vector3f& le0, const Vector3f& te0, const Vector3f& le1,
                              const Vector3f& te1) {
         if (detail == Detail::full) {
@@ -291,6 +294,40 @@ Airframe generic() {
            fin({-4.2f, 0, -0.5f}, {-6.0f, 0, -0.5f}, {-5.5f, 0, -2.2f}, {-6.1f, 0, -2.2f}, 0.14f)}};
 }
 
+// a heat-seeking air-to-air missile: 3 m long, 0.13 m body, cruciform tail fins 0.6 m tip to
+// tip and smaller canards behind the seeker; a dark nozzle
+Airframe missile() {
+  constexpr float r = 0.065f;  // body radius
+  Airframe a{{{{{1.5f, 0, 0, 0, 0},
+                {1.4f, 0, 0, 0.035f, 0.035f},
+                {1.25f, 0, 0, 0.06f, 0.06f},
+                {1.1f, 0, 0, r, r},
+                {-1.42f, 0, 0, r, r},
+                {-1.5f, 0, 0, 0.055f, 0.055f}},
+               kPaint,
+               kTrim}},
+             {}};
+  // four surfaces in a cross: a pair mirrored across the x-z plane, one standing up and one
+  // hanging down; roots inside the body (its octagon's flats are inside the stated radius)
+  const auto cross = [&a](float root_le, float root_te, float tip_le, float tip_te, float tip,
+                          float thickness_m, bool minor) {
+    constexpr float root = 0.8f * r;
+    Surface across = wing({root_le, root, 0}, {root_te, root, 0}, {tip_le, tip, 0},
+                          {tip_te, tip, 0}, thickness_m, 0.5f * thickness_m);
+    across.minor = minor;
+    a.surfaces.push_back(across);
+    for (const float side : {-1.0f, 1.0f}) {
+      Surface upright = fin({root_le, 0, side * root}, {root_te, 0, side * root},
+                            {tip_le, 0, side * tip}, {tip_te, 0, side * tip}, thickness_m);
+      upright.minor = minor;
+      a.surfaces.push_back(upright);
+    }
+  };
+  cross(-1.12f, -1.48f, -1.36f, -1.5f, 0.3f, 0.012f, false);
+  cross(1.02f, 0.82f, 0.86f, 0.8f, 0.2f, 0.01f, true);
+  return a;
+}
+
 Airframe airframe(Shape shape) {
   switch (shape) {
     case Shape::small_jet:
@@ -301,6 +338,8 @@ Airframe airframe(Shape shape) {
       return large_jet();
     case Shape::generic:
       return generic();
+    case Shape::missile:
+      return missile();
   }
   return generic();
 }
@@ -323,6 +362,8 @@ ShapeDimensions shape_dimensions(Shape shape) {
       return {40.0, 36.0, {17.0, -0.5, -1.2}};
     case Shape::generic:
       return {12.0, 10.0, {3.5, 0.0, -0.8}};
+    case Shape::missile:
+      return {3.0, 0.6, {1.2, 0.0, 0.0}};  // the seeker's place, for a view from it
   }
   return {};
 }

@@ -1,9 +1,10 @@
 #pragma once
 // Low-poly aircraft, built in code from one description per shape: a lofted fuselage, wing,
-// tailplane and fin (plus a canopy, engines or a propeller where the type has them). The full
-// mesh has 108 to 276 flat-shaded triangles; the far mesh, for aircraft a few pixels long, 36
-// to 92 (four-sided bodies, flat surfaces made of two faces back to back, no canopy). Every
-// face is wound counter-clockwise seen from outside, its normal pointing out.
+// tailplane and fin (plus a canopy, engines or a propeller where the type has them); and a
+// missile, a lofted body with cruciform fins and canards. The full mesh has 108 to 276
+// flat-shaded triangles; the far mesh, for aircraft a few pixels long, 36 to 92 (four-sided
+// bodies, flat surfaces made of two faces back to back, no canopy, no canards). Every face is
+// wound counter-clockwise seen from outside, its normal pointing out.
 // Body frame: x out the nose, y out the right wing, z out the belly, metres, origin at the CG.
 
 #include <array>

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "render/error.hpp"
 #include "render/gl.hpp"
@@ -26,8 +27,8 @@ using Eigen::Vector2f;
 using Eigen::Vector3d;
 using Eigen::Vector3f;
 
-constexpr std::array<Shape, 4> kShapes = {Shape::small_jet, Shape::light_propeller,
-                                          Shape::large_jet, Shape::generic};
+constexpr std::array<Shape, 5> kShapes = {Shape::small_jet, Shape::light_propeller,
+                                          Shape::large_jet, Shape::generic, Shape::missile};
 constexpr float kFogPerM = 1.0f / 16000.0f;  // e-folding distance of the haze
 constexpr double kGroundHalf_m = 60000;      // the ground square around the camera
 constexpr float kMapSymbolPx = 28;           // aircraft length on the map, HUD units
@@ -36,6 +37,36 @@ constexpr float kTrailAlphaOld = 0.15f, kTrailAlphaNew = 0.85f;
 constexpr int kNumbersFontPx = 64;  // runway designators
 constexpr float kSkyMarginPx = 2;   // the sky pass reaches this far below the horizon
 const Colour kCaptionColour(0.95f, 0.95f, 0.95f, 1.0f);  // captions, the map's bar and arrow
+
+// a destroyed entity's paint is darkened by this factor
+constexpr float kDestroyedPaint = 0.35f;
+
+// the least sizes below, in HUD units, are never fewer pixels than this
+constexpr double kMinSizePx = 2;
+
+// missiles: a few centimetres across a pixel at a kilometre, drawn at least this long (the far
+// mesh scaled up, with a line along it), and on the map half an aircraft symbol long; HUD units
+constexpr double kMissileMinUnits = 8;
+constexpr float kMapMissileSymbolPx = 14;
+
+// tracers: bright yellow, stretched (about their head) to at least this long, HUD units, so
+// that a round seen nearly end-on or on the map still shows
+const Vector3f kTracerColour(1.0f, 0.92f, 0.30f);
+constexpr float kTracerMinUnits = 4;
+
+// explosions: a fireball from 0.3 of its radius to all of it, yellow turning red, fading out by
+// kExplosionLifetime_s; never smaller than this radius, HUD units
+const Vector3f kFireballYoung(1.0f, 0.72f, 0.18f), kFireballOld(0.78f, 0.26f, 0.06f);
+constexpr double kExplosionMinRadiusUnits = 4;
+
+// plumes: puffs behind a smoking or flaming entity, in its drawn lengths (so the map's
+// symbols keep theirs): from its tail back along its trail, growing and fading; a flaming
+// one's first puffs are fire, turning to smoke
+constexpr int kPlumePuffs = 12, kFlamePuffs = 4;
+constexpr double kPlumeStart_lengths = 0.5, kPuffSpacing_lengths = 0.25;
+constexpr double kPuffRadiusFirst_lengths = 0.12, kPuffRadiusLast_lengths = 0.35;
+constexpr float kSmokeAlpha = 0.6f, kFlameAlpha = 0.9f, kFlameGlow = 0.7f;
+const Vector3f kSmokeColour(0.42f, 0.42f, 0.44f), kFlameColour(1.0f, 0.50f, 0.10f);
 
 // the simulated time as the views show it: "t 20.0 s", and "t 20.0 s  FROZEN" while the
 // exercise is frozen
@@ -50,6 +81,23 @@ struct Instance {
   float attitude[4];  // x, y, z, w
   float offset[3];
   float paint_scale[4];
+};
+
+// a camera-facing disc
+struct Sprite {
+  Vector3f offset;         // centre minus camera, NED
+  Eigen::Vector4f colour;  // rgb, alpha at the centre
+  float radius_m, glow;
+};
+
+// one corner of a sprite as the sprite shader reads it: a sprite is two triangles of these
+// (llvmpipe runs its vertex pipeline once per instance, which would cost more than the six
+// vertices)
+struct SpriteVertex {
+  float offset[3];
+  float corner[2];  // -1 or 1, x right and y up on the screen
+  float colour[4];
+  float radius_m, glow;
 };
 
 // what every pass of one frame needs
@@ -71,6 +119,11 @@ Vector3f sun_direction() {
   const double az = 135.0 * std::numbers::pi / 180.0, el = 50.0 * std::numbers::pi / 180.0;
   return Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el))
       .cast<float>();
+}
+
+// the paint an entity is drawn in: its force's, darkened once it is destroyed
+Vector3f paint_of(const EntitySnapshot& e) {
+  return force_colour(e.force_id) * (e.damage >= 3 ? kDestroyedPaint : 1.0f);
 }
 
 Vector3f ground_far_colour() {
@@ -205,6 +258,31 @@ struct ShapeBuffers {
   }
 };
 
+// a vertex array of SpriteVertex over its own buffer
+struct SpriteBuffers {
+  gl::VertexArray vao = gl::make_vertex_array();
+  gl::Buffer vbo = gl::make_buffer();
+
+  SpriteBuffers() {
+    glBindVertexArray(vao.get());
+    glBindBuffer(GL_ARRAY_BUFFER, vbo.get());
+    const auto stride = static_cast<GLsizei>(sizeof(SpriteVertex));
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
+                          byte_offset(offsetof(SpriteVertex, offset)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride,
+                          byte_offset(offsetof(SpriteVertex, corner)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride,
+                          byte_offset(offsetof(SpriteVertex, colour)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride,
+                          byte_offset(offsetof(SpriteVertex, radius_m)));
+    glBindVertexArray(0);
+  }
+};
+
 // a vertex array of OverlayVertex over its own buffer
 struct OverlayBuffers {
   gl::VertexArray vao = gl::make_vertex_array();
@@ -232,16 +310,19 @@ struct Renderer::Gpu {
   const RenderSettings& settings;
   const HudScale& hud_scale;
   GlyphAtlas hud_atlas, numbers_atlas;
-  gl::Program sky, ground, mesh, overlay, trail;
+  gl::Program sky, ground, mesh, overlay, trail, sprite;
   gl::VertexArray empty_vao = gl::make_vertex_array();  // for shaders that make their vertices
   std::vector<ShapeBuffers> shapes;  // shape k: full mesh at 2k, far mesh at 2k + 1
   OverlayBuffers airfield_buffers, trail_buffers, screen_buffers;
+  SpriteBuffers sprite_buffers;
   gl::VertexArray sky_vao = gl::make_vertex_array();
   gl::Buffer sky_vbo = gl::make_buffer();
   GLsizei airfield_count = 0;
   gl::Texture hud_texture, numbers_texture;
   OverlayBatch screen_batch;
   std::vector<OverlayVertex> trail_vertices;
+  std::vector<Sprite> sprites;
+  std::vector<SpriteVertex> sprite_vertices;
   gl::Framebuffer msaa_fbo;  // 0 (the context's own) without multisampling
   gl::Renderbuffer msaa_colour, msaa_depth;
 
@@ -255,6 +336,7 @@ struct Renderer::Gpu {
         mesh(gl::make_program("mesh", shaders::kMeshVertex, shaders::kMeshFragment)),
         overlay(gl::make_program("overlay", shaders::kOverlayVertex, shaders::kOverlayFragment)),
         trail(gl::make_program("trail", shaders::kTrailVertex, shaders::kTrailFragment)),
+        sprite(gl::make_program("sprite", shaders::kSpriteVertex, shaders::kSpriteFragment)),
         hud_texture(upload_atlas(hud_atlas)),
         numbers_texture(upload_atlas(numbers_atlas)),
         screen_batch(hud_atlas) {
@@ -310,6 +392,48 @@ struct Renderer::Gpu {
 
   // the length of an aircraft symbol on the map, pixels
   double map_symbol_px() const { return kMapSymbolPx * hud_scale.unit_px; }
+
+  // the perspective views' focal length, pixels
+  static double focal_px(const Frame& f) {
+    return 0.5 * f.height / std::tan(0.5 * f.pose.vfov_rad);
+  }
+
+  // the metres a pixel spans at offset_m from the camera: the map's everywhere, else by the
+  // depth along the view (0 behind the camera)
+  static double metres_per_px(const Frame& f, const Vector3d& offset_m) {
+    if (f.pose.orthographic) return f.metres_per_px;
+    return std::max(f.pose.camera_to_ned.col(0).dot(offset_m), 0.0) / focal_px(f);
+  }
+
+  // the length on screen, pixels, of the segment between two points (0 unless both are in front
+  // of the camera)
+  static double screen_length_px(const Frame& f, const Vector3d& a_ned_m, const Vector3d& b_ned_m) {
+    const Eigen::Vector4f a =
+        f.view_projection * (a_ned_m - f.pose.position_ned_m).cast<float>().homogeneous();
+    const Eigen::Vector4f b =
+        f.view_projection * (b_ned_m - f.pose.position_ned_m).cast<float>().homogeneous();
+    if (a.w() <= 0 || b.w() <= 0) return 0;
+    const Vector2f d = a.head<2>() / a.w() - b.head<2>() / b.w();  // clip units: 2 a frame
+    return 0.5 *
+           std::hypot(static_cast<double>(d.x()) * f.width, static_cast<double>(d.y()) * f.height);
+  }
+
+  // a length in HUD units as pixels, never below kMinSizePx
+  double units_px(double units) const { return std::max(kMinSizePx, units * hud_scale.unit_px); }
+
+  // how many times its true size an entity is drawn: 1, but on the map a symbol's set length,
+  // and a missile at least kMissileMinUnits long
+  double draw_scale(const Frame& f, const EntitySnapshot& e) const {
+    const double length_m = shape_dimensions(e.shape).length_m;
+    const bool missile = e.shape == Shape::missile;
+    if (f.pose.orthographic) {
+      const double symbol_px = missile ? kMapMissileSymbolPx * hud_scale.unit_px : map_symbol_px();
+      return std::max(1.0, symbol_px * f.metres_per_px / length_m);
+    }
+    if (!missile) return 1.0;
+    const Vector3d offset = e.position_ned_m - f.pose.position_ned_m;
+    return std::max(1.0, units_px(kMissileMinUnits) * metres_per_px(f, offset) / length_m);
+  }
 
   // target, viewport, cleared to the far ground colour
   void begin(const Frame& f) {
@@ -388,16 +512,15 @@ struct Renderer::Gpu {
     glDrawArrays(GL_TRIANGLES, 0, airfield_count);
   }
 
-  // aircraft in view, one instanced draw per shape and detail; the cockpit hides its own
+  // aircraft and missiles in view, one instanced draw per shape and detail; the cockpit hides
+  // its own; a destroyed one is darkened
   void draw_aircraft(const Frame& f) {
-    const double focal_px = 0.5 * f.height / std::tan(0.5 * f.pose.vfov_rad);
+    const double focal = focal_px(f);
     for (ShapeBuffers& b : shapes) b.staged.clear();
     for (const EntitySnapshot& e : f.world.entities) {
       if (f.cockpit && f.world.camera.piloted_id == e.id) continue;
       const ShapeDimensions dims = shape_dimensions(e.shape);
-      const double scale = f.pose.orthographic
-                               ? std::max(1.0, map_symbol_px() * f.metres_per_px / dims.length_m)
-                               : 1.0;
+      const double scale = draw_scale(f, e);
       const double radius_m = scale * dims.bounding_radius_m();
       if (!sphere_visible(f.pose, f.aspect, e.position_ned_m, radius_m)) continue;
 
@@ -405,9 +528,9 @@ struct Renderer::Gpu {
       const Vector3d offset = e.position_ned_m - f.pose.position_ned_m;
       const double along_m = f.pose.camera_to_ned.col(0).dot(offset);
       const bool far =
-          !f.pose.orthographic && focal_px * dims.length_m < settings.far_detail_below_px * along_m;
+          !f.pose.orthographic && focal * dims.length_m < settings.far_detail_below_px * along_m;
       const Eigen::Quaternionf q = e.attitude_body_to_ned.normalized().cast<float>();
-      const Vector3f paint = force_colour(e.force_id);
+      const Vector3f paint = paint_of(e);
       const Vector3f o = offset.cast<float>();
       shapes[2 * static_cast<std::size_t>(e.shape) + (far ? 1 : 0)].staged.push_back(
           {{q.x(), q.y(), q.z(), q.w()},
@@ -439,7 +562,9 @@ struct Renderer::Gpu {
     glDisable(GL_CULL_FACE);
   }
 
-  // trails: line segments through the past positions to the aircraft, fading with age
+  // trails, line segments through the past positions to the aircraft, fading with age; a line
+  // along each missile drawn enlarged, so that a few pixels of it read as a streak in its force
+  // colour; and tracers, one bright segment a round; all in one draw
   void draw_trails(const Frame& f) {
     trail_vertices.clear();
     for (const EntitySnapshot& e : f.world.entities) {
@@ -456,6 +581,38 @@ struct Renderer::Gpu {
         }
       }
     }
+
+    // a missile drawn enlarged: a line nose to tail in its paint
+    for (const EntitySnapshot& e : f.world.entities) {
+      if (e.shape != Shape::missile || (f.cockpit && f.world.camera.piloted_id == e.id)) continue;
+      const double scale = draw_scale(f, e);
+      if (!(scale > 1)) continue;
+      const Vector3d half = e.attitude_body_to_ned.normalized() *
+                            Vector3d(0.5 * scale * shape_dimensions(e.shape).length_m, 0, 0);
+      const Vector3f c = paint_of(e);
+      for (const Vector3d& end :
+           {Vector3d(e.position_ned_m - half), Vector3d(e.position_ned_m + half)}) {
+        const Vector3f p = end.cast<float>();
+        trail_vertices.push_back({p.x(), p.y(), p.z(), 0, 0, c.x(), c.y(), c.z(), 1});
+      }
+    }
+
+    // a tracer drawn shorter than kTracerMinUnits (end-on, or metres long on the map) is
+    // stretched back from its head to that length
+    const double min_px = units_px(kTracerMinUnits);
+    for (const TracerSnapshot& t : f.world.tracers) {
+      if (!t.head_ned_m.allFinite() || !t.tail_ned_m.allFinite()) continue;
+      Vector3d tail = t.tail_ned_m;
+      const double length_px = screen_length_px(f, t.head_ned_m, tail);
+      if (length_px > 0 && length_px < min_px) {
+        tail = t.head_ned_m + (tail - t.head_ned_m) * (min_px / length_px);
+      }
+      for (const Vector3d& end : {tail, t.head_ned_m}) {
+        const Vector3f p = end.cast<float>();
+        trail_vertices.push_back({p.x(), p.y(), p.z(), 0, 0, kTracerColour.x(), kTracerColour.y(),
+                                  kTracerColour.z(), 1});
+      }
+    }
     if (trail_vertices.empty()) return;
     trail_buffers.upload(trail_vertices, GL_STREAM_DRAW);
     glDepthMask(GL_FALSE);
@@ -468,6 +625,125 @@ struct Renderer::Gpu {
     glUniform1f(gl::uniform(trail, "u_fog_per_m"), f.fog_per_m);
     glBindVertexArray(trail_buffers.vao.get());
     glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(trail_vertices.size()));
+    glDepthMask(GL_TRUE);
+  }
+
+  // one sprite, centred at position_ned_m
+  void stage_sprite(const Frame& f, const Vector3d& position_ned_m, const Vector3f& rgb,
+                    float alpha, double radius_m, float glow) {
+    sprites.push_back({(position_ned_m - f.pose.position_ned_m).cast<float>(),
+                       {rgb.x(), rgb.y(), rgb.z(), alpha},
+                       static_cast<float>(radius_m),
+                       glow});
+  }
+
+  // the puffs of a smoking or flaming entity drawn scale times its size: from its tail back
+  // along its trail (newest first), or straight behind it when it has none, as far as the trail
+  // reaches
+  void stage_plume(const Frame& f, const EntitySnapshot& e, double scale) {
+    const double length_m = scale * shape_dimensions(e.shape).length_m;
+    const std::size_t n = e.trail_ned_m.size();
+    const Vector3d behind =
+        e.position_ned_m -
+        e.attitude_body_to_ned.normalized() *
+            Vector3d((kPlumeStart_lengths + kPlumePuffs * kPuffSpacing_lengths) * length_m, 0, 0);
+    const auto path = [&](std::size_t i) -> const Vector3d& {
+      return i == 0 ? e.position_ned_m : n == 0 ? behind : e.trail_ned_m[n - i];
+    };
+    const std::size_t points = 1 + std::max<std::size_t>(n, 1);
+
+    // walk the path's segments a to b; a_m is the path's length up to a
+    std::size_t i = 0;
+    Vector3d a = path(0), b = path(1);
+    double a_m = 0, ab_m = (b - a).norm();
+    for (int k = 0; k < kPlumePuffs; ++k) {
+      const double s_m = (kPlumeStart_lengths + k * kPuffSpacing_lengths) * length_m;
+      while (!(s_m < a_m + ab_m)) {  // (a non-finite point ends the walk)
+        if (++i + 1 >= points) return;
+        a_m += ab_m;
+        a = b;
+        b = path(i + 1);
+        ab_m = (b - a).norm();
+      }
+      const Vector3d p = a + (b - a) * ((s_m - a_m) / ab_m);
+      const double along = static_cast<double>(k) / (kPlumePuffs - 1);
+      const double radius_m =
+          length_m *
+          (kPuffRadiusFirst_lengths + (kPuffRadiusLast_lengths - kPuffRadiusFirst_lengths) * along);
+      if (!sphere_visible(f.pose, f.aspect, p, radius_m)) continue;
+
+      // fire (the first puffs, flaming) turning to smoke, all fading towards the end
+      const float fire =
+          e.flaming ? std::max(0.0f, 1.0f - static_cast<float>(k) / kFlamePuffs) : 0.0f;
+      const float fade = 1.0f - static_cast<float>(k) / kPlumePuffs;
+      stage_sprite(f, p, kSmokeColour + (kFlameColour - kSmokeColour) * fire,
+                   (kSmokeAlpha + (kFlameAlpha - kSmokeAlpha) * fire) * fade, radius_m,
+                   kFlameGlow * fire);
+    }
+  }
+
+  // a fireball while it lasts: growing fast, then slowly, from 0.3 of its radius to all of it,
+  // yellow turning red, fading out; never smaller than kExplosionMinRadiusUnits
+  void stage_explosion(const Frame& f, const ExplosionSnapshot& x) {
+    if (!(x.age_s >= 0 && x.age_s < kExplosionLifetime_s) || !(x.radius_m > 0) ||
+        !x.position_ned_m.allFinite()) {
+      return;
+    }
+    const double t = x.age_s / kExplosionLifetime_s;
+    const double min_m = units_px(kExplosionMinRadiusUnits) *
+                         metres_per_px(f, x.position_ned_m - f.pose.position_ned_m);
+    const double radius_m = std::max(x.radius_m * (1 - 0.7 * (1 - t) * (1 - t)), min_m);
+    if (!sphere_visible(f.pose, f.aspect, x.position_ned_m, radius_m)) return;
+    const float age = static_cast<float>(t);
+    stage_sprite(f, x.position_ned_m, kFireballYoung + (kFireballOld - kFireballYoung) * age,
+                 1 - age * age, radius_m, 1 - age);
+  }
+
+  // plumes and fireballs: camera-facing discs blended far to near over the scene, hidden
+  // behind nearer aircraft; fire (glowing) after smoke, as it shines through the smoke a
+  // plume trails towards the camera; the cockpit's own plume is behind it
+  void draw_sprites(const Frame& f) {
+    sprites.clear();
+    for (const EntitySnapshot& e : f.world.entities) {
+      if (!(e.smoking || e.flaming) || !e.position_ned_m.allFinite()) continue;
+      if (f.cockpit && f.world.camera.piloted_id == e.id) continue;
+      stage_plume(f, e, draw_scale(f, e));
+    }
+    for (const ExplosionSnapshot& x : f.world.explosions) stage_explosion(f, x);
+    if (sprites.empty()) return;
+    const Vector3f forward = f.pose.camera_to_ned.col(0).cast<float>();
+    const auto order = [&forward](const Sprite& s) {
+      return std::pair(s.glow > 0, -forward.dot(s.offset));
+    };
+    std::stable_sort(sprites.begin(), sprites.end(),
+                     [&order](const Sprite& a, const Sprite& b) { return order(a) < order(b); });
+    sprite_vertices.clear();
+    for (const Sprite& s : sprites) {
+      for (const auto& [x, y] :
+           {std::pair{-1.0f, -1.0f}, std::pair{1.0f, -1.0f}, std::pair{1.0f, 1.0f},
+            std::pair{-1.0f, -1.0f}, std::pair{1.0f, 1.0f}, std::pair{-1.0f, 1.0f}}) {
+        sprite_vertices.push_back({{s.offset.x(), s.offset.y(), s.offset.z()},
+                                   {x, y},
+                                   {s.colour[0], s.colour[1], s.colour[2], s.colour[3]},
+                                   s.radius_m,
+                                   s.glow});
+      }
+    }
+
+    glBindVertexArray(sprite_buffers.vao.get());
+    glBindBuffer(GL_ARRAY_BUFFER, sprite_buffers.vbo.get());
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(sprite_vertices.size() * sizeof(SpriteVertex)),
+                 sprite_vertices.data(), GL_STREAM_DRAW);
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    blend_over();
+    glUseProgram(sprite.get());
+    glUniformMatrix3fv(gl::uniform(sprite, "u_view"), 1, GL_FALSE, f.view.data());
+    glUniformMatrix4fv(gl::uniform(sprite, "u_projection"), 1, GL_FALSE, f.projection.data());
+    set(gl::uniform(sprite, "u_fog_colour"), ground_far_colour());
+    glUniform1f(gl::uniform(sprite, "u_fog_per_m"), f.fog_per_m);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(sprite_vertices.size()));
     glDepthMask(GL_TRUE);
   }
 
@@ -621,9 +897,8 @@ struct Renderer::Gpu {
     const std::string text = e.label.empty() ? range : e.label + "  " + range;
 
     // below the subject's bounding sphere, which the zoom keeps at least its set size
-    const double focal_px = 0.5 * f.height / std::tan(0.5 * f.pose.vfov_rad);
     const double radius_px =
-        focal_px * shape_dimensions(e.shape).bounding_radius_m() / std::max(distance_m, 1.0);
+        focal_px(f) * shape_dimensions(e.shape).bounding_radius_m() / std::max(distance_m, 1.0);
     const float baseline =
         std::min(0.5f * static_cast<float>(f.height) + static_cast<float>(radius_px) +
                      std::max(4 * static_cast<float>(hud_scale.unit_px), 1.0f) +
@@ -737,6 +1012,7 @@ const Image& Renderer::render(const WorldSnapshot& world) {
   g.draw_airfield(f);
   g.draw_aircraft(f);
   g.draw_trails(f);
+  g.draw_sprites(f);
 
   // the screen: the HUD in the cockpit, labels on the map, captions
   g.screen_batch.clear();

@@ -1,6 +1,7 @@
 #pragma once
-// Draws a WorldSnapshot offscreen and reads the frame back: sky, ground, airfield, aircraft
-// (instanced, one draw per shape), trails, and the HUD (cockpit) or labels (map).
+// Draws a WorldSnapshot offscreen and reads the frame back: sky, ground, airfield, aircraft and
+// missiles (instanced, one draw per shape), trails and tracers, smoke plumes and explosions,
+// and the HUD (cockpit) or labels (map).
 //
 //   render::Renderer renderer({.width = 640, .height = 480});
 //   const render::Image& frame = renderer.render(snapshot);

@@ -170,4 +170,41 @@ void main() {
   colour = v_colour;
 })";
 
+// sprites: camera-facing discs (fireballs, smoke puffs), each a square of two triangles whose
+// corners carry the disc's centre; fogged by the distance of their centre, opaque at the
+// centre and soft at the rim, whitened towards the centre by their glow (a fireball's hot core)
+inline constexpr const char* kSpriteVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_offset;       // centre minus camera, NED
+layout(location = 1) in vec2 a_corner;       // -1 or 1: x right, y up
+layout(location = 2) in vec4 a_colour;       // rgb, alpha at the centre
+layout(location = 3) in vec2 a_radius_glow;  // radius in metres, glow 0..1
+uniform mat3 u_view;
+uniform mat4 u_projection;
+uniform vec3 u_fog_colour;
+uniform float u_fog_per_m;
+out vec2 v_corner;
+out vec4 v_colour;
+out float v_glow;
+void main() {
+  v_corner = a_corner;
+  float fog = 1.0 - exp(-length(a_offset) * u_fog_per_m);
+  v_colour = vec4(mix(a_colour.rgb, u_fog_colour, fog), a_colour.a);
+  v_glow = a_radius_glow.y * (1.0 - fog);
+  vec3 eye = u_view * a_offset;
+  eye.xy += a_corner * a_radius_glow.x;  // eye space: x right, y up, facing the camera
+  gl_Position = u_projection * vec4(eye, 1.0);
+})";
+
+inline constexpr const char* kSpriteFragment = R"(#version 330 core
+in vec2 v_corner;
+in vec4 v_colour;
+in float v_glow;
+out vec4 colour;
+void main() {
+  float r2 = dot(v_corner, v_corner);
+  if (r2 >= 1.0) discard;
+  vec3 core = mix(v_colour.rgb, vec3(1.0, 0.92, 0.55), v_glow * (1.0 - r2));
+  colour = vec4(core, v_colour.a * (1.0 - r2 * r2));
+})";
+
 }  // namespace disnode::render::shaders

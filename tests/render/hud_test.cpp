@@ -9,6 +9,7 @@
 
 #include <limits>
 #include <optional>
+#include <string>
 
 #include "render/font.hpp"
 #include "render/scene.hpp"
@@ -252,6 +253,83 @@ TEST_F(Hud, BoxedReadoutsShowKnotsFeetAndG) {
             test::kGoodMatch);
   EXPECT_GT(test::find_text(hud, test::TextMask(font, "G 1.0"), 60, 150, 385, 400).mismatch,
             test::kGoodMatch);
+}
+
+TEST_F(Hud, WeaponsAndDamageReadUnderTheAltitudeTape) {
+  // centred under the altitude tape (210 units right of the centre), under the pitch ladder's
+  // field (the first baseline 185 units below the centre), the damage one line (font size + 4
+  // units) under it
+  const GlyphAtlas font(kHudFont, scale.font_px);
+  const int baseline = static_cast<int>(kScreenCy) + 185;
+  const int next_line = baseline + font.pixel_size() + 4;
+  const auto centre_pen = [&](const std::string& text) {
+    return static_cast<int>(std::lround(kScreenCx + 210 - 0.5 * font.text_width(text)));
+  };
+  const auto found = [&](const HudCoverage& hud, const std::string& text, int line) {
+    const int pen = centre_pen(text);
+    return test::find_text(hud, test::TextMask(font, text), pen - 2, pen + 2, line - 1, line + 1)
+        .mismatch;
+  };
+
+  // none carried, no damage: no HUD there at all
+  WorldSnapshot world = test::piloted_snapshot(0, 0, 0, 1000);
+  {
+    const auto [hud, plain] = render(world);
+    int drawn = 0;
+    for (int y = baseline - 20; y <= next_line + 8; ++y) {
+      for (int x = 400; x < kScreenWidth; ++x) drawn += hud.hud(x, y);
+    }
+    EXPECT_EQ(drawn, 0);
+  }
+
+  world.hud.gun_rounds = 200;
+  world.hud.missiles = 2;
+  world.hud.damage = 2;
+  {
+    const auto [hud, plain] = render(world);
+    EXPECT_LT(found(hud, "GUN 200  MSL 2", baseline), test::kGoodMatch);
+    EXPECT_LT(found(hud, "DAMAGE MODERATE", next_line), test::kGoodMatch);
+  }
+
+  // only what is carried; destroyed; no gun and no damage leaves the missiles alone
+  world.hud.missiles.reset();
+  world.hud.damage = 3;
+  {
+    const auto [hud, plain] = render(world);
+    EXPECT_LT(found(hud, "GUN 200", baseline), test::kGoodMatch);
+    EXPECT_GT(found(hud, "GUN 200  MSL 2", baseline), test::kGoodMatch);
+    EXPECT_LT(found(hud, "DAMAGE DESTROYED", next_line), test::kGoodMatch);
+  }
+  world.hud.gun_rounds.reset();
+  world.hud.missiles = 0;
+  world.hud.damage = 0;
+  {
+    const auto [hud, plain] = render(world);
+    EXPECT_LT(found(hud, "MSL 0", baseline), test::kGoodMatch);
+    int below = 0;
+    for (int y = baseline + 6; y <= next_line + 8; ++y) {
+      for (int x = 400; x < kScreenWidth; ++x) below += hud.hud(x, y);
+    }
+    EXPECT_EQ(below, 0);
+  }
+}
+
+TEST(HudStores, StayInsideANarrowFrame) {
+  // 400x480: centred under the tape the weapons line would run 40 px past the right edge; its
+  // glyphs (everything right of the centre below the ladder's field) end 12 units inside it
+  const HudScale narrow = hud_scale(400, 480, 60);
+  const GlyphAtlas font(kHudFont, narrow.font_px);
+  OverlayBatch batch(font);
+  HudValues values;
+  values.gun_rounds = 511;
+  values.missiles = 4;
+  build_hud(values, narrow, batch);
+  float right = 0;
+  for (const OverlayVertex& v : batch.vertices()) {
+    if (v.x > 200 && v.y > 240 + 165) right = std::max(right, v.x);
+  }
+  EXPECT_LE(right, 400 - 12);
+  EXPECT_GE(right, 400 - 12 - 2);  // the last glyph's ink ends at most its bearing short
 }
 
 }  // namespace

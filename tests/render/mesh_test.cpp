@@ -1,5 +1,6 @@
-// Tests render/mesh.hpp: each aircraft mesh is closed, left-right symmetric, nose forward,
-// fin up, as big as shape_dimensions() says, with unit face normals; and the force paints.
+// Tests render/mesh.hpp: each aircraft (and the missile) mesh is closed, left-right symmetric,
+// nose forward, fin up, as big as shape_dimensions() says, with unit face normals; and the force
+// paints.
 
 #include "render/mesh.hpp"
 
@@ -12,8 +13,8 @@
 namespace disnode::render {
 namespace {
 
-constexpr std::array<Shape, 4> kAllShapes = {Shape::small_jet, Shape::light_propeller,
-                                             Shape::large_jet, Shape::generic};
+constexpr std::array<Shape, 5> kAllShapes = {Shape::small_jet, Shape::light_propeller,
+                                             Shape::large_jet, Shape::generic, Shape::missile};
 constexpr float kNormalTol = 1e-5f;
 constexpr float kMirrorTol_m = 1e-5f;
 constexpr double kSizeTol = 0.03;  // extent vs stated dimensions, relative
@@ -128,10 +129,11 @@ TEST_P(AircraftMesh, NoseForwardWingsSidewaysFinUp) {
   }
   EXPECT_NEAR(nose->position_body_m.y(), 0.0f, kMirrorTol_m);
   EXPECT_GT(box.max().x(), 0.3f * static_cast<float>(dims.length_m));
-  // the wing tips are the widest points; the fin top is the highest (most negative z)
+  // the wing tips are the widest points; the fin top is the highest (most negative z), standing
+  // well above the body
   EXPECT_NEAR(box.max().y(), 0.5f * static_cast<float>(dims.span_m),
               kSizeTol * static_cast<float>(dims.span_m));
-  EXPECT_LT(box.min().z(), -1.0f);
+  EXPECT_LT(box.min().z(), -0.08f * static_cast<float>(dims.length_m));
   const MeshVertex* top = &mesh.vertices.front();
   for (const MeshVertex& v : mesh.vertices) {
     if (v.position_body_m.z() < top->position_body_m.z()) top = &v;

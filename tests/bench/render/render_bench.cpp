@@ -1,7 +1,9 @@
 // Frame time of the renderer: BM_RenderFrame/N draws a 640x480 cockpit frame with the HUD and
 // N other aircraft in view (each with an 8-point trail), image read back included, with the
-// default 4x multisampling; BM_RenderFrameNoMsaa without it. Wall-clock time, because llvmpipe
-// rasterises on its own threads (LP_NUM_THREADS, default one a core).
+// default 4x multisampling; BM_RenderFrameNoMsaa without it; BM_RenderBattle/N the same frame
+// with a battle in it: 50 missiles trailing smoke, 50 explosions, 300 tracers, and one aircraft
+// in ten smoking or on fire. Wall-clock time, because llvmpipe rasterises on its own threads
+// (LP_NUM_THREADS, default one a core).
 //
 //   build/bin/bench_render --benchmark_filter=BM_RenderFrame
 
@@ -57,13 +59,63 @@ WorldSnapshot crowded_world(int count) {
   return world;
 }
 
-void render_frames(benchmark::State& state, int msaa_samples) {
+// crowded_world(count) in a fight: missiles, explosions of every age and bursts of tracers
+// spread as its aircraft are, and one aircraft in ten smoking (or, every other one, on fire)
+WorldSnapshot battle_world(int count) {
+  constexpr int kMissiles = 50, kExplosions = 50, kBursts = 30, kRoundsPerBurst = 10;
+  WorldSnapshot world = crowded_world(count);
+  std::uint32_t seed = 54321;
+  const auto uniform = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(seed >> 8) / static_cast<double>(1u << 24);
+  };
+  const Eigen::Vector3d own = world.entities.front().position_ned_m;
+  const auto somewhere_ahead = [&] {
+    const double ahead_m = 300 + 2700 * uniform();
+    return Eigen::Vector3d(own.x() + ahead_m, own.y() + (uniform() - 0.5) * ahead_m,
+                           own.z() + (uniform() - 0.5) * 0.6 * ahead_m);
+  };
+  for (std::size_t k = 1; k < world.entities.size(); k += 10) {
+    world.entities[k].smoking = true;
+    world.entities[k].flaming = k % 20 == 1;
+  }
+  for (int k = 0; k < kMissiles; ++k) {
+    EntitySnapshot m;
+    m.id = static_cast<std::uint64_t>(100000 + k);
+    m.shape = Shape::missile;
+    m.force_id = static_cast<std::uint8_t>(k % 4);
+    m.position_ned_m = somewhere_ahead();
+    const double heading_rad = 360 * kRadPerDeg * uniform();
+    m.attitude_body_to_ned = Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d velocity_mps(600 * std::cos(heading_rad), 600 * std::sin(heading_rad), 0);
+    for (int i = kTrailPoints; i >= 1; --i)
+      m.trail_ned_m.push_back(m.position_ned_m - 0.1 * i * velocity_mps);
+    m.smoking = true;
+    world.entities.push_back(m);
+  }
+  for (int k = 0; k < kExplosions; ++k) {
+    world.explosions.push_back({somewhere_ahead(), kExplosionLifetime_s * uniform(), 10});
+  }
+  for (int b = 0; b < kBursts; ++b) {
+    const Eigen::Vector3d muzzle = somewhere_ahead();
+    const double heading_rad = 360 * kRadPerDeg * uniform();
+    const Eigen::Vector3d along(std::cos(heading_rad), std::sin(heading_rad), 0);
+    for (int r = 0; r < kRoundsPerBurst; ++r) {
+      const Eigen::Vector3d head = muzzle + 60.0 * r * along;
+      world.tracers.push_back({head, head - 15.0 * along});
+    }
+  }
+  return world;
+}
+
+void render_frames(benchmark::State& state, int msaa_samples, bool battle = false) {
   RenderSettings settings;
   settings.width = 640;
   settings.height = 480;
   settings.msaa_samples = msaa_samples;
   Renderer renderer(settings);
-  const WorldSnapshot world = crowded_world(static_cast<int>(state.range(0)));
+  const int count = static_cast<int>(state.range(0));
+  const WorldSnapshot world = battle ? battle_world(count) : crowded_world(count);
   renderer.render(world);  // shader variants compile on the first frame
   const std::clock_t cpu_start = std::clock();
   for (auto _ : state) {
@@ -93,6 +145,11 @@ void BM_RenderFrameNoMsaa(benchmark::State& state) {
   render_frames(state, 0);
 }
 BENCHMARK(BM_RenderFrameNoMsaa)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RenderBattle(benchmark::State& state) {
+  render_frames(state, RenderSettings{}.msaa_samples, true);
+}
+BENCHMARK(BM_RenderBattle)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace disnode::render

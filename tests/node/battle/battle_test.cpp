@@ -17,11 +17,12 @@ constexpr double kStartUnixS = 1.7e9;
 constexpr double kA4RadiusM = 0.5 * 27.5 * 0.3048;  // half its span
 const pdu::EntityId kOwnId{1, 1, 1};
 const pdu::EntityId kRemoteId{2, 1, 7};
-constexpr pdu::EntityType kA4Type{.kind = 1, .domain = 2, .country = 225, .category = 2,
-                                  .subcategory = 1};
+constexpr pdu::EntityType kA4Type{
+    .kind = 1, .domain = 2, .country = 225, .category = 2, .subcategory = 1};
 
 config::Exercise a4_exercise() {
-  return config::load_exercise(std::filesystem::path(DISNODE_SOURCE_DIR) / "config/aircraft/a4.dat");
+  return config::load_exercise(std::filesystem::path(DISNODE_SOURCE_DIR) /
+                               "config/aircraft/a4.dat");
 }
 
 // Another node's aircraft in a dead-reckoned table: its Entity State PDUs as that node would
@@ -41,10 +42,10 @@ class RemoteAircraft {
   // reported flying from `position_ned_m` at `velocity_ned_mps`, at unix_s
   void report(const Eigen::Vector3d& position_ned_m, const Eigen::Vector3d& velocity_ned_mps,
               double unix_s) {
-    const dis::NedState state{.position_ned_m = position_ned_m,
-                              .velocity_ned_mps = velocity_ned_mps,
-                              .attitude = Eigen::Quaterniond::FromTwoVectors(
-                                  Eigen::Vector3d::UnitX(), velocity_ned_mps)};
+    const dis::NedState state{
+        .position_ned_m = position_ned_m,
+        .velocity_ned_mps = velocity_ned_mps,
+        .attitude = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), velocity_ned_mps)};
     const auto bytes = announcer_.set_appearance(0, 0, 0, dis::ecef_truth(state, plane_, unix_s));
     pdu::EntityState pdu;
     ASSERT_EQ(pdu::decode_entity_state(bytes, pdu).status, pdu::DecodeStatus::ok);
@@ -62,13 +63,14 @@ class RemoteAircraft {
 };
 
 Own own_a4(const Eigen::Vector3d& position_ned_m, const Eigen::Vector3d& velocity_ned_mps) {
-  return {.id = kOwnId,
-          .force_id = 1,
-          .position_ned_m = position_ned_m,
-          .velocity_ned_mps = velocity_ned_mps,
-          .attitude = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), velocity_ned_mps),
-          .radius_m = kA4RadiusM,
-          .mass_kg = 8000};
+  return {
+      .id = kOwnId,
+      .force_id = 1,
+      .position_ned_m = position_ned_m,
+      .velocity_ned_mps = velocity_ned_mps,
+      .attitude = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), velocity_ned_mps),
+      .radius_m = kA4RadiusM,
+      .mass_kg = 8000};
 }
 
 std::vector<Report> of_kind(const std::vector<Report>& reports, Report::Kind kind) {
@@ -118,7 +120,9 @@ TEST(Battle, AHeadOnPassIsCaughtBetweenFramesAtTenAndSixtyHertz) {
       nearest_frame_m = std::min(nearest_frame_m, (there - self.position_ned_m).norm());
       battle.frame(kStartUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
     }
-    if (rate_hz == 10) EXPECT_GT(nearest_frame_m, radii_m);  // no frame alone sees it
+    if (rate_hz == 10) {
+      EXPECT_GT(nearest_frame_m, radii_m);  // no frame alone sees it
+    }
     const auto collisions = of_kind(reports, Report::Kind::collision);
     ASSERT_EQ(collisions.size(), 1u);
     EXPECT_EQ(collisions[0].other, kRemoteId);
@@ -162,7 +166,7 @@ TEST(Battle, AMissileFlownAtACrossingTargetDetonatesWithinItsFuze) {
   const config::Exercise exercise = a4_exercise();
   const config::MissileSpec& spec = *exercise.specifications[0].weapons.missile;
   const dyn::TangentPlane plane(dyn::geodetic_from_deg(36.6, -121.9, 0));
-  Battle battle(exercise, exercise.aircraft, plane, {.site = 1, .application = 1});
+  Battle battle(exercise, exercise.aircraft, plane, BattleSettings{});
   const double dt = 1.0 / 60;
   RemoteAircraft remote(plane, dt);
   const Eigen::Vector3d target_start(2000, -300, -1000), target_velocity(0, 150, 0);
@@ -209,8 +213,8 @@ TEST(Battle, AMissileFlownAtACrossingTargetDetonatesWithinItsFuze) {
   EXPECT_EQ(d.event_id, fires[0].event_id);
   EXPECT_EQ(d.munition_id, fires[0].munition_id);
   EXPECT_EQ(d.result, pdu::DetonationResult::entity_proximate_detonation);
-  const Eigen::Vector3d at = plane.ned_from_ecef(
-      {d.location_ecef_m[0], d.location_ecef_m[1], d.location_ecef_m[2]});
+  const Eigen::Vector3d at =
+      plane.ned_from_ecef({d.location_ecef_m[0], d.location_ecef_m[1], d.location_ecef_m[2]});
   const Eigen::Vector3d target_then = target_start + target_velocity * detonated_s;
   EXPECT_LT((at - target_then).norm(), spec.fuze_m + 150 * dt);
   int missile_states = 0;
@@ -276,18 +280,19 @@ TEST(Battle, ADetonationDamagesOnlyTheAircraftItNamesByMissDistance) {
     Damage expected;
   };
   const double kill = spec.kill_radius_m, reach = spec.damage_radius_m;
-  for (const Case& c : {Case{0.5 * kill, kOwnId, spec.entity_type, Damage::destroyed},
-                        Case{0.5 * (kill + reach) - 0.1, kOwnId, spec.entity_type, Damage::moderate},
-                        Case{reach - 0.1, kOwnId, spec.entity_type, Damage::slight},
-                        Case{reach + 0.1, kOwnId, spec.entity_type, Damage::none},
-                        // another tool's munition: the default radii
-                        Case{kDefaultKillRadiusM - 0.1, kOwnId, {.kind = 2}, Damage::destroyed},
-                        Case{kDefaultDamageRadiusM + 0.1, kOwnId, {.kind = 2}, Damage::none},
-                        // naming an entity this node does not own, even right beside its own
-                        Case{0.1, {1, 1, 2}, spec.entity_type, Damage::none},
-                        Case{0.1, {3, 3, 3}, spec.entity_type, Damage::none}}) {
+  for (const Case& c :
+       {Case{0.5 * kill, kOwnId, spec.entity_type, Damage::destroyed},
+        Case{0.5 * (kill + reach) - 0.1, kOwnId, spec.entity_type, Damage::moderate},
+        Case{reach - 0.1, kOwnId, spec.entity_type, Damage::slight},
+        Case{reach + 0.1, kOwnId, spec.entity_type, Damage::none},
+        // another tool's munition: the default radii
+        Case{kDefaultKillRadiusM - 0.1, kOwnId, {.kind = 2}, Damage::destroyed},
+        Case{kDefaultDamageRadiusM + 0.1, kOwnId, {.kind = 2}, Damage::none},
+        // naming an entity this node does not own, even right beside its own
+        Case{0.1, {1, 1, 2}, spec.entity_type, Damage::none},
+        Case{0.1, {3, 3, 3}, spec.entity_type, Damage::none}}) {
     SCOPED_TRACE(c.miss_m);
-    Battle battle(exercise, exercise.aircraft, plane, {.site = 1, .application = 1});
+    Battle battle(exercise, exercise.aircraft, plane, BattleSettings{});
     std::vector<Report> reports;
     battle.heard_detonation(detonation_at(c.miss_m, c.target, c.munition), kStartUnixS,
                             std::span(&self, 1), reports);
@@ -295,7 +300,8 @@ TEST(Battle, ADetonationDamagesOnlyTheAircraftItNamesByMissDistance) {
     EXPECT_EQ(of_kind(reports, Report::Kind::hit).size(), c.expected == Damage::none ? 0u : 1u);
     EXPECT_EQ(of_kind(reports, Report::Kind::destroyed).size(),
               c.expected == Damage::destroyed ? 1u : 0u);
-    EXPECT_EQ(battle.counters().detonations_not_ours, (c.target == pdu::EntityId{1, 1, 2}) ? 1u : 0u);
+    EXPECT_EQ(battle.counters().detonations_not_ours,
+              (c.target == pdu::EntityId{1, 1, 2}) ? 1u : 0u);
   }
 }
 
@@ -305,8 +311,9 @@ TEST(Battle, GunRoundsThatHitAddADamageStepEach) {
   const Own self = own_a4({0, 0, -1000}, {200, 0, 0});
   Battle battle(exercise, exercise.aircraft, plane, {});
   std::vector<Report> reports;
-  for (const auto& [rounds, expected] : {std::pair{1, Damage::slight}, std::pair{1, Damage::moderate},
-                                         std::pair{4, Damage::destroyed}}) {
+  for (const auto& [rounds, expected] :
+       {std::pair{1, Damage::slight}, std::pair{1, Damage::moderate},
+        std::pair{4, Damage::destroyed}}) {
     pdu::Detonation d;
     d.firing_entity_id = kRemoteId;
     d.target_entity_id = kOwnId;
