@@ -15,12 +15,18 @@ namespace disnode::battle {
 
 namespace {
 
-pdu::Vec3d to_wire(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+pdu::Vec3d to_wire(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 pdu::Vec3f to_wire_f(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
-Eigen::Vector3d from_wire(const pdu::Vec3d& v) { return {v[0], v[1], v[2]}; }
-Eigen::Vector3d from_wire(const pdu::Vec3f& v) { return {v[0], v[1], v[2]}; }
+Eigen::Vector3d from_wire(const pdu::Vec3d& v) {
+  return {v[0], v[1], v[2]};
+}
+Eigen::Vector3d from_wire(const pdu::Vec3f& v) {
+  return {v[0], v[1], v[2]};
+}
 
 // The attitude of a body whose nose points along v (wings level about it).
 Eigen::Quaterniond along(const Eigen::Vector3d& v) {
@@ -41,8 +47,9 @@ constexpr double kFastestMps = 1400;
 // A gun round's path is followed in steps of this, s.
 constexpr double kRoundStepS = 0.01;
 
-Damage worse(Damage a, Damage b) { return static_cast<Damage>(std::max(
-    static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(b))); }
+Damage worse(Damage a, Damage b) {
+  return static_cast<Damage>(std::max(static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(b)));
+}
 
 }  // namespace
 
@@ -165,16 +172,24 @@ void Battle::frame(double unix_s, double dt_s, std::span<const Own> own,
   forget(unix_s);
 }
 
+bool Battle::armed(const Order& order, const Own& shooter, std::vector<Report>& reports) const {
+  const bool missile = order.weapon == config::Weapon::missile;
+  const std::optional<int> left =
+      missile ? missiles_left(order.aircraft) : rounds_left(order.aircraft);
+  if (left.value_or(0) > 0) return true;
+  reports.push_back({.kind = Report::Kind::empty,
+                     .aircraft = order.aircraft,
+                     .id = shooter.id,
+                     .weapon = order.weapon});
+  return false;
+}
+
 void Battle::fire_missile(const Order& order, double unix_s, std::span<const Own> own,
                           std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
                           std::vector<Report>& reports) {
   Aircraft& a = aircraft_[order.aircraft];
   const Own& shooter = own[order.aircraft];
-  if (a.weapons == nullptr || !a.weapons->missile || a.missiles == 0) {
-    reports.push_back({.kind = Report::Kind::empty, .aircraft = order.aircraft, .id = shooter.id,
-                       .weapon = config::Weapon::missile});
-    return;
-  }
+  if (!armed(order, shooter, reports)) return;
   const config::MissileSpec& spec = *a.weapons->missile;
 
   // the seeker: the nearest aircraft of another force within its cone and range (the one
@@ -209,7 +224,9 @@ void Battle::fire_missile(const Order& order, double unix_s, std::span<const Own
              own[j].position_ned_m);
   }
   if (!target) {
-    reports.push_back({.kind = Report::Kind::no_lock, .aircraft = order.aircraft, .id = shooter.id,
+    reports.push_back({.kind = Report::Kind::no_lock,
+                       .aircraft = order.aircraft,
+                       .id = shooter.id,
                        .weapon = config::Weapon::missile});
     return;
   }
@@ -227,15 +244,15 @@ void Battle::fire_missile(const Order& order, double unix_s, std::span<const Own
             .target_ned_m = target_ned_m,
             .target_velocity_ned_mps = Eigen::Vector3d::Zero(),
             .flown_s = 0,
-            .announcer = dis::Announcer(
-                std::array{dis::LocalEntity{.entity_id = id,
-                                            .entity_type = spec.entity_type,
-                                            .force_id = shooter.force_id,
-                                            .marking = std::string(kMissileMarking),
-                                            .algorithm = dyn::DrAlgorithm::fpw}},
-                {.protocol_version = settings_.protocol_version,
-                 .exercise_id = settings_.exercise_id,
-                 .send_policy = settings_.send_policy})};
+            .announcer =
+                dis::Announcer(std::array{dis::LocalEntity{.entity_id = id,
+                                                           .entity_type = spec.entity_type,
+                                                           .force_id = shooter.force_id,
+                                                           .marking = std::string(kMissileMarking),
+                                                           .algorithm = dyn::DrAlgorithm::fpw}},
+                               {.protocol_version = settings_.protocol_version,
+                                .exercise_id = settings_.exercise_id,
+                                .send_policy = settings_.send_policy})};
   m.announcer.set_frozen(frozen_);
   m.kinematics.position_m = shooter.position_ned_m + ahead * (shooter.radius_m + 2);
   m.kinematics.velocity_mps = ahead * spec.speed_mps;
@@ -271,11 +288,7 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
                       std::vector<Report>& reports) {
   Aircraft& a = aircraft_[order.aircraft];
   const Own& shooter = own[order.aircraft];
-  if (a.weapons == nullptr || !a.weapons->gun || a.rounds == 0) {
-    reports.push_back({.kind = Report::Kind::empty, .aircraft = order.aircraft, .id = shooter.id,
-                       .weapon = config::Weapon::gun});
-    return;
-  }
+  if (!armed(order, shooter, reports)) return;
   const config::GunSpec& gun = *a.weapons->gun;
   const int rounds = std::min(config::kRoundsPerBurst, a.rounds);
   a.rounds -= rounds;
@@ -285,12 +298,12 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
   const Eigen::Vector3d muzzle = shooter.position_ned_m + ahead * shooter.radius_m;
   const Eigen::Vector3d round_velocity = shooter.velocity_ned_mps + ahead * gun.muzzle_speed_mps;
   const pdu::EventId event = next_event();
-  const pdu::BurstDescriptor burst{.munition = kGunRoundType,
-                                   .warhead = kWarheadHighExplosiveIncendiary,
-                                   .fuse = kFuseContact,
-                                   .quantity = static_cast<std::uint16_t>(rounds),
-                                   .rate_rpm = static_cast<std::uint16_t>(
-                                       std::min(gun.rate_rpm, 65535.0))};
+  const pdu::BurstDescriptor burst{
+      .munition = kGunRoundType,
+      .warhead = kWarheadHighExplosiveIncendiary,
+      .fuse = kFuseContact,
+      .quantity = static_cast<std::uint16_t>(rounds),
+      .rate_rpm = static_cast<std::uint16_t>(std::min(gun.rate_rpm, 65535.0))};
 
   // what could be in the rounds' way: every entity within reach, straight-line dead reckoning
   struct Candidate {
@@ -307,8 +320,8 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
     const Eigen::Vector3d at = plane_.ned_from_ecef(e.track.location_ecef_m());
     if ((at - shooter.position_ned_m).norm() > reach_m) continue;
     if (const auto placed = place(e, dt_s)) {
-      candidates.push_back({*placed, (placed->now_ned_m - placed->before_ned_m) / dt_s,
-                            std::nullopt});
+      candidates.push_back(
+          {*placed, (placed->now_ned_m - placed->before_ned_m) / dt_s, std::nullopt});
     }
   }
   for (std::size_t j = 0; j < own.size(); ++j) {
@@ -332,7 +345,8 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
     for (Candidate& c : candidates) {
       const auto relative = [&](double tau) {
         const Eigen::Vector3d target = c.placed.now_ned_m + c.velocity_ned_mps * (fired_s + tau);
-        return Eigen::Vector3d(target - dyn::ballistic_position(from, round_velocity, kGravityNed, tau));
+        return Eigen::Vector3d(target -
+                               dyn::ballistic_position(from, round_velocity, kGravityNed, tau));
       };
       Eigen::Vector3d r_start = relative(0);
       for (double tau = 0; tau < flight_s; tau += kRoundStepS) {
@@ -382,8 +396,7 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
     d.munition_id = pdu::kNoEntity;
     d.event_id = event;
     d.velocity_ecef_mps = to_wire_f(plane_.ecef_vector_from_ned(round_velocity));
-    const Eigen::Vector3d target_then =
-        c.placed.now_ned_m + c.velocity_ned_mps * c.first_hit_s;
+    const Eigen::Vector3d target_then = c.placed.now_ned_m + c.velocity_ned_mps * c.first_hit_s;
     d.location_ecef_m = to_wire(plane_.ecef_from_ned(target_then + c.hit_relative_ned_m));
     d.burst = burst;
     d.burst.quantity = static_cast<std::uint16_t>(c.hits);
@@ -398,9 +411,9 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
     d.munition_id = pdu::kNoEntity;
     d.event_id = event;
     d.velocity_ecef_mps = to_wire_f(plane_.ecef_vector_from_ned(round_velocity));
-    d.location_ecef_m = to_wire(plane_.ecef_from_ned(dyn::ballistic_position(
-        muzzle + shooter.velocity_ned_mps * (last_s - flight_s), round_velocity, kGravityNed,
-        flight_s)));
+    d.location_ecef_m = to_wire(plane_.ecef_from_ned(
+        dyn::ballistic_position(muzzle + shooter.velocity_ned_mps * (last_s - flight_s),
+                                round_velocity, kGravityNed, flight_s)));
     d.burst = burst;
     d.result = pdu::DetonationResult::none;
     arrivals_.push_back({unix_s + last_s, d, std::nullopt});
@@ -416,8 +429,9 @@ bool Battle::fly(Missile& m, double unix_s, double dt_s, std::span<const Own> ow
   if (m.target.own) {
     now = own[*m.target.own].position_ned_m;
   } else {
-    const auto found = std::find_if(remote.begin(), remote.end(),
-                                    [&](const dis::RemoteEntity& e) { return e.id == m.target.id; });
+    const auto found = std::find_if(remote.begin(), remote.end(), [&](const dis::RemoteEntity& e) {
+      return e.id == m.target.id;
+    });
     if (found != remote.end()) {
       if (const auto placed = place(*found, dt_s)) {
         now = placed->now_ned_m;
@@ -429,10 +443,10 @@ bool Battle::fly(Missile& m, double unix_s, double dt_s, std::span<const Own> ow
   m.target_ned_m = now;
 
   const Eigen::Vector3d from = m.kinematics.position_m;
-  dyn::guide(m.kinematics, now, m.target_velocity_ned_mps,
-             {.navigation_constant = 4,
-              .max_acceleration_mps2 = m.spec->turn_limit_g * dyn::kGravityMps2},
-             dt_s);
+  dyn::guide(
+      m.kinematics, now, m.target_velocity_ned_mps,
+      {.navigation_constant = 4, .max_acceleration_mps2 = m.spec->turn_limit_g * dyn::kGravityMps2},
+      dt_s);
   m.flown_s += dt_s;
   const Eigen::Vector3d to = m.kinematics.position_m;
 
@@ -449,8 +463,8 @@ bool Battle::fly(Missile& m, double unix_s, double dt_s, std::span<const Own> ow
   }
   if (to.z() >= 0) {
     const double s = from.z() < 0 ? -from.z() / (to.z() - from.z()) : 0;
-    detonate(m, from + s * (to - from), pdu::DetonationResult::ground_impact,
-             (now - to).norm(), unix_s, own, out, reports);
+    detonate(m, from + s * (to - from), pdu::DetonationResult::ground_impact, (now - to).norm(),
+             unix_s, own, out, reports);
     return true;
   }
   if (ending) {
@@ -515,8 +529,8 @@ void Battle::detonate(Missile& m, const Eigen::Vector3d& at_ned_m, pdu::Detonati
 }
 
 void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> own,
-                              std::span<const dis::RemoteEntity> remote,
-                              std::vector<Outgoing>& out, std::vector<Report>& reports) {
+                              std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                              std::vector<Report>& reports) {
   // a grid of cubes as wide as anything can close in one frame (and touch): two that could
   // touch during the frame are in neighbouring cubes at its end. Remote entities go in by
   // index, own aircraft after them.
@@ -577,7 +591,8 @@ void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> o
         if (j == i && k == key) return;
       }
       const Eigen::Vector3d r_start = before - self_before;
-      const Eigen::Vector3d r = r_start + approach.fraction * ((now - self.position_ned_m) - r_start);
+      const Eigen::Vector3d r =
+          r_start + approach.fraction * ((now - self.position_ned_m) - r_start);
       const Eigen::Vector3d relative_velocity =
           ((now - before) - (self.position_ned_m - self_before)) / dt_s;
       const Eigen::Vector3d contact =
@@ -656,11 +671,11 @@ void Battle::heard_detonation(const pdu::Detonation& d, double unix_s, std::span
   explosions_.push_back({at, unix_s, missile_of(d.burst.munition) != nullptr ? 10.0 : 3.0});
 
   // the own aircraft where it was at the detonation's time (its PDU took a moment to come)
-  const double age_s = std::clamp(
-      pdu::timestamp_reference(d.header.timestamp) == pdu::TimeReference::absolute
-          ? dis::timestamp_age_s(d.header.timestamp, unix_s)
-          : 0.0,
-      0.0, 1.0);
+  const double age_s =
+      std::clamp(pdu::timestamp_reference(d.header.timestamp) == pdu::TimeReference::absolute
+                     ? dis::timestamp_age_s(d.header.timestamp, unix_s)
+                     : 0.0,
+                 0.0, 1.0);
   const auto miss_from = [&](std::size_t i) {
     return (at - (own[i].position_ned_m - own[i].velocity_ned_mps * age_s)).norm();
   };
@@ -721,8 +736,8 @@ void Battle::take_detonation(std::size_t i, const pdu::Detonation& d, double mis
   damage(i, level, d.firing_entity_id, d.event_id, miss_m, reports);
 }
 
-void Battle::damage(std::size_t i, Damage level, const pdu::EntityId& by,
-                    const pdu::EventId& event, double miss_m, std::vector<Report>& reports) {
+void Battle::damage(std::size_t i, Damage level, const pdu::EntityId& by, const pdu::EventId& event,
+                    double miss_m, std::vector<Report>& reports) {
   Aircraft& a = aircraft_[i];
   const Damage before = a.damage;
   a.damage = worse(a.damage, level);
@@ -816,8 +831,8 @@ pdu::EntityId Battle::next_munition_id(std::span<const Own> own) {
     if (--munition_number_ < pdu::kMinIdNumber) munition_number_ = pdu::kMaxIdNumber;
     const pdu::EntityId id{settings_.site, settings_.application, munition_number_};
     const bool taken =
-        own_index(id, own).has_value() ||
-        std::any_of(missiles_.begin(), missiles_.end(), [&](const Missile& m) { return m.id == id; });
+        own_index(id, own).has_value() || std::any_of(missiles_.begin(), missiles_.end(),
+                                                      [&](const Missile& m) { return m.id == id; });
     if (!taken) return id;
   }
 }
@@ -844,12 +859,14 @@ void Battle::send(const pdu::Detonation& detonation, std::vector<Outgoing>& out)
 }
 
 void Battle::forget(double unix_s) {
-  std::erase_if(explosions_,
-                [&](const Explosion& e) { return unix_s - e.unix_s > render::kExplosionLifetime_s; });
+  std::erase_if(explosions_, [&](const Explosion& e) {
+    return unix_s - e.unix_s > render::kExplosionLifetime_s;
+  });
   std::erase_if(bursts_, [&](const Burst& b) {
     return unix_s - b.unix_s > (b.rounds - 1) * b.interval_s + b.flight_time_s;
   });
-  std::erase_if(collided_, [&](const auto& c) { return unix_s - std::get<2>(c) > kCollisionMemoryS; });
+  std::erase_if(collided_,
+                [&](const auto& c) { return unix_s - std::get<2>(c) > kCollisionMemoryS; });
 }
 
 }  // namespace disnode::battle

@@ -27,7 +27,7 @@
 namespace disnode::battle {
 
 // SISO-REF-010 warheads and fuses of the munitions this node fires.
-inline constexpr std::uint16_t kWarheadHighExplosiveIncendiary = 1200;     // a 20 mm round
+inline constexpr std::uint16_t kWarheadHighExplosiveIncendiary = 1200;          // a 20 mm round
 inline constexpr std::uint16_t kWarheadHighExplosiveBlastFragmentation = 1620;  // a missile
 inline constexpr std::uint16_t kFuseContact = 1000;
 inline constexpr std::uint16_t kFuseProximityInfrared = 3700;
@@ -238,6 +238,8 @@ class Battle {
     std::string_view marking;
   };
 
+  // whether the order's aircraft has any of its weapon left; reports `empty` if not
+  bool armed(const Order& order, const Own& shooter, std::vector<Report>& reports) const;
   void fire_missile(const Order& order, double unix_s, std::span<const Own> own,
                     std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
                     std::vector<Report>& reports);
