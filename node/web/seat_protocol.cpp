@@ -3,7 +3,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <string>
 
+#include "config/weapons.hpp"
 #include "node/io/usage_error.hpp"
 #include "node/live/snapshot.hpp"
 
@@ -81,6 +83,17 @@ SeatProtocol::Answer SeatProtocol::take(std::uintptr_t page, std::string_view te
     return {Outcome::taken, {}};
   }
 
+  // {"fire": "gun" | "missile", "aircraft": id}: only the page that flies the aircraft fires it
+  if (const auto fire = message.find("fire"); fire != message.end()) {
+    if (!fire->is_string()) return {};
+    const std::optional<config::Weapon> weapon = config::parse_weapon(fire->get<std::string>());
+    const std::optional<std::size_t> aircraft = aircraft_of(message);
+    if (!weapon || !aircraft) return {};
+    if (pilots_[*aircraft] != page) return {Outcome::refused, {}};
+    node_.fire(*aircraft, *weapon);
+    return {Outcome::fired, {}};
+  }
+
   // {"stick": {"elevator": e, "aileron": a, "rudder": r}, "throttle": t, "aircraft": id}
   const auto stick = message.find("stick");
   if (stick == message.end() || !stick->is_object()) return {};
@@ -94,19 +107,8 @@ SeatProtocol::Answer SeatProtocol::take(std::uintptr_t page, std::string_view te
     if (!throttle) return {};
   }
 
-  // the aircraft: by entity number, or the one piloted aircraft
-  std::optional<std::size_t> aircraft;
-  std::size_t piloted = 0;
-  for (std::size_t i = 0; i < aircraft_.size(); ++i) {
-    if (!aircraft_[i].piloted) continue;
-    ++piloted;
-    if (!message.contains("aircraft") ||
-        (message["aircraft"].is_number_integer() &&
-         message["aircraft"].get<std::int64_t>() == aircraft_[i].id.entity)) {
-      aircraft = i;
-    }
-  }
-  if (!aircraft || (!message.contains("aircraft") && piloted != 1)) return {};
+  const std::optional<std::size_t> aircraft = aircraft_of(message);
+  if (!aircraft) return {};
 
   // one pilot at a time: another page's stick waits until this one lets go (it was told)
   std::optional<std::uintptr_t>& pilot = pilots_[*aircraft];
@@ -138,6 +140,22 @@ std::vector<PageMessage> SeatProtocol::close(std::uintptr_t page) {
 bool SeatProtocol::any_piloted() const {
   return std::any_of(aircraft_.begin(), aircraft_.end(),
                      [](const SeatAircraft& a) { return a.piloted; });
+}
+
+std::optional<std::size_t> SeatProtocol::aircraft_of(const Json& message) const {
+  std::optional<std::size_t> aircraft;
+  std::size_t piloted = 0;
+  for (std::size_t i = 0; i < aircraft_.size(); ++i) {
+    if (!aircraft_[i].piloted) continue;
+    ++piloted;
+    if (!message.contains("aircraft") ||
+        (message["aircraft"].is_number_integer() &&
+         message["aircraft"].get<std::int64_t>() == aircraft_[i].id.entity)) {
+      aircraft = i;
+    }
+  }
+  if (!message.contains("aircraft") && piloted != 1) return std::nullopt;
+  return aircraft;
 }
 
 PageMessage SeatProtocol::view_message(std::uintptr_t page) const {

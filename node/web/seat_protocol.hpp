@@ -36,7 +36,9 @@ class SeatProtocol {
   // What became of a page's message.
   enum class Outcome {
     flown,    // a stick that flies its aircraft
-    refused,  // a stick for an aircraft another page flies (that page was told before)
+    fired,    // a shot from the page that flies its aircraft
+    refused,  // a stick for an aircraft another page flies (this page was told before), or a
+              // shot from a page that does not fly it
     taken,    // a view or a tower target
     bad,      // not JSON, not a message, or a value out of range
   };
@@ -50,8 +52,9 @@ class SeatProtocol {
 
   // A page opened: it is told its view and who flies each aircraft that is flown.
   std::vector<PageMessage> open(std::uintptr_t page);
-  // A page's text message: {"view": ...}, {"select": ...} or {"stick": ..., "throttle": ...,
-  // "aircraft": ...}; flies the node through SeatLink::fly.
+  // A page's text message: {"view": ...}, {"select": ...}, {"fire": ..., "aircraft": ...} or
+  // {"stick": ..., "throttle": ..., "aircraft": ...}; flies the node through SeatLink::fly and
+  // fires through SeatLink::fire.
   Answer take(std::uintptr_t page, std::string_view text);
   // A page closed: the aircraft it flew go back to their schedules, and the pages left are told.
   std::vector<PageMessage> close(std::uintptr_t page);
@@ -65,6 +68,9 @@ class SeatProtocol {
   bool any_piloted() const;
 
  private:
+  // the piloted aircraft a stick or a shot names by its "aircraft" (entity number), or without
+  // one the node's only piloted aircraft; nothing when it names none
+  std::optional<std::size_t> aircraft_of(const Json& message) const;
   // {"type": "view", ...} for `page`
   PageMessage view_message(std::uintptr_t page) const;
   // {"type": "pilot", ...} about aircraft i, for every open page

@@ -555,6 +555,7 @@ Json WebServer::summary_json(std::size_t offset, std::size_t limit) const {
                     {"websockets", c.websockets},
                     {"websockets_dropped", c.websockets_dropped},
                     {"inputs", c.inputs},
+                    {"inputs_fired", c.inputs_fired},
                     {"inputs_bad", c.inputs_bad},
                     {"inputs_throttled", c.inputs_throttled},
                     {"inputs_refused", c.inputs_refused},
@@ -606,6 +607,10 @@ std::shared_ptr<const SeatSnapshot> WebServer::world() {
 bool WebServer::take_message(std::uintptr_t session, std::string_view text) {
   SeatProtocol::Answer answer = protocol_.take(session, text);
   if (answer.outcome == SeatProtocol::Outcome::flown) ++counters_.inputs;
+  if (answer.outcome == SeatProtocol::Outcome::fired) {
+    ++counters_.inputs;
+    ++counters_.inputs_fired;
+  }
   if (answer.outcome == SeatProtocol::Outcome::refused) ++counters_.inputs_refused;
   send(answer.messages);
   return answer.outcome != SeatProtocol::Outcome::bad;
@@ -667,7 +672,8 @@ void WebServer::push_update() {
               {"unix_s", w->unix_s},
               {"entities_total", w->facts.size()},
               {"entities",
-               entities_json(*w, plane, entities_shown(*w, selected, kMaxEntitiesPerUpdate))}};
+               entities_json(*w, plane, entities_shown(*w, selected, kMaxEntitiesPerUpdate))},
+              {"explosions", explosions_json(*w)}};
           auto text = std::make_shared<const std::string>(json_text(update));
           asio::post(io_, [this, text = std::move(text)] {
             update_in_preparation_ = false;

@@ -40,9 +40,11 @@ struct WebCounters {
   std::uint64_t websockets = 0;           // WebSocket sessions opened
   std::uint64_t websockets_dropped = 0;   // closed: not reading for kMaxStallS
   std::uint64_t inputs = 0;               // pilot messages taken
+  std::uint64_t inputs_fired = 0;         // of them, shots (each handed to SeatLink::fire)
   std::uint64_t inputs_bad = 0;           // messages that do not parse or are out of range
   std::uint64_t inputs_throttled = 0;     // messages after which reading waited: too fast
-  std::uint64_t inputs_refused = 0;       // sticks for an aircraft another page flies
+  std::uint64_t inputs_refused = 0;       // sticks for an aircraft another page flies, shots
+                                          // from a page that does not fly it
   std::uint64_t frames_sent = 0, frames_dropped = 0;  // to pages; dropped: the client was slow
   std::uint64_t updates_sent = 0, updates_dropped = 0;
   std::uint64_t updates_skipped = 0;  // ticks with the last update still being serialised

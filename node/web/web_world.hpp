@@ -30,6 +30,10 @@ std::vector<std::size_t> entities_shown(const SeatSnapshot& world,
 Json entities_json(const SeatSnapshot& world, const dyn::TangentPlane& plane,
                    const std::vector<std::size_t>& indices);
 
+// The JSON array of the WebSocket update's "explosions" (docs/web.md): each detonation still
+// drawn, where and how long ago.
+Json explosions_json(const SeatSnapshot& world);
+
 // Every index of the world, in order.
 std::vector<std::size_t> all_entities(const SeatSnapshot& world);
 

@@ -9,8 +9,10 @@ script the test adds) the page shows a placeholder, not a broken image. At 1280x
 the view and the map stand side by side and the counters are on the first screen; the map has a
 scale bar of 1, 2 or 5 times a power of ten metres inside the canvas, a north arrow, and labels
 with height (m) and heading that overlap neither the time stamp nor each other. Screenshots of
-each size go into the test's folder (kept with --keep). Skipped (77) when the browser is not
-installed. With --screenshot FILE, a JPEG screenshot of the page is kept there
+each size go into the test's folder (kept with --keep). The space bar, held, fires one gun burst
+and M a missile at an opposing aircraft ahead: the page shows the rounds and missiles left, the
+map the missile in flight and a detonation, and the kill log the shots and the target destroyed.
+Skipped (77) when the browser is not installed. With --screenshot FILE, a JPEG screenshot of the page is kept there
 (docs/images/web-seat.jpg)."""
 
 import base64
@@ -36,10 +38,15 @@ if "--browser" in sys.argv:  # not one of harness's options: taken off before it
 TEST_NAME = "web_browser" if BROWSER == "chromium" else f"web_{BROWSER}"
 GROUP, PORT = harness.own_network()
 WEB_PORT = PORT + 5
-DURATION_S = 30.0
+DURATION_S = 40.0
 NETWORK = {"group": GROUP, "port": PORT, "interface": "127.0.0.1", "ttl": 0}
 PILOTED = {"id": 1, "status": 0, "position_ned_m": [0.0, 0.0, -1000.0], "airspeed_mps": 150.0,
            "attitude_deg": [0.0, 0.0, 0.0], "trim": True, "marking": "SEAT 1"}
+# an opposing A-4 1.5 km ahead, straight and level at the seat's speed: in its missile's seeker,
+# beyond its gun's range
+TARGET = {"id": 2, "type": 4, "status": 2, "position_ned_m": [1500.0, 0.0, -1000.0],
+          "airspeed_mps": 150.0, "attitude_deg": [0.0, 0.0, 0.0], "force_id": 2,
+          "marking": "BANDIT 2"}
 # Chromium reaches nothing beyond this machine either: no name resolves but 127.0.0.1 (so no DNS
 # query leaves), and other addresses go to a proxy on a closed loopback port
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
@@ -182,9 +189,13 @@ class DevTools(JsonCommands):
         result = self.call("Runtime.evaluate", expression=expression, returnByValue=True)
         return result["result"].get("value")
 
-    def arrow_down(self, pressed):
-        self.call("Input.dispatchKeyEvent", type="keyDown" if pressed else "keyUp",
-                  key="ArrowDown", code="ArrowDown", windowsVirtualKeyCode=40)
+    # each key the test presses: its code and Windows virtual key code
+    KEYS = {"ArrowDown": ("ArrowDown", 40), " ": ("Space", 32), "m": ("KeyM", 77)}
+
+    def key(self, key, pressed, repeat=False):
+        code, virtual = self.KEYS[key]
+        self.call("Input.dispatchKeyEvent", type="keyDown" if pressed else "keyUp", key=key,
+                  code=code, windowsVirtualKeyCode=virtual, autoRepeat=repeat)
 
     def screenshot(self, jpeg=False):
         """Base64 of a PNG (or JPEG) of the page."""
@@ -198,7 +209,7 @@ class DevTools(JsonCommands):
 class Bidi(JsonCommands):
     """Commands to Firefox's first tab over WebDriver BiDi."""
 
-    ARROW_DOWN = "\ue015"  # the WebDriver key code
+    KEYS = {"ArrowDown": "\ue015", " ": " ", "m": "m"}  # WebDriver's values of the keys
 
     def __init__(self, port):
         super().__init__(port, "/session", "WebDriver BiDi")
@@ -228,8 +239,9 @@ class Bidi(JsonCommands):
             return None
         return json.loads(value["value"])
 
-    def arrow_down(self, pressed):
-        action = {"type": "keyDown" if pressed else "keyUp", "value": self.ARROW_DOWN}
+    def key(self, key, pressed, repeat=False):
+        # a second keyDown of a key held is its repeat (WebDriver's "repeat" flag)
+        action = {"type": "keyDown" if pressed else "keyUp", "value": self.KEYS[key]}
         self.call("input.performActions", context=self.context,
                   actions=[{"type": "key", "id": "keyboard", "actions": [action]}])
 
@@ -353,6 +365,57 @@ def check_layout(checks, page, width, height):
                  "stamp and of each other", str([label["text"] for label in labels]))
 
 
+# what the page shows of the battle: the weapons table, the kill log, what the map drew
+BATTLE = """(() => ({
+  weapons: Object.fromEntries([...document.querySelectorAll('#weapons tr')]
+    .map(r => [r.children[0].textContent, r.children[1].textContent])),
+  log: [...document.querySelectorAll('#kill-log li')].map(li => li.textContent),
+  missiles: window.seat?.map?.layout?.missiles ?? 0,
+  explosions: window.seat?.map?.layout?.explosions?.length ?? 0}))()"""
+
+
+def check_battle(checks, page):
+    """The space bar held fires one burst, M a missile at the target ahead: the page shows the
+    weapons left, the map the missile and a detonation, the kill log the shots and the kill."""
+    page.key(" ", True)
+    page.key(" ", True, repeat=True)  # held: the key repeats, the gun does not
+    page.key(" ", False)
+    page.key("m", True)
+    page.key("m", False)
+    state, missile_drawn, explosion_drawn = None, False, False
+    deadline = time.monotonic() + 12
+    while time.monotonic() < deadline:
+        state = page.evaluate(BATTLE) or state
+        if state is not None:
+            missile_drawn |= state["missiles"] > 0
+            killed = any(line.endswith(" BANDIT 2 destroyed") for line in state["log"])
+            explosion_drawn |= killed and state["explosions"] > 0  # the missile's, or the gun's
+            if killed and missile_drawn and explosion_drawn:
+                break
+        time.sleep(0.1)
+    if not checks.check(state is not None, "the page's weapons and kill log are read"):
+        return
+    weapons = state["weapons"]
+    checks.check(weapons.get("gun rounds") == "180" and weapons.get("missiles") == "1"
+                 and weapons.get("damage") == "none",
+                 "the page shows the rounds (one burst of 20 of 200) and missiles (1 of 2) left "
+                 "and no damage", str(weapons))
+    checks.check(missile_drawn, "the map draws the missile in flight")
+    checks.check(explosion_drawn, "the map draws a detonation when the target is destroyed")
+    log = state["log"]
+    stamped = all(re.match(r"\d\d:\d\d:\d\d ", line) for line in log)
+    wanted = ["SEAT 1 fired 20 rounds", "SEAT 1 fired a missile", "BANDIT 2 destroyed"]
+    checks.check(stamped and all(any(line.endswith(" " + w) for line in log) for w in wanted),
+                 "the kill log has the burst, the missile and the kill, each with its time",
+                 str(log))
+    summary = web_client.get_json(WEB_PORT, "/api/summary")
+    web, battle = summary["web"], summary["battle"]
+    checks.check(web["inputs_fired"] == 2 and web["inputs_refused"] == 0
+                 and battle["bursts_fired"] == 1 and battle["missiles_fired"] == 1,
+                 "the node took both shots from the page, the stick first (none refused)",
+                 f"web {web['inputs_fired']} fired, {web['inputs_refused']} refused; battle {battle}")
+
+
 def body(checks):
     harness.require_loopback_multicast(GROUP, PORT)
     if BROWSER not in BROWSERS:
@@ -362,7 +425,7 @@ def body(checks):
         harness.skip(f"{names[0]} is not installed (scripts/setup installs it)")
     ex = harness.EXERCISES
     seat_file = harness.write_exercise(ex / "node_a.toml", checks.work / "seat.toml",
-                                       network={**NETWORK, "site": 1}, aircraft=[PILOTED])
+                                       network={**NETWORK, "site": 1}, aircraft=[PILOTED, TARGET])
     peer_file = harness.write_exercise(ex / "node_b.toml", checks.work / "peer.toml",
                                        network={**NETWORK, "site": 2})
     # the seat first, so that it hears the peer's first PDUs (the next come a heartbeat later)
@@ -420,12 +483,14 @@ def body(checks):
         if SCREENSHOT is not None:  # small, for the docs
             SCREENSHOT.write_bytes(base64.b64decode(page.screenshot(jpeg=True)))
 
+        check_battle(checks, page)
+
         # a held Down arrow: stick back, nose up
         web_client.wait_peer_heard(peer_started)
         start = time.time()
-        page.arrow_down(True)
+        page.key("ArrowDown", True)
         time.sleep(3.0)
-        page.arrow_down(False)
+        page.key("ArrowDown", False)
         released = time.time()
         flown_by = page.evaluate("[...document.querySelectorAll('#controls tr')]"
                                  ".map(r => r.textContent).join(' | ')")

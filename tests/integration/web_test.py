@@ -7,7 +7,8 @@ input (garbage, out-of-range values, an oversized and a half-open message), coun
 survived; a thousand connections opened and dropped; a client that never reads; a flood of
 input, throttled; the stick flying the piloted aircraft (q and theta rise in local.csv, the
 peer sees it in remote.csv) and the schedule back when the page goes; one pilot at a time (a
-second page's stick is refused and it is told; its leaving changes nothing); the node keeping
+second page's stick and shot are refused and it is told; its leaving changes nothing; the flying
+page's shot fires the gun, its rounds left shown); the node keeping
 60 Hz (judged when an idle node shows the machine is not busy). Host and Origin: a Host naming
 another server gets 421 (DNS rebinding), a page of another origin or `null` 403 (cross-site
 requests and WebSockets), the names and origins given with --web-host and --web-origin pass.
@@ -49,7 +50,8 @@ BUSY_FRACTION = 0.01
 GREEN_OVER_BLUE = 10  # of 255: grass is greener than blue, the sky bluer than green
 ENTITY_FIELDS = ("id", "marking", "entity_type", "force", "local", "position_ned_m",
                  "latitude_deg", "longitude_deg", "height_m", "heading_deg", "pitch_deg",
-                 "roll_deg", "speed_mps", "dr_algorithm", "pdus", "seconds_since_heard")
+                 "roll_deg", "speed_mps", "dr_algorithm", "pdus", "seconds_since_heard",
+                 "damage", "missile")
 NETWORK = {"group": GROUP, "port": PORT, "interface": "127.0.0.1", "ttl": 0}
 PILOTED = {"id": 1, "status": 0, "position_ned_m": [0.0, 0.0, -1000.0], "airspeed_mps": 150.0,
            "attitude_deg": [0.0, 0.0, 0.0], "trim": True, "marking": "SEAT 1"}
@@ -299,6 +301,11 @@ def check_entities(checks, plane, entities, b_markings):
     checks.check([e["marking"] for e in local] == ["SEAT 1"] and local[0]["piloted"]
                  and {"controls", "trim", "live"} <= set(local[0]),
                  "the local piloted aircraft is listed with its controls and trim")
+    checks.check(local[0].get("rounds_left") == 200 and local[0].get("missiles_left") == 2
+                 and all(e["damage"] == 0 and e["missile"] is False for e in entities)
+                 and not any("rounds_left" in e for e in remote),
+                 "the piloted A-4 has its 200 rounds and 2 missiles left; nobody is damaged",
+                 str({k: local[0].get(k) for k in ("rounds_left", "missiles_left")}))
     worst = 0.0
     for e in entities:
         ned = plane.ned(harness.ecef_from_geodetic(e["latitude_deg"], e["longitude_deg"],
@@ -418,6 +425,21 @@ def fly(checks, node, peer):
                  and web_counters(WEB_PORT)["inputs_refused"] > refused_before,
                  "the second page is told another page flies it; its sticks are counted",
                  str(told))
+
+    # a shot: refused from the second page, fired from the one that flies the aircraft
+    before = web_counters(WEB_PORT)
+    second.send_json({"fire": "gun"})
+    ws.send_json({"fire": "gun"})
+    time.sleep(0.5)
+    after = get_json(WEB_PORT, "/api/summary")
+    shooter = [e for e in get_json(WEB_PORT, "/api/entities") if e["local"]][0]
+    checks.check(after["web"]["inputs_refused"] == before["inputs_refused"] + 1
+                 and after["web"]["inputs_fired"] == before["inputs_fired"] + 1
+                 and after["battle"]["bursts_fired"] == 1 and shooter["rounds_left"] == 180,
+                 "the second page's shot is refused, the flying page's fires one burst",
+                 f"refused +{after['web']['inputs_refused'] - before['inputs_refused']}, fired "
+                 f"+{after['web']['inputs_fired'] - before['inputs_fired']}, "
+                 f"{after['battle']['bursts_fired']} bursts, {shooter['rounds_left']} rounds left")
     second.close()
     time.sleep(0.5)
     held = [e for e in get_json(WEB_PORT, "/api/entities") if e["local"]][0]
@@ -501,8 +523,10 @@ def body(checks):
     ws = WebSocket(WEB_PORT)
     checks.check(ws.open, "the WebSocket /ws opens")
     update = ws.next_update()
-    checks.check(update["type"] == "entities" and len(update["entities"]) == 3,
-                 "the WebSocket pushes the entities", f"{len(update['entities'])} entities")
+    checks.check(update["type"] == "entities" and len(update["entities"]) == 3
+                 and update["explosions"] == [],
+                 "the WebSocket pushes the entities (and no explosions)",
+                 f"{len(update['entities'])} entities")
     frames = [ws.next_frame() for _ in range(2)]
     sizes = [web_client.jpeg_size(f) for f in frames]
     checks.check(sizes == [(320, 240)] * 2, "and JPEG frames of --size", str(sizes))

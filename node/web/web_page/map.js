@@ -1,11 +1,18 @@
 // The live map: every entity shown at its NED position (north up), with its call sign, height
-// and heading, force colour and a trail; a scale bar, a north arrow and the time of the update.
-// A click selects the nearest entity.
+// and heading, force colour and a trail, missiles as small darts and detonations as circles; a
+// scale bar, a north arrow and the time of the update. A click selects the nearest entity.
 
 export const FORCE_COLOURS = { 0: "#c0c0c0", 1: "#3b82f6", 2: "#ef4444", 3: "#22c55e" };
 const TRAIL_POINTS = 120; // at 10 Hz: 12 s
 const MARGIN = 10; // pixels kept free at the canvas's edges
 const SCALE_BAR_MAX = 0.3; // of the canvas's width, at most
+const EXPLOSION_S = 2; // an explosion's life (the renderer's kExplosionLifetime_s), fading out
+const EXPLOSION_MIN_PX = 6; // at the map's scale a fireball is a pixel or two: drawn larger
+
+// the UTC time of day of a unix time, "hh:mm:ss"
+export function utcClock(unixS) {
+  return new Date(unixS * 1000).toISOString().slice(11, 19);
+}
 
 export function entityKey(e) {
   return `${e.id.site}:${e.id.application}:${e.id.entity}`;
@@ -24,6 +31,7 @@ export class LiveMap {
     this.canvas = canvas;
     this.trails = new Map();
     this.entities = [];
+    this.explosions = [];
     this.selected = null;
     this.unixS = null;
     this.scale = 0.05; // pixels per metre, fitted to what is there
@@ -49,8 +57,9 @@ export class LiveMap {
             this.canvas.height / 2 - (ned[0] - this.centre[0]) * this.scale];
   }
 
-  update(entities, unixS) {
+  update(entities, unixS, explosions) {
     this.entities = entities;
+    this.explosions = explosions;
     this.unixS = unixS;
     const seen = new Set();
     for (const e of entities) {
@@ -81,8 +90,7 @@ export class LiveMap {
 
   // the time of the update, top left
   drawTime(g) {
-    const text = this.unixS === null ? "" :
-      new Date(this.unixS * 1000).toISOString().slice(11, 19) + " UTC";
+    const text = this.unixS === null ? "" : utcClock(this.unixS) + " UTC";
     const w = g.measureText(text).width + 8;
     g.fillStyle = "rgba(16, 32, 48, 0.8)";
     g.fillRect(MARGIN - 4, MARGIN - 2, w, 18);
@@ -151,17 +159,49 @@ export class LiveMap {
       g.save();
       g.translate(x, y);
       g.rotate(h);
-      g.fillStyle = colour;
-      g.beginPath();
-      g.moveTo(0, -8); g.lineTo(5, 6); g.lineTo(0, 3); g.lineTo(-5, 6);
-      g.closePath();
-      g.fill();
+      if (e.missile) {
+        // a dart: a short shaft in its force's colour, a white head
+        g.strokeStyle = colour;
+        g.lineWidth = 2;
+        g.beginPath();
+        g.moveTo(0, -5); g.lineTo(0, 7);
+        g.stroke();
+        g.fillStyle = "#ffffff";
+        g.beginPath();
+        g.moveTo(0, -10); g.lineTo(3.5, -4); g.lineTo(-3.5, -4);
+        g.closePath();
+        g.fill();
+      } else {
+        g.fillStyle = colour;
+        g.beginPath();
+        g.moveTo(0, -8); g.lineTo(5, 6); g.lineTo(0, 3); g.lineTo(-5, 6);
+        g.closePath();
+        g.fill();
+      }
       g.restore();
       if (k === this.selected) {
         g.strokeStyle = "#ffd54a";
         g.lineWidth = 2;
         g.strokeRect(x - 11, y - 11, 22, 22);
       }
+    }
+
+    // detonations: a circle that grows as it fades
+    const explosions = [];
+    for (const x of this.explosions) {
+      const [px, py] = this.toPixels(x.position_ned_m);
+      const life = Math.min(1, Math.max(0, x.age_s / EXPLOSION_S));
+      const r = Math.max(EXPLOSION_MIN_PX, x.radius_m * this.scale) * (0.5 + life);
+      g.globalAlpha = 1 - 0.8 * life;
+      g.fillStyle = "rgba(255, 150, 40, 0.45)";
+      g.strokeStyle = "#ffb040";
+      g.lineWidth = 2;
+      g.beginPath();
+      g.arc(px, py, r, 0, 2 * Math.PI);
+      g.fill();
+      g.stroke();
+      g.globalAlpha = 1;
+      explosions.push({ x: px, y: py, r });
     }
 
     // the furniture, then each label where it covers neither it nor another label (or none)
@@ -171,6 +211,7 @@ export class LiveMap {
     const inside = (b) => b.x >= 0 && b.y >= 0 && b.x + b.w <= this.canvas.width &&
       b.y + b.h <= this.canvas.height;
     for (const e of this.entities) {
+      if (e.missile) continue; // its dart says enough
       const [x, y] = this.toPixels(e.position_ned_m);
       const text = `${e.marking || entityKey(e)} ${Math.round(e.height_m)} m ` +
         `${String(Math.round(e.heading_deg) % 360).padStart(3, "0")}\u00b0`;
@@ -185,6 +226,7 @@ export class LiveMap {
       g.fillText(text, box.x, box.y + 10);
     }
     this.layout = { furniture, labels, scaleBar: this.scaleBar, width: this.canvas.width,
-                    height: this.canvas.height };
+                    height: this.canvas.height, explosions,
+                    missiles: this.entities.filter((e) => e.missile).length };
   }
 }

@@ -1,7 +1,8 @@
-// The pilot's hands: keyboard (arrows or W/A/S/D stick, Q/E rudder, +/- throttle) and any
-// gamepad through the Gamepad API, as stick positions -1..1 in the controls file's conventions
-// (positive elevator: stick forward, nose down; positive aileron: right wing down; positive
-// rudder: nose right) around the aircraft's trim, and a throttle 0..1.
+// The pilot's hands: keyboard (arrows or W/A/S/D stick, Q/E rudder, +/- throttle, space the
+// gun, M a missile) and any gamepad through the Gamepad API, as stick positions -1..1 in the
+// controls file's conventions (positive elevator: stick forward, nose down; positive aileron:
+// right wing down; positive rudder: nose right) around the aircraft's trim, a throttle 0..1, and
+// the weapons fired: one shot per press, however long it is held.
 
 const STICK_RATE = 2.0;   // per second, while a key is held
 const CENTRE_RATE = 4.0;  // per second, back to the centre when released
@@ -15,6 +16,10 @@ const KEYS = {
   e: ["rudder", 1], q: ["rudder", -1],
 };
 
+// the weapon each key and each gamepad button fires
+const FIRE_KEYS = { " ": "gun", m: "missile" };
+const FIRE_BUTTONS = { 0: "gun", 1: "missile" };
+
 const clamp = (v, lo, hi) => Math.min(hi, Math.max(lo, v));
 
 export class Pilot {
@@ -24,9 +29,15 @@ export class Pilot {
     this.throttle = null; // taken from the aircraft until the pilot moves it
     this.throttleDirection = 0;
     this.active = false;  // true from the first touch of a control
+    this.shots = [];      // weapons fired since the last takeShots()
+    this.buttonsDown = new Set(); // gamepad fire buttons held at the last step
     target.addEventListener("keydown", (event) => {
       const key = event.key.length === 1 ? event.key.toLowerCase() : event.key;
-      if (key in KEYS) {
+      if (key in FIRE_KEYS) {
+        if (!event.repeat) this.shots.push(FIRE_KEYS[key]); // held: the key repeats, not the shot
+        this.active = true;
+        event.preventDefault(); // the space bar would scroll the page
+      } else if (key in KEYS) {
         this.held.add(key);
         this.active = true;
         event.preventDefault();
@@ -56,6 +67,15 @@ export class Pilot {
     };
     const padStick = pad ? { elevator: -axis(1), aileron: axis(0), rudder: axis(2) } : null;
     if (padStick && Object.values(padStick).some((v) => v !== 0)) this.active = true;
+    // a fire button fires when it goes down
+    for (const [button, weapon] of Object.entries(FIRE_BUTTONS)) {
+      const down = pad?.buttons?.[button]?.pressed ?? false;
+      if (down && !this.buttonsDown.has(button)) {
+        this.shots.push(weapon);
+        this.active = true;
+      }
+      if (down) this.buttonsDown.add(button); else this.buttonsDown.delete(button);
+    }
 
     for (const name of ["elevator", "aileron", "rudder"]) {
       let push = 0;
@@ -80,5 +100,12 @@ export class Pilot {
       stick[name] = clamp(trim[name] + moved, -1, 1);
     }
     return { stick, throttle: this.throttle, aircraft: aircraft.id.entity };
+  }
+
+  // the messages of the shots fired since the last call, for the aircraft (none without one)
+  takeShots(aircraft) {
+    const shots = this.shots;
+    this.shots = [];
+    return aircraft ? shots.map((weapon) => ({ fire: weapon, aircraft: aircraft.id.entity })) : [];
   }
 }

@@ -1,11 +1,14 @@
-// The seat: one WebSocket to the node brings the entities (JSON, 10 Hz) and the rendered frames
-// (JPEG); the page sends the pilot's stick back and the view it wants, and is told who flies
-// the aircraft (one page at a time). The counters come from GET /api/summary once a second.
+// The seat: one WebSocket to the node brings the entities and explosions (JSON, 10 Hz) and the
+// rendered frames (JPEG); the page sends the pilot's stick and shots back and the view it wants,
+// and is told who flies the aircraft (one page at a time). The counters come from GET
+// /api/summary once a second; the kill log from what changes between updates.
 
-import { LiveMap, entityKey } from "./map.js";
+import { LiveMap, entityKey, utcClock } from "./map.js";
 import { Pilot } from "./pilot.js";
 
 const INPUT_PERIOD_MS = 50; // 20 messages a second while piloting
+const DAMAGE = ["none", "slight", "moderate", "destroyed"]; // DIS appearance damage 0..3
+const KILL_LOG_LENGTH = 12; // events kept, newest first
 const $ = (id) => document.getElementById(id);
 
 let entities = [];
@@ -13,6 +16,8 @@ let entitiesTotal = 0;
 let selected = null;
 let socket = null;
 const flownBy = new Map(); // aircraft entity number: "you", "another page" or null
+const lastSeen = new Map(); // entity key: its damage and weapons left in the last update with it
+const killLog = []; // {time, text}, newest first
 const pilot = new Pilot(window);
 const map = new LiveMap($("map"), (key) => select(key));
 window.seat = { map }; // for the browser test
@@ -49,7 +54,7 @@ function renderTable() {
                      fixed(e.latitude_deg, 5), fixed(e.longitude_deg, 5), fixed(e.height_m, 0),
                      fixed(e.heading_deg, 1), fixed(e.pitch_deg, 1), fixed(e.roll_deg, 1),
                      fixed(e.speed_mps, 1), e.dr_algorithm, e.pdus,
-                     fixed(e.seconds_since_heard, 1)]) {
+                     fixed(e.seconds_since_heard, 1), DAMAGE[e.damage] ?? ""]) {
       tr.append(cell(v));
     }
     tr.addEventListener("click", () => select(k));
@@ -57,14 +62,60 @@ function renderTable() {
   }));
 }
 
+// rows of a name and a value (the value's cell of class `className`, if given)
 function renderPairs(table, pairs) {
-  table.replaceChildren(...pairs.map(([name, value]) => {
+  table.replaceChildren(...pairs.map(([name, value, className]) => {
     const tr = document.createElement("tr");
     const th = document.createElement("th");
     th.textContent = name;
-    tr.append(th, cell(value));
+    const td = cell(value);
+    if (className) td.className = className;
+    tr.append(th, td);
     return tr;
   }));
+}
+
+// how many fewer a count of weapons is than before (0 when either is not a count)
+const spent = (was, now) => (typeof was === "number" && typeof now === "number" ? was - now : 0);
+
+// the battle's events as the updates show them: an entity's damage going up, the flown
+// aircraft's rounds and missiles going down; an entity seen for the first time has no past
+function logEvents(update) {
+  const time = utcClock(update.unix_s);
+  const note = (text) => killLog.unshift({ time, text });
+  for (const e of update.entities) {
+    const k = entityKey(e);
+    const name = e.marking || k;
+    const before = lastSeen.get(k);
+    if (before && e.damage > before.damage) {
+      note(e.damage === 3 ? `${name} destroyed` : `${name} damaged: ${DAMAGE[e.damage]}`);
+    }
+    const rounds = spent(before?.rounds_left, e.rounds_left);
+    if (rounds > 0) note(`${name} fired ${rounds} rounds`);
+    const missiles = spent(before?.missiles_left, e.missiles_left);
+    if (missiles > 0) note(`${name} fired ${missiles === 1 ? "a missile" : `${missiles} missiles`}`);
+    lastSeen.set(k, { damage: e.damage, rounds_left: e.rounds_left, missiles_left: e.missiles_left });
+  }
+  killLog.splice(KILL_LOG_LENGTH);
+  $("kill-log").replaceChildren(...killLog.map(({ time: t, text }) => {
+    const li = document.createElement("li");
+    const stamp = document.createElement("time");
+    stamp.textContent = t;
+    li.append(stamp, ` ${text}`);
+    return li;
+  }));
+}
+
+// the flown aircraft's damage and the weapons it has left (none carried: "none")
+function renderWeapons() {
+  const aircraft = piloted();
+  if (!aircraft) return;
+  const left = (n) => (typeof n === "number" ? String(n) : "none");
+  renderPairs($("weapons"), [
+    ["damage", DAMAGE[aircraft.damage] ?? "", `damage-${aircraft.damage}`],
+    ["gun rounds", left(aircraft.rounds_left)],
+    ["missiles", left(aircraft.missiles_left)],
+  ]);
 }
 
 // PDUs a second from two summaries a second apart
@@ -137,8 +188,10 @@ function connect() {
     entitiesTotal = update.entities_total ?? entities.length;
     $("shown").textContent = entitiesTotal > entities.length
       ? `(the ${entities.length} nearest of ${entitiesTotal})` : "";
-    map.update(entities, update.unix_s);
+    map.update(entities, update.unix_s, update.explosions);
     renderTable();
+    renderWeapons();
+    logEvents(update);
   });
 }
 
@@ -163,7 +216,11 @@ setInterval(() => {
       ...["elevator", "aileron", "rudder", "throttle"].map((n) => [n, c[n].toFixed(2)]),
     ]);
   }
-  if (message && socket?.readyState === WebSocket.OPEN) socket.send(JSON.stringify(message));
+  // the stick first: it takes the aircraft, and only the page that flies it may fire
+  const shots = pilot.takeShots(message ? aircraft : null);
+  if (message && socket?.readyState === WebSocket.OPEN) {
+    for (const m of [message, ...shots]) socket.send(JSON.stringify(m));
+  }
 }, INPUT_PERIOD_MS);
 
 connect();

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace disnode::node {
@@ -182,6 +183,63 @@ TEST(SeatProtocol, OnePilotAtATimeTheOthersToldAndTheAircraftFreedWhenItsPageClo
   EXPECT_EQ(seat.take(kSecond, stick).outcome, SeatProtocol::Outcome::flown);
   EXPECT_TRUE(seat.close(kThird).empty());  // it flew nothing
   EXPECT_EQ(node.released.size(), 1u);
+}
+
+TEST(SeatProtocol, OnlyThePageThatFliesTheAircraftFiresIt) {
+  RecordingNode node;
+  SeatProtocol seat(node, render::View::chase);
+  seat.open(kFirst);
+  seat.open(kSecond);
+  const std::string gun = R"({"fire": "gun", "aircraft": 1})";
+
+  // nobody flies aircraft 1 yet: no page may fire it
+  EXPECT_EQ(seat.take(kFirst, gun).outcome, SeatProtocol::Outcome::refused);
+  EXPECT_TRUE(node.fired.empty());
+
+  // the first page takes it with its stick, then fires its gun and a missile
+  seat.take(kFirst, R"({"stick": {"elevator": 0, "aileron": 0, "rudder": 0}, "aircraft": 1})");
+  const SeatProtocol::Answer fired = seat.take(kFirst, gun);
+  EXPECT_EQ(fired.outcome, SeatProtocol::Outcome::fired);
+  EXPECT_TRUE(fired.messages.empty());
+  EXPECT_EQ(seat.take(kFirst, R"({"fire": "missile", "aircraft": 1})").outcome,
+            SeatProtocol::Outcome::fired);
+  const std::vector<std::pair<std::size_t, config::Weapon>> shots = {{0, config::Weapon::gun},
+                                                                     {0, config::Weapon::missile}};
+  EXPECT_EQ(node.fired, shots);
+
+  // the second page is refused; the first may not fire aircraft 2, which nobody flies
+  EXPECT_EQ(seat.take(kSecond, gun).outcome, SeatProtocol::Outcome::refused);
+  EXPECT_EQ(seat.take(kFirst, R"({"fire": "gun", "aircraft": 2})").outcome,
+            SeatProtocol::Outcome::refused);
+
+  // no such weapon, not a word, a scripted or unknown aircraft, an entity number as text, no
+  // aircraft named with two piloted ones
+  for (const char* bad : {R"({"fire": "laser", "aircraft": 1})", R"({"fire": 1, "aircraft": 1})",
+                          R"({"fire": null, "aircraft": 1})", R"({"fire": "gun", "aircraft": 3})",
+                          R"({"fire": "gun", "aircraft": 9})",
+                          R"({"fire": "gun", "aircraft": "1"})", R"({"fire": "gun"})"}) {
+    EXPECT_EQ(seat.take(kFirst, bad).outcome, SeatProtocol::Outcome::bad) << bad;
+  }
+  EXPECT_EQ(node.fired, shots);
+
+  // with the first page gone, the second fires once it flies the aircraft
+  seat.close(kFirst);
+  EXPECT_EQ(seat.take(kSecond, gun).outcome, SeatProtocol::Outcome::refused);
+  seat.take(kSecond, R"({"stick": {"elevator": 0, "aileron": 0, "rudder": 0}, "aircraft": 1})");
+  EXPECT_EQ(seat.take(kSecond, gun).outcome, SeatProtocol::Outcome::fired);
+  EXPECT_EQ(node.fired.size(), 3u);
+}
+
+TEST(SeatProtocol, WithOnePilotedAircraftAShotNeedNotNameIt) {
+  RecordingNode node;
+  node.list[0].piloted = false;
+  SeatProtocol seat(node, render::View::chase);
+  seat.open(kFirst);
+  seat.take(kFirst, R"({"stick": {"elevator": 0, "aileron": 0, "rudder": 0}})");
+  EXPECT_EQ(seat.take(kFirst, R"({"fire": "missile"})").outcome, SeatProtocol::Outcome::fired);
+  ASSERT_EQ(node.fired.size(), 1u);
+  EXPECT_EQ(node.fired[0].first, 1u);
+  EXPECT_EQ(node.fired[0].second, config::Weapon::missile);
 }
 
 }  // namespace

@@ -156,6 +156,35 @@ TEST(WebWorld, AnUpdateShowsTheLocalTheSelectedThenTheNearest) {
   EXPECT_EQ(entities_shown(w, {}, 1), (std::vector<std::size_t>{10}));
 }
 
+TEST(WebWorld, EachEntityHasItsDamageTheHudsAircraftItsWeaponsLeft) {
+  SeatSnapshot w = world_of(2);  // index 2 is local (id 102), the HUD's, with a gun only
+  w.scene.camera.piloted_id = 102;
+  w.scene.hud.gun_rounds = 180;
+  w.scene.entities[0].damage = 3;
+  w.scene.entities[1].shape = render::Shape::missile;
+  const Json list = entities_json(w, dyn::TangentPlane(dyn::Geodetic{}), {0, 1, 2});
+  ASSERT_EQ(list.size(), 3u);
+  EXPECT_EQ(list[0]["damage"], 3);
+  EXPECT_EQ(list[2]["damage"], 0);
+  EXPECT_EQ(list[1]["missile"], true);
+  EXPECT_EQ(list[0]["missile"], false);
+  EXPECT_EQ(list[2]["rounds_left"], 180);
+  EXPECT_TRUE(list[2]["missiles_left"].is_null());  // none carried
+  EXPECT_FALSE(list[0].contains("rounds_left") || list[0].contains("missiles_left"));
+}
+
+TEST(WebWorld, ExplosionsWithWhereAndHowLongAgo) {
+  SeatSnapshot w = world_of(0);
+  EXPECT_EQ(explosions_json(w), Json::array());
+  w.scene.explosions.push_back(
+      {.position_ned_m = Eigen::Vector3d(100, -50, -900), .age_s = 0.5, .radius_m = 12});
+  const Json list = explosions_json(w);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0]["position_ned_m"], (Json{100.0, -50.0, -900.0}));
+  EXPECT_EQ(list[0]["age_s"], 0.5);
+  EXPECT_EQ(list[0]["radius_m"], 12.0);
+}
+
 TEST(LiveControls, ReplaceTheScheduleUntilClearedThenTheScheduleIsBack) {
   const config::Exercise exercise =
       config::load_exercise(DISNODE_SOURCE_DIR "/config/exercises/a4_solo.toml");
