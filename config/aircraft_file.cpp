@@ -350,32 +350,31 @@ constexpr Extension kExtensions[] = {
      "CLu CDu Cmu reference_airspeed"},
     {"gun",
      [](const FieldLine& line, Specification& s) {
-       s.weapons.gun = GunSpec{
-           .rounds = static_cast<int>(line.integer(0, 1, 100000)),
-           .rate_rpm = line.number(1, above(0)),
-           .muzzle_speed_mps = line.converted(2, above(0), kMetresPerFoot),
-           .range_m = line.converted(3, above(0), kMetresPerFoot)};
+       s.weapons.gun = GunSpec{.rounds = static_cast<int>(line.integer(0, 1, 100000)),
+                               .rate_rpm = line.number(1, above(0)),
+                               .muzzle_speed_mps = line.converted(2, above(0), kMetresPerFoot),
+                               .range_m = line.converted(3, above(0), kMetresPerFoot)};
      },
      "rounds rate_rpm muzzle_speed range"},
     {"missile",
      [](const FieldLine& line, Specification& s) {
        const auto type = pdu::parse_entity_type(line.tokens[1]);
        if (!type || type->kind != pdu::kMunitionKind) {
-         fail_expected(line.where, "entity_type", "a munition's " + std::string(kEntityTypeForm) +
-                                                      " with kind 2", in_quotes(line.tokens[1]));
+         fail_expected(line.where, "entity_type",
+                       "a munition's " + std::string(kEntityTypeForm) + " with kind 2",
+                       in_quotes(line.tokens[1]));
        }
-       MissileSpec m{
-           .count = static_cast<int>(line.integer(0, 1, 1000)),
-           .entity_type = *type,
-           .speed_mps = line.converted(2, above(0), kMetresPerFoot),
-           .turn_limit_g = line.number(3, above(0)),
-           .fuze_m = line.converted(4, above(0), kMetresPerFoot),
-           .flight_time_s = line.number(5, above(0)),
-           .kill_radius_m = line.converted(6, above(0), kMetresPerFoot),
-           .damage_radius_m = line.converted(7, above(0), kMetresPerFoot),
-           .seeker_half_angle_rad = line.number(8, Range{.low = 0, .high = 90, .low_open = true}) *
-                                    kRadPerDeg,
-           .seeker_range_m = line.converted(9, above(0), kMetresPerFoot)};
+       MissileSpec m{.count = static_cast<int>(line.integer(0, 1, 1000)),
+                     .entity_type = *type,
+                     .speed_mps = line.converted(2, above(0), kMetresPerFoot),
+                     .turn_limit_g = line.number(3, above(0)),
+                     .fuze_m = line.converted(4, above(0), kMetresPerFoot),
+                     .flight_time_s = line.number(5, above(0)),
+                     .kill_radius_m = line.converted(6, above(0), kMetresPerFoot),
+                     .damage_radius_m = line.converted(7, above(0), kMetresPerFoot),
+                     .seeker_half_angle_rad =
+                         line.number(8, Range{.low = 0, .high = 90, .low_open = true}) * kRadPerDeg,
+                     .seeker_range_m = line.converted(9, above(0), kMetresPerFoot)};
        if (m.damage_radius_m < m.kill_radius_m) {
          fail_expected(line.where, "damage_radius",
                        "at least the kill_radius (" + std::string(line.tokens[6]) + " ft)",

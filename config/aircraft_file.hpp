@@ -27,7 +27,7 @@ inline constexpr pdu::EntityType kDefaultEntityType{.kind = 1, .domain = 2};
 struct Specification {
   dyn::AircraftSpec spec;
   pdu::EntityType entity_type = kDefaultEntityType;
-  Weapons weapons;  // from the /gun/ and /missile/ lines; none without them
+  Weapons weapons;          // from the /gun/ and /missile/ lines; none without them
   std::string name;         // the type line's label less "type aircraft" ("A4"); else "type N"
   SourceLocation location;  // its type line
 };

@@ -93,7 +93,8 @@ ControlSchedule parse_controls(std::string_view text, const std::filesystem::pat
     step.fire.reset();
     if (has_fire && !cells.back().empty()) {
       step.fire = parse_weapon(cells.back());
-      if (!step.fire) fail_expected(where, kFireColumn, "gun, missile or nothing", in_quotes(cells.back()));
+      if (!step.fire)
+        fail_expected(where, kFireColumn, "gun, missile or nothing", in_quotes(cells.back()));
     }
     steps.push_back(step);
   }

@@ -65,7 +65,7 @@ struct AircraftSetup {
   std::uint8_t force_id = 1;            // DIS force: 0 other, 1 friendly, 2 opposing, 3 neutral
   std::string marking;                  // call sign, at most 11 ASCII characters
   dyn::DrAlgorithm dr_algorithm = dyn::DrAlgorithm::rvb;  // from [network] unless set
-  std::vector<FireOrder> fire;                           // in time order
+  std::vector<FireOrder> fire;                            // in time order
 };
 
 // A loaded exercise, in SI units and the NED frame of `origin`.

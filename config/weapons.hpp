@@ -29,16 +29,16 @@ inline constexpr int kRoundsPerBurst = 20;
 
 // A guided air-to-air missile, flown by proportional navigation.
 struct MissileSpec {
-  int count = 0;                   // carried
-  pdu::EntityType entity_type{};   // announced as (kind 2, munition)
-  double speed_mps = 0;            // held from launch (no boost or drag)
-  double turn_limit_g = 0;         // most lateral acceleration, in g
-  double fuze_m = 0;               // detonates this close to its target
-  double flight_time_s = 0;        // then it is a dud
-  double kill_radius_m = 0;        // a detonation this close destroys an aircraft
-  double damage_radius_m = 0;      // this close, damages it (moderate); farther, nothing
+  int count = 0;                     // carried
+  pdu::EntityType entity_type{};     // announced as (kind 2, munition)
+  double speed_mps = 0;              // held from launch (no boost or drag)
+  double turn_limit_g = 0;           // most lateral acceleration, in g
+  double fuze_m = 0;                 // detonates this close to its target
+  double flight_time_s = 0;          // then it is a dud
+  double kill_radius_m = 0;          // a detonation this close destroys an aircraft
+  double damage_radius_m = 0;        // this close, damages it (moderate); farther, nothing
   double seeker_half_angle_rad = 0;  // locks only on a target within this cone about the nose
-  double seeker_range_m = 0;       // and this range
+  double seeker_range_m = 0;         // and this range
 };
 
 struct Weapons {

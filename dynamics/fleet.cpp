@@ -20,7 +20,6 @@ auto Fleet::kept_in_order() const {
   };
 }
 
-
 std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
                        OrientationMethod method) {
   Aircraft a;

@@ -23,12 +23,12 @@ Approach closest_approach(const Eigen::Vector3d& r_start, const Eigen::Vector3d&
 // towards the line of sight's rotation, no faster than its turn limit.
 struct MissileKinematics {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();      // |velocity| is the missile's speed
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();       // |velocity| is the missile's speed
   Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();  // the last step's commanded turn
 };
 
 struct Guidance {
-  double navigation_constant = 4;  // N of a = N * omega_los x v_missile (3 to 5 in practice)
+  double navigation_constant = 4;    // N of a = N * omega_los x v_missile (3 to 5 in practice)
   double max_acceleration_mps2 = 0;  // the turn limit, g0 times the limit in g
 };
 

@@ -61,8 +61,8 @@ struct RemoteEntity {
   pdu::Marking marking;
   std::uint32_t appearance = 0;  // of the PDU held: damage, smoke, flaming, frozen
   std::uint32_t timestamp = 0;   // of the PDU held
-  std::uint64_t pdus = 0;       // PDUs taken
-  dyn::DrKinematics report;     // what the PDU held reports
+  std::uint64_t pdus = 0;        // PDUs taken
+  dyn::DrKinematics report;      // what the PDU held reports
   DrErrorStats error;
   bool across_freeze = false;  // the next report comes after a freeze: no error sample of it
 };

@@ -236,9 +236,9 @@ void Node::receive(const Datagram& datagram, double unix_s) {
       incoming_.header.exercise_id == network_.exercise_id) {
     const auto family = static_cast<pdu::ProtocolFamily>(incoming_.header.protocol_family);
     const auto type = static_cast<pdu::PduType>(incoming_.header.pdu_type);
-    const bool interaction = family == pdu::ProtocolFamily::warfare ||
-                             (family == pdu::ProtocolFamily::entity_information &&
-                              type == pdu::PduType::collision);
+    const bool interaction =
+        family == pdu::ProtocolFamily::warfare ||
+        (family == pdu::ProtocolFamily::entity_information && type == pdu::PduType::collision);
     if (family == pdu::ProtocolFamily::simulation_management || interaction) {
       result = pdu::decode_pdu(datagram.bytes, decoded_);
       if (result.status == pdu::DecodeStatus::ok) {

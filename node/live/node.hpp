@@ -186,10 +186,10 @@ class Node : public SeatLink {
   Transport transport_;
   dis::EntityTable table_;
   battle::Battle battle_;
-  std::vector<dyn::Snapshot> snapshots_;     // the local aircraft this frame
-  std::vector<battle::Own> own_;             // the same, for the battle
-  std::vector<battle::Outgoing> outbox_;     // the battle's PDUs, sent at the end of the frame
-  std::vector<battle::Report> reports_;      // what it reported, carried out then
+  std::vector<dyn::Snapshot> snapshots_;  // the local aircraft this frame
+  std::vector<battle::Own> own_;          // the same, for the battle
+  std::vector<battle::Outgoing> outbox_;  // the battle's PDUs, sent at the end of the frame
+  std::vector<battle::Report> reports_;   // what it reported, carried out then
   std::unique_ptr<RunLogs> logs_;
   std::unique_ptr<RenderWorker> render_;
   std::optional<WorldView> world_view_;         // --render's

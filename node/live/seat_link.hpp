@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
+#include "config/weapons.hpp"
 #include "dynamics/geodesy.hpp"
 #include "node/io/json_text.hpp"
-#include "config/weapons.hpp"
 #include "node/live/seat_snapshot.hpp"
 #include "pdu/entity_state.hpp"
 

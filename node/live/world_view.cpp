@@ -87,8 +87,8 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
     const dyn::Snapshot s = fleet.snapshot(i);
     const config::AircraftSetup& setup = flight.setup(i);
     const auto id = static_cast<std::uint64_t>(setup.initial.id);
-    const bool camera = !world_.camera.piloted_id &&
-                        setup.initial.status == dyn::FlightStatus::piloted;
+    const bool camera =
+        !world_.camera.piloted_id && setup.initial.status == dyn::FlightStatus::piloted;
     if (camera) {
       world_.camera.piloted_id = id;
       world_.hud = hud_of(s);

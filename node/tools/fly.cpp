@@ -66,9 +66,10 @@ class PduRecorder {
 
   // the PDU that tells the others aircraft i crashed
   void destroyed(std::size_t i, const dyn::Snapshot& aircraft, double t_s) {
-    writer_.write(t_s, kSource, kGroup,
-                  announcer_.set_appearance(i, dis::kAppearanceDamageMask, dis::kAppearanceDestroyed,
-                                            dis::ecef_truth(aircraft, plane_, t_s)));
+    writer_.write(
+        t_s, kSource, kGroup,
+        announcer_.set_appearance(i, dis::kAppearanceDamageMask, dis::kAppearanceDestroyed,
+                                  dis::ecef_truth(aircraft, plane_, t_s)));
   }
 
   void flush() { writer_.flush(); }

@@ -84,9 +84,10 @@ struct Describe {
   Described operator()(const pdu::PduHeader&) const { return {}; }
   Described operator()(const pdu::EntityState&) const { return {}; }
   Described operator()(const pdu::Fire& p) const {
-    return {pdu::to_string(p.firing_entity_id) + " at " + pdu::to_string(p.target_entity_id) + " munition " +
-                pdu::to_string(p.burst.munition) + " x" + std::to_string(p.burst.quantity) +
-                " event " + pdu::to_string(p.event_id) + " range " + fixed(p.range_m, 0) + " m",
+    return {pdu::to_string(p.firing_entity_id) + " at " + pdu::to_string(p.target_entity_id) +
+                " munition " + pdu::to_string(p.burst.munition) + " x" +
+                std::to_string(p.burst.quantity) + " event " + pdu::to_string(p.event_id) +
+                " range " + fixed(p.range_m, 0) + " m",
             {{"firing", id_json(p.firing_entity_id)},
              {"target", id_json(p.target_entity_id)},
              {"munition_id", id_json(p.munition_id)},
@@ -99,9 +100,10 @@ struct Describe {
     const double miss_m =
         Eigen::Vector3d(p.location_entity_m[0], p.location_entity_m[1], p.location_entity_m[2])
             .norm();
-    return {pdu::to_string(p.firing_entity_id) + " at " + pdu::to_string(p.target_entity_id) + " event " +
-                pdu::to_string(p.event_id) + " result " + std::string(pdu::to_string(p.result)) + ", " +
-                fixed(miss_m, 1) + " m from the target",
+    return {pdu::to_string(p.firing_entity_id) + " at " + pdu::to_string(p.target_entity_id) +
+                " event " + pdu::to_string(p.event_id) + " result " +
+                std::string(pdu::to_string(p.result)) + ", " + fixed(miss_m, 1) +
+                " m from the target",
             {{"firing", id_json(p.firing_entity_id)},
              {"target", id_json(p.target_entity_id)},
              {"munition_id", id_json(p.munition_id)},
@@ -113,8 +115,8 @@ struct Describe {
     const double speed_mps =
         Eigen::Vector3d(p.velocity_ecef_mps[0], p.velocity_ecef_mps[1], p.velocity_ecef_mps[2])
             .norm();
-    return {pdu::to_string(p.issuing_entity_id) + " with " + pdu::to_string(p.colliding_entity_id) + " event " +
-                pdu::to_string(p.event_id) + " at " + fixed(speed_mps, 1) + " m/s",
+    return {pdu::to_string(p.issuing_entity_id) + " with " + pdu::to_string(p.colliding_entity_id) +
+                " event " + pdu::to_string(p.event_id) + " at " + fixed(speed_mps, 1) + " m/s",
             {{"issuing", id_json(p.issuing_entity_id)},
              {"colliding", id_json(p.colliding_entity_id)},
              {"event", pdu::to_string(p.event_id)},

@@ -539,8 +539,9 @@ TEST_F(AircraftFileShapeTest, WeaponLinesArmTheSpecificationInSiUnits) {
   EXPECT_DOUBLE_EQ(w.gun->muzzle_speed_mps, 3300 * 0.3048);
   EXPECT_DOUBLE_EQ(w.gun->range_m, 3000 * 0.3048);
   EXPECT_EQ(w.missile->count, 2);
-  EXPECT_EQ(w.missile->entity_type, (pdu::EntityType{.kind = 2, .domain = 1, .country = 225,
-                                                     .category = 1, .subcategory = 1}));
+  EXPECT_EQ(
+      w.missile->entity_type,
+      (pdu::EntityType{.kind = 2, .domain = 1, .country = 225, .category = 1, .subcategory = 1}));
   EXPECT_DOUBLE_EQ(w.missile->speed_mps, 1900 * 0.3048);
   EXPECT_DOUBLE_EQ(w.missile->turn_limit_g, 12);
   EXPECT_DOUBLE_EQ(w.missile->fuze_m, 30 * 0.3048);
@@ -551,24 +552,25 @@ TEST_F(AircraftFileShapeTest, WeaponLinesArmTheSpecificationInSiUnits) {
   EXPECT_DOUBLE_EQ(w.missile->seeker_range_m, 18000 * 0.3048);
 
   const int next = kLimitsLine + 1;
-  expect_error(parse_error_of([&] { parse_aircraft_file(base + "200 2000 3300 /gun/\n", "x.dat"); }),
-               "x.dat", next, {"gun: expected 4 values before the /label/, got 3"});
+  expect_error(
+      parse_error_of([&] { parse_aircraft_file(base + "200 2000 3300 /gun/\n", "x.dat"); }),
+      "x.dat", next, {"gun: expected 4 values before the /label/, got 3"});
   expect_error(
       parse_error_of([&] { parse_aircraft_file(base + "0 2000 3300 3000 /gun/\n", "x.dat"); }),
       "x.dat", next, {"rounds: expected"});
   expect_error(parse_error_of([&] {
-                 parse_aircraft_file(base + "2 1.2.225.1.1.0 1900 12 30 10 15 35 25 18000 /missile/\n",
-                                     "x.dat");
+                 parse_aircraft_file(
+                     base + "2 1.2.225.1.1.0 1900 12 30 10 15 35 25 18000 /missile/\n", "x.dat");
                }),
                "x.dat", next, {"entity_type: expected a munition's", "kind 2"});
   expect_error(parse_error_of([&] {
-                 parse_aircraft_file(base + "2 2.1.225.1.1.0 1900 12 30 10 15 10 25 18000 /missile/\n",
-                                     "x.dat");
+                 parse_aircraft_file(
+                     base + "2 2.1.225.1.1.0 1900 12 30 10 15 10 25 18000 /missile/\n", "x.dat");
                }),
                "x.dat", next, {"damage_radius: expected at least the kill_radius"});
   expect_error(parse_error_of([&] {
-                 parse_aircraft_file(base + "2 2.1.225.1.1.0 1900 12 30 10 15 35 95 18000 /missile/\n",
-                                     "x.dat");
+                 parse_aircraft_file(
+                     base + "2 2.1.225.1.1.0 1900 12 30 10 15 35 95 18000 /missile/\n", "x.dat");
                }),
                "x.dat", next, {"seeker_half_angle_deg: expected a number in (0, 90]"});
 }

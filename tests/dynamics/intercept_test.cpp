@@ -49,7 +49,8 @@ TEST(ProportionalNavigation, TurnsNoFasterThanItsLimitAndKeepsItsSpeed) {
     EXPECT_NEAR(m.velocity_mps.norm(), 600, 1e-9);
     EXPECT_LE(m.acceleration_mps2.norm(), guidance.max_acceleration_mps2 * (1 + 1e-12));
     // a turn of at most a dt / v per step (the chord of the turn, not more)
-    const double turned = std::acos(std::clamp(before.dot(m.velocity_mps) / (600.0 * 600.0), -1.0, 1.0));
+    const double turned =
+        std::acos(std::clamp(before.dot(m.velocity_mps) / (600.0 * 600.0), -1.0, 1.0));
     EXPECT_LE(turned, guidance.max_acceleration_mps2 * dt / 600 + 1e-12);
     EXPECT_NEAR(m.acceleration_mps2.dot(before), 0, 1e-6);  // lateral only
   }
@@ -66,14 +67,14 @@ TEST(ProportionalNavigation, HitsAStraightFlyingCrosserItDidNotLeadAtLaunch) {
     const Eigen::Vector3d from = m.position_m, target_from = target;
     guide(m, target, target_velocity, guidance, dt);
     target += target_velocity * dt;
-    nearest = std::min(nearest, closest_approach(target_from - from, target - m.position_m).distance_m);
+    nearest =
+        std::min(nearest, closest_approach(target_from - from, target - m.position_m).distance_m);
   }
   EXPECT_LT(nearest, 2.0);
 }
 
 TEST(Ballistics, ARoundDropsAsGravitySays) {
-  const Eigen::Vector3d p =
-      ballistic_position({0, 0, -1000}, {1000, 0, 0}, {0, 0, 9.80665}, 0.4);
+  const Eigen::Vector3d p = ballistic_position({0, 0, -1000}, {1000, 0, 0}, {0, 0, 9.80665}, 0.4);
   EXPECT_DOUBLE_EQ(p.x(), 400);
   EXPECT_NEAR(p.z(), -1000 + 0.5 * 9.80665 * 0.16, 1e-12);
 }

@@ -221,12 +221,12 @@ void BM_FrameWithLogs(benchmark::State& state) {
 }
 BENCHMARK(BM_FrameWithLogs)->Args({1000, 10000})->Unit(benchmark::kMillisecond)->Iterations(300);
 
-
 // One frame of a node whose 25 A-4s have fired both their missiles (range(1) = 50 in flight) at
-// range(0) remote aircraft of the opposing force 4.5 to 5 km ahead, spread across 3 km: each missile guided against
-// its target's dead-reckoned track and announced by the send rules, every local aircraft checked
-// against every remote one for collision, on top of BM_Frame's work. 300 frames (5 s), less than
-// the missiles' flight to their targets: all stay in flight. Items are frames.
+// range(0) remote aircraft of the opposing force 4.5 to 5 km ahead, spread across 3 km: each
+// missile guided against its target's dead-reckoned track and announced by the send rules, every
+// local aircraft checked against every remote one for collision, on top of BM_Frame's work. 300
+// frames (5 s), less than the missiles' flight to their targets: all stay in flight. Items are
+// frames.
 void BM_FrameWithMissiles(benchmark::State& state) {
   const auto remote = static_cast<int>(state.range(0));
   const auto missiles = static_cast<int>(state.range(1));
@@ -244,9 +244,8 @@ void BM_FrameWithMissiles(benchmark::State& state) {
   Transport sender(sender_settings);
 
   // the targets: A-4s of force 2 flying north, spread 4.5 to 5 km north of the shooters
-  const dyn::TangentPlane plane(dyn::geodetic_from_deg(exercise.origin.latitude_deg,
-                                                       exercise.origin.longitude_deg,
-                                                       exercise.origin.altitude_m));
+  const dyn::TangentPlane plane(dyn::geodetic_from_deg(
+      exercise.origin.latitude_deg, exercise.origin.longitude_deg, exercise.origin.altitude_m));
   double unix_s = kStartUnixS;
   std::vector<std::vector<std::byte>> reports;
   pdu::EntityState pdu;
@@ -275,7 +274,8 @@ void BM_FrameWithMissiles(benchmark::State& state) {
     state.SkipWithError("remote aircraft did not all join");
     return;
   }
-  for (int k = 0; k < missiles; ++k) node.fire(static_cast<std::size_t>(k / 2), config::Weapon::missile);
+  for (int k = 0; k < missiles; ++k)
+    node.fire(static_cast<std::size_t>(k / 2), config::Weapon::missile);
   unix_s += node.frame_step_s();
   node.frame(unix_s);
   if (node.battle().missiles().size() != static_cast<std::size_t>(missiles)) {
