@@ -21,9 +21,11 @@ namespace {
 
 using Eigen::Vector3d;
 
-constexpr int kWidth = 640, kHeight = 480;
-constexpr int kCx = 320, kCy = 240;
-constexpr double kAspect = 4.0 / 3.0;
+using test::kWidth;
+using test::kHeight;
+using test::kCx;
+using test::kCy;
+using test::kAspect;
 constexpr double kHueTol = 0.08;  // normalised colour of a force's paint, shaded or a line
 
 // what each drawing is painted in: fire (yellow to orange), tracer yellow, plume grey

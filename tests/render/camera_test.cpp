@@ -18,7 +18,7 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr double kTol = 1e-9;
-constexpr double kAspect = 4.0 / 3.0;
+using test::kAspect;
 
 // the message of the Error that camera_pose throws, or "" when it throws none
 std::string pose_error(const WorldSnapshot& world) {

@@ -24,6 +24,11 @@
 
 namespace disnode::render::test {
 
+// The frame most tests draw: 640 x 480, its centre, its aspect ratio.
+inline constexpr int kWidth = 640, kHeight = 480;
+inline constexpr int kCx = 320, kCy = 240;
+inline constexpr double kAspect = 4.0 / 3.0;
+
 // the message of the Error that f throws, or "" when it throws none
 template <typename F>
 inline std::string error_of(F f) {

@@ -13,7 +13,7 @@
 namespace disnode::battle {
 namespace {
 
-constexpr double kStartUnixS = 1.7e9;
+constexpr double kBattleUnixS = 1.7e9;
 constexpr double kA4RadiusM = 0.5 * 27.5 * 0.3048;  // half its span
 const pdu::EntityId kOwnId{1, 1, 1};
 const pdu::EntityId kRemoteId{2, 1, 7};
@@ -107,18 +107,18 @@ TEST(Battle, AHeadOnPassIsCaughtBetweenFramesAtTenAndSixtyHertz) {
     const Eigen::Vector3d own_velocity(100, 0, 0), remote_velocity(-100, 0, 0);
     // they meet at t = 5 s, half-way between two frames at 10 Hz
     const Eigen::Vector3d remote_start(1010 + 10, 3, -500);
-    remote.report(remote_start, remote_velocity, kStartUnixS);
+    remote.report(remote_start, remote_velocity, kBattleUnixS);
     std::vector<Outgoing> out;
     std::vector<Report> reports;
     double nearest_frame_m = 1e9;
     const double radii_m = 2 * kA4RadiusM;
     for (int k = 0; k <= static_cast<int>(8 * rate_hz); ++k) {
       const double t = k * dt;
-      if (k > 0) remote.advance(kStartUnixS + t);
+      if (k > 0) remote.advance(kBattleUnixS + t);
       const Own self = own_a4(Eigen::Vector3d(10 + 100 * t, 0, -500), own_velocity);
       const Eigen::Vector3d there = remote_start + remote_velocity * t;
       nearest_frame_m = std::min(nearest_frame_m, (there - self.position_ned_m).norm());
-      battle.frame(kStartUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
+      battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
     }
     if (rate_hz == 10) {
       EXPECT_GT(nearest_frame_m, radii_m);  // no frame alone sees it
@@ -147,13 +147,13 @@ TEST(Battle, APassWiderThanBothSpheresIsNoCollision) {
   const double dt = 0.1;
   RemoteAircraft remote(plane, dt);
   const Eigen::Vector3d remote_start(1020, 9, -500);  // 9 m abeam: the spheres are 8.4 m
-  remote.report(remote_start, {-100, 0, 0}, kStartUnixS);
+  remote.report(remote_start, {-100, 0, 0}, kBattleUnixS);
   std::vector<Outgoing> out;
   std::vector<Report> reports;
   for (int k = 0; k <= 80; ++k) {
-    if (k > 0) remote.advance(kStartUnixS + k * dt);
+    if (k > 0) remote.advance(kBattleUnixS + k * dt);
     const Own self = own_a4(Eigen::Vector3d(10 + 10.0 * k, 0, -500), {100, 0, 0});
-    battle.frame(kStartUnixS + k * dt, dt, std::span(&self, 1), remote.entities(), out, reports);
+    battle.frame(kBattleUnixS + k * dt, dt, std::span(&self, 1), remote.entities(), out, reports);
   }
   EXPECT_TRUE(of_kind(reports, Report::Kind::collision).empty());
   EXPECT_EQ(battle.damage(0), Damage::none);
@@ -170,7 +170,7 @@ TEST(Battle, AMissileFlownAtACrossingTargetDetonatesWithinItsFuze) {
   const double dt = 1.0 / 60;
   RemoteAircraft remote(plane, dt);
   const Eigen::Vector3d target_start(2000, -300, -1000), target_velocity(0, 150, 0);
-  remote.report(target_start, target_velocity, kStartUnixS);
+  remote.report(target_start, target_velocity, kBattleUnixS);
   const Own shooter = own_a4({0, 0, -1000}, {200, 0, 0});
   battle.fire(0, config::Weapon::missile);
 
@@ -179,10 +179,10 @@ TEST(Battle, AMissileFlownAtACrossingTargetDetonatesWithinItsFuze) {
   double detonated_s = -1;
   for (int k = 0; k < 60 * 12 && detonated_s < 0; ++k) {
     const double t = k * dt;
-    if (k > 0) remote.advance(kStartUnixS + t);
+    if (k > 0) remote.advance(kBattleUnixS + t);
     Own self = shooter;
     self.position_ned_m += shooter.velocity_ned_mps * t;
-    battle.frame(kStartUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
+    battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
     if (!of_kind(reports, Report::Kind::detonation).empty()) detonated_s = t;
   }
   const auto fired = of_kind(reports, Report::Kind::fired);
@@ -241,12 +241,12 @@ TEST(Battle, NoMissileIsFiredWithoutALock) {
         std::pair{Eigen::Vector3d(2000, 0, -1000), 1}}) {  // its own force
     Battle battle(exercise, exercise.aircraft, plane, {});
     RemoteAircraft remote(plane, dt, static_cast<std::uint8_t>(force));
-    remote.report(where, {0, 150, 0}, kStartUnixS);
+    remote.report(where, {0, 150, 0}, kBattleUnixS);
     const Own self = own_a4({0, 0, -1000}, {200, 0, 0});
     battle.fire(0, config::Weapon::missile);
     std::vector<Outgoing> out;
     std::vector<Report> reports;
-    battle.frame(kStartUnixS, dt, std::span(&self, 1), remote.entities(), out, reports);
+    battle.frame(kBattleUnixS, dt, std::span(&self, 1), remote.entities(), out, reports);
     EXPECT_EQ(of_kind(reports, Report::Kind::no_lock).size(), 1u);
     EXPECT_TRUE(out.empty());
     EXPECT_EQ(battle.missiles_left(0), 2);
@@ -294,7 +294,7 @@ TEST(Battle, ADetonationDamagesOnlyTheAircraftItNamesByMissDistance) {
     SCOPED_TRACE(c.miss_m);
     Battle battle(exercise, exercise.aircraft, plane, BattleSettings{});
     std::vector<Report> reports;
-    battle.heard_detonation(detonation_at(c.miss_m, c.target, c.munition), kStartUnixS,
+    battle.heard_detonation(detonation_at(c.miss_m, c.target, c.munition), kBattleUnixS,
                             std::span(&self, 1), reports);
     EXPECT_EQ(battle.damage(0), c.expected);
     EXPECT_EQ(of_kind(reports, Report::Kind::hit).size(), c.expected == Damage::none ? 0u : 1u);
@@ -321,7 +321,7 @@ TEST(Battle, GunRoundsThatHitAddADamageStepEach) {
     const Eigen::Vector3d ecef = plane.ecef_from_ned(self.position_ned_m);
     d.location_ecef_m = {ecef.x(), ecef.y(), ecef.z()};
     d.result = pdu::DetonationResult::entity_impact;
-    battle.heard_detonation(d, kStartUnixS, std::span(&self, 1), reports);
+    battle.heard_detonation(d, kBattleUnixS, std::span(&self, 1), reports);
     EXPECT_EQ(battle.damage(0), expected);
   }
 }
@@ -338,15 +338,15 @@ TEST(Battle, AGunBurstFromAsternHitsAndOneFiredWideMisses) {
     Battle battle(exercise, exercise.aircraft, plane, {});
     const double dt = 1.0 / 60;
     RemoteAircraft remote(plane, dt);
-    remote.report({400, offset_m, -1000}, {200, 0, 0}, kStartUnixS);
+    remote.report({400, offset_m, -1000}, {200, 0, 0}, kBattleUnixS);
     battle.fire(0, config::Weapon::gun);
     std::vector<Outgoing> out;
     std::vector<Report> reports;
     for (int k = 0; k < 120; ++k) {
       const double t = k * dt;
-      if (k > 0) remote.advance(kStartUnixS + t);
+      if (k > 0) remote.advance(kBattleUnixS + t);
       const Own self = own_a4(Eigen::Vector3d(200 * t, 0, -1000), {200, 0, 0});
-      battle.frame(kStartUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
+      battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
     }
     EXPECT_EQ(battle.rounds_left(0), gun.rounds - config::kRoundsPerBurst);
     const auto fires = decoded<pdu::Fire>(out);
