@@ -103,20 +103,27 @@ def flood(plane, start_unix_s):
     return out, last_position
 
 
-def check_accounting(checks, name, s, sent, limit):
+def check_accounting(checks, name, s, sent, datagrams, limit):
     """A node's summary against what was sent of each kind."""
     dropped = s["dropped"]
-    seen = s["pdus_received"] + s["malformed"] + s["foreign"] + s["other_pdu_types"]
+    # the other types: Fire, Detonation and Collision go to the battle (interactions_received),
+    # the data PDU (type 20) is counted and left (other_pdu_types)
+    interactions = sum(kind == "other" and data[2] in (2, 3, 4) for kind, data in datagrams)
+    other = s["interactions_received"] + s["other_pdu_types"]
+    seen = s["pdus_received"] + s["malformed"] + s["foreign"] + other
     checks.check(seen + dropped == N_TOTAL and s["own"] == 0,
                  f"{name}: received + malformed + foreign + other types + dropped = sent",
                  f"{s['pdus_received']} + {s['malformed']} + {s['foreign']} + "
-                 f"{s['other_pdu_types']} + {dropped} = {seen + dropped} of {N_TOTAL}")
+                 f"{other} + {dropped} = {seen + dropped} of {N_TOTAL}")
+    counts = dict(s, other=other)
     for counter, count in (("pdus_received", sent["new"] + sent["update"]),
                            ("malformed", sent["malformed"]), ("foreign", sent["foreign"]),
-                           ("other_pdu_types", sent["other"])):
+                           ("other", sent["other"]),
+                           ("interactions_received", interactions),
+                           ("other_pdu_types", sent["other"] - interactions)):
         low = count if dropped == 0 else max(0, count - dropped)
-        checks.check(low <= s[counter] <= count, f"{name}: '{counter}' within what was sent",
-                     f"{s[counter]} in [{low}, {count}]")
+        checks.check(low <= counts[counter] <= count, f"{name}: '{counter}' within what was sent",
+                     f"{counts[counter]} in [{low}, {count}]")
     refused_low = sent["new"] - limit - dropped
     checks.check(s["refused"] == sent["new"] - limit if dropped == 0 else
                  s["refused"] >= refused_low,
@@ -193,7 +200,7 @@ def body(checks):
         checks.check(s["late_frames"] <= MAX_LATE_FRACTION * s["frames"],
                      f"main: keeps its frame rate (late frames under {MAX_LATE_FRACTION:.0%})",
                      late)
-    check_accounting(checks, "main", s, sent, ENTITY_LIMIT)
+    check_accounting(checks, "main", s, sent, datagrams, ENTITY_LIMIT)
     peak_kib = max(r for r in rss if r is not None)
     memory = f"baseline {baseline_kib / 1024:.1f} MiB, peak {peak_kib / 1024:.1f} MiB"
     if harness.SANITIZED:
@@ -227,7 +234,7 @@ def body(checks):
     t = small.summary()
     checks.check(t["dropped"] > 0, "small buffer: datagrams dropped and counted",
                  f"{t['dropped']} dropped, receive buffer {SMALL_BUFFER_BYTES} bytes asked")
-    check_accounting(checks, "small", t, sent, ENTITY_LIMIT)
+    check_accounting(checks, "small", t, sent, datagrams, ENTITY_LIMIT)
     logged_drops = sum(r["bytes"] for r in small.events() if r["kind"] == "dropped")
     checks.check(0 < logged_drops <= t["dropped"],
                  "small buffer: events.csv 'dropped' rows count drops, up to the summary's",
