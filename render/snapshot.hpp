@@ -48,8 +48,8 @@ struct EntitySnapshot {
 // A detonation as it should be drawn: a short-lived fireball that grows and fades.
 struct ExplosionSnapshot {
   Eigen::Vector3d position_ned_m = Eigen::Vector3d::Zero();
-  double age_s = 0;       // since the detonation, 0 .. kExplosionLifetime_s
-  double radius_m = 10;   // at its largest
+  double age_s = 0;      // since the detonation, 0 .. kExplosionLifetime_s
+  double radius_m = 10;  // at its largest
 };
 
 // How long an explosion is drawn, s.

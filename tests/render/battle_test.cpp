@@ -21,11 +21,11 @@ namespace {
 
 using Eigen::Vector3d;
 
-using test::kWidth;
-using test::kHeight;
+using test::kAspect;
 using test::kCx;
 using test::kCy;
-using test::kAspect;
+using test::kHeight;
+using test::kWidth;
 constexpr double kHueTol = 0.08;  // normalised colour of a force's paint, shaded or a line
 
 // what each drawing is painted in: fire (yellow to orange), tracer yellow, plume grey

@@ -24,10 +24,10 @@ namespace {
 using Eigen::Vector3d;
 using test::error_of;
 
-using test::kWidth;
-using test::kHeight;
 using test::kCx;
 using test::kCy;
+using test::kHeight;
+using test::kWidth;
 constexpr double kChromaTol = 0.04;      // normalised colour of a shaded, barely fogged face
 constexpr double kGoldenBudget = 0.005;  // golden images: share of pixels allowed to differ
 constexpr int kGoldenLsb = 2;            // and by how much before a pixel counts
