@@ -15,18 +15,9 @@ namespace disnode::battle {
 
 namespace {
 
-pdu::Vec3d to_wire(const Eigen::Vector3d& v) {
-  return {v.x(), v.y(), v.z()};
-}
-pdu::Vec3f to_wire_f(const Eigen::Vector3d& v) {
-  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
-}
-Eigen::Vector3d from_wire(const pdu::Vec3d& v) {
-  return {v[0], v[1], v[2]};
-}
-Eigen::Vector3d from_wire(const pdu::Vec3f& v) {
-  return {v[0], v[1], v[2]};
-}
+using dis::from_wire;
+using dis::to_wire_f32;
+using dis::to_wire_f64;
 
 // The attitude of a body whose nose points along v (wings level about it).
 Eigen::Quaterniond along(const Eigen::Vector3d& v) {
@@ -262,13 +253,13 @@ void Battle::fire_missile(const Order& order, double unix_s, std::span<const Own
   fire.target_entity_id = target->id;
   fire.munition_id = m.id;
   fire.event_id = m.event;
-  fire.location_ecef_m = to_wire(plane_.ecef_from_ned(m.kinematics.position_m));
+  fire.location_ecef_m = to_wire_f64(plane_.ecef_from_ned(m.kinematics.position_m));
   fire.burst = {.munition = spec.entity_type,
                 .warhead = kWarheadHighExplosiveBlastFragmentation,
                 .fuse = kFuseProximityInfrared,
                 .quantity = 1,
                 .rate_rpm = 0};
-  fire.velocity_ecef_mps = to_wire_f(plane_.ecef_vector_from_ned(m.kinematics.velocity_mps));
+  fire.velocity_ecef_mps = to_wire_f32(plane_.ecef_vector_from_ned(m.kinematics.velocity_mps));
   fire.range_m = static_cast<float>(nearest_m);
   send(fire, out);
   ++counters_.shots;
@@ -369,9 +360,9 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
   fire.firing_entity_id = shooter.id;
   fire.munition_id = pdu::kNoEntity;
   fire.event_id = event;
-  fire.location_ecef_m = to_wire(plane_.ecef_from_ned(muzzle));
+  fire.location_ecef_m = to_wire_f64(plane_.ecef_from_ned(muzzle));
   fire.burst = burst;
-  fire.velocity_ecef_mps = to_wire_f(plane_.ecef_vector_from_ned(round_velocity));
+  fire.velocity_ecef_mps = to_wire_f32(plane_.ecef_vector_from_ned(round_velocity));
   fire.range_m = static_cast<float>(gun.range_m);
   send(fire, out);
   ++counters_.shots;
@@ -395,12 +386,12 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
     d.target_entity_id = c.placed.id;
     d.munition_id = pdu::kNoEntity;
     d.event_id = event;
-    d.velocity_ecef_mps = to_wire_f(plane_.ecef_vector_from_ned(round_velocity));
+    d.velocity_ecef_mps = to_wire_f32(plane_.ecef_vector_from_ned(round_velocity));
     const Eigen::Vector3d target_then = c.placed.now_ned_m + c.velocity_ned_mps * c.first_hit_s;
-    d.location_ecef_m = to_wire(plane_.ecef_from_ned(target_then + c.hit_relative_ned_m));
+    d.location_ecef_m = to_wire_f64(plane_.ecef_from_ned(target_then + c.hit_relative_ned_m));
     d.burst = burst;
     d.burst.quantity = static_cast<std::uint16_t>(c.hits);
-    d.location_entity_m = to_wire_f(c.placed.attitude.conjugate() * c.hit_relative_ned_m);
+    d.location_entity_m = to_wire_f32(c.placed.attitude.conjugate() * c.hit_relative_ned_m);
     d.result = pdu::DetonationResult::entity_impact;
     arrivals_.push_back({unix_s + c.first_hit_s, d, c.own});
   }
@@ -410,8 +401,8 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
     d.firing_entity_id = shooter.id;
     d.munition_id = pdu::kNoEntity;
     d.event_id = event;
-    d.velocity_ecef_mps = to_wire_f(plane_.ecef_vector_from_ned(round_velocity));
-    d.location_ecef_m = to_wire(plane_.ecef_from_ned(
+    d.velocity_ecef_mps = to_wire_f32(plane_.ecef_vector_from_ned(round_velocity));
+    d.location_ecef_m = to_wire_f64(plane_.ecef_from_ned(
         dyn::ballistic_position(muzzle + shooter.velocity_ned_mps * (last_s - flight_s),
                                 round_velocity, kGravityNed, flight_s)));
     d.burst = burst;
@@ -492,8 +483,8 @@ void Battle::detonate(Missile& m, const Eigen::Vector3d& at_ned_m, pdu::Detonati
   d.target_entity_id = m.target.id;
   d.munition_id = m.id;
   d.event_id = m.event;
-  d.velocity_ecef_mps = to_wire_f(plane_.ecef_vector_from_ned(m.kinematics.velocity_mps));
-  d.location_ecef_m = to_wire(plane_.ecef_from_ned(at_ned_m));
+  d.velocity_ecef_mps = to_wire_f32(plane_.ecef_vector_from_ned(m.kinematics.velocity_mps));
+  d.location_ecef_m = to_wire_f64(plane_.ecef_from_ned(at_ned_m));
   d.burst = {.munition = m.spec->entity_type,
              .warhead = kWarheadHighExplosiveBlastFragmentation,
              .fuse = kFuseProximityInfrared,
@@ -503,7 +494,7 @@ void Battle::detonate(Missile& m, const Eigen::Vector3d& at_ned_m, pdu::Detonati
   Eigen::Quaterniond target_attitude = Eigen::Quaterniond::Identity();
   if (m.target.own) target_attitude = own[*m.target.own].attitude;
   const Eigen::Vector3d relative = at_ned_m - m.target_ned_m.value_or(at_ned_m);
-  d.location_entity_m = to_wire_f(target_attitude.conjugate() * relative);
+  d.location_entity_m = to_wire_f32(target_attitude.conjugate() * relative);
   d.result = result;
   send(d, out);
   reports.push_back({.kind = Report::Kind::detonation,
@@ -632,9 +623,9 @@ void Battle::collide(std::size_t i, const Own& self, const pdu::EntityId& other,
   c.colliding_entity_id = other;
   c.event_id = next_event();
   c.collision_type = pdu::CollisionType::inelastic;
-  c.velocity_ecef_mps = to_wire_f(plane_.ecef_vector_from_ned(self.velocity_ned_mps));
+  c.velocity_ecef_mps = to_wire_f32(plane_.ecef_vector_from_ned(self.velocity_ned_mps));
   c.mass_kg = static_cast<float>(self.mass_kg);
-  c.location_body_m = to_wire_f(contact_body_m);
+  c.location_body_m = to_wire_f32(contact_body_m);
   std::vector<std::byte> bytes(pdu::kCollisionSize);
   pdu::encode_collision(c, bytes);
   out.push_back({std::move(bytes), self.id});

@@ -18,15 +18,23 @@ double wrap_half_hour(double x_s) {
   return x_s;
 }
 
-pdu::Vec3f to_f32(const Eigen::Vector3d& v) {
+}  // namespace
+
+pdu::Vec3f to_wire_f32(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
-Eigen::Vector3d to_f64(const pdu::Vec3f& v) {
+pdu::Vec3d to_wire_f64(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+Eigen::Vector3d from_wire(const pdu::Vec3f& v) {
   return {v[0], v[1], v[2]};
 }
 
-}  // namespace
+Eigen::Vector3d from_wire(const pdu::Vec3d& v) {
+  return {v[0], v[1], v[2]};
+}
 
 dyn::EntityTruth ecef_truth(const NedState& state, const dyn::TangentPlane& plane, double time_s) {
   return {.time_s = time_s,
@@ -55,12 +63,12 @@ void write_kinematics(const dyn::DrKinematics& report, pdu::EntityState& pdu) {
   const dyn::EulerAngles e = dyn::dis_angles_from_orientation(report.orientation);
   pdu.location_ecef_m = {report.location_ecef_m.x(), report.location_ecef_m.y(),
                          report.location_ecef_m.z()};
-  pdu.linear_velocity_ecef_mps = to_f32(velocity_world);
+  pdu.linear_velocity_ecef_mps = to_wire_f32(velocity_world);
   pdu.orientation_rad = {static_cast<float>(e.psi_rad), static_cast<float>(e.theta_rad),
                          static_cast<float>(e.phi_rad)};
   pdu.dead_reckoning.algorithm = static_cast<std::uint8_t>(report.algorithm);
-  pdu.dead_reckoning.linear_acceleration_mps2 = to_f32(report.acceleration_dr_axes_mps2);
-  pdu.dead_reckoning.angular_velocity_body_rps = to_f32(report.body_rates_rps);
+  pdu.dead_reckoning.linear_acceleration_mps2 = to_wire_f32(report.acceleration_dr_axes_mps2);
+  pdu.dead_reckoning.angular_velocity_body_rps = to_wire_f32(report.body_rates_rps);
 }
 
 dyn::DrKinematics read_kinematics(const pdu::EntityState& pdu) {
@@ -71,12 +79,12 @@ dyn::DrKinematics read_kinematics(const pdu::EntityState& pdu) {
   k.location_ecef_m = {pdu.location_ecef_m[0], pdu.location_ecef_m[1], pdu.location_ecef_m[2]};
   k.orientation = dyn::orientation_from_dis_angles(
       {pdu.orientation_rad[0], pdu.orientation_rad[1], pdu.orientation_rad[2]});
-  const Eigen::Vector3d velocity_world = to_f64(pdu.linear_velocity_ecef_mps);
+  const Eigen::Vector3d velocity_world = from_wire(pdu.linear_velocity_ecef_mps);
   k.velocity_dr_axes_mps = dyn::uses_body_axes(k.algorithm)
                                ? Eigen::Vector3d(k.orientation.conjugate() * velocity_world)
                                : velocity_world;
-  k.acceleration_dr_axes_mps2 = to_f64(pdu.dead_reckoning.linear_acceleration_mps2);
-  k.body_rates_rps = to_f64(pdu.dead_reckoning.angular_velocity_body_rps);
+  k.acceleration_dr_axes_mps2 = from_wire(pdu.dead_reckoning.linear_acceleration_mps2);
+  k.body_rates_rps = from_wire(pdu.dead_reckoning.angular_velocity_body_rps);
   return k;
 }
 

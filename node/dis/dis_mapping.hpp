@@ -29,6 +29,13 @@ struct NedState {
   Eigen::Vector3d body_rates_rps = Eigen::Vector3d::Zero();         // P, Q, R
 };
 
+// Vectors to and from a PDU's fields: f32 (velocities, accelerations, rates, offsets) and f64
+// (ECEF locations).
+pdu::Vec3f to_wire_f32(const Eigen::Vector3d& v);
+pdu::Vec3d to_wire_f64(const Eigen::Vector3d& v);
+Eigen::Vector3d from_wire(const pdu::Vec3f& v);
+Eigen::Vector3d from_wire(const pdu::Vec3d& v);
+
 // The truth of an entity at time_s, in the DIS world frame (ECEF axes).
 dyn::EntityTruth ecef_truth(const NedState& state, const dyn::TangentPlane& plane, double time_s);
 

@@ -16,6 +16,7 @@
 
 #include "config/aircraft_file.hpp"
 #include "config/exercise.hpp"
+#include "dis/dis_mapping.hpp"
 #include "dynamics/geodesy.hpp"
 #include "node/live/node.hpp"
 #include "pdu/entity_state.hpp"
@@ -255,14 +256,12 @@ void BM_FrameWithMissiles(benchmark::State& state) {
   pdu.dead_reckoning.algorithm = 2;  // FPW
   pdu.header.timestamp = pdu::encode_timestamp(unix_s, pdu::TimeReference::absolute);
   const Eigen::Vector3d velocity = plane.ecef_vector_from_ned({150, 0, 0});
-  pdu.linear_velocity_ecef_mps = {static_cast<float>(velocity.x()),
-                                  static_cast<float>(velocity.y()),
-                                  static_cast<float>(velocity.z())};
+  pdu.linear_velocity_ecef_mps = dis::to_wire_f32(velocity);
   for (int e = 0; e < remote; ++e) {
     const Eigen::Vector3d at =
         plane.ecef_from_ned({4500.0 + 0.5 * e, 60.0 * (e % 50) - 200, -1000.0 - e % 7});
     pdu.entity_id.entity = static_cast<std::uint16_t>(e + 1);
-    pdu.location_ecef_m = {at.x(), at.y(), at.z()};
+    pdu.location_ecef_m = dis::to_wire_f64(at);
     std::vector<std::byte> bytes(pdu::kEntityStateSize);
     pdu::encode_entity_state(pdu, bytes);
     reports.push_back(std::move(bytes));

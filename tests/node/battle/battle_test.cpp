@@ -213,8 +213,7 @@ TEST(Battle, AMissileFlownAtACrossingTargetDetonatesWithinItsFuze) {
   EXPECT_EQ(d.event_id, fires[0].event_id);
   EXPECT_EQ(d.munition_id, fires[0].munition_id);
   EXPECT_EQ(d.result, pdu::DetonationResult::entity_proximate_detonation);
-  const Eigen::Vector3d at =
-      plane.ned_from_ecef({d.location_ecef_m[0], d.location_ecef_m[1], d.location_ecef_m[2]});
+  const Eigen::Vector3d at = plane.ned_from_ecef(dis::from_wire(d.location_ecef_m));
   const Eigen::Vector3d target_then = target_start + target_velocity * detonated_s;
   EXPECT_LT((at - target_then).norm(), spec.fuze_m + 150 * dt);
   int missile_states = 0;
@@ -269,7 +268,7 @@ TEST(Battle, ADetonationDamagesOnlyTheAircraftItNamesByMissDistance) {
     d.burst.quantity = 1;
     const Eigen::Vector3d at = self.position_ned_m + Eigen::Vector3d(0, miss_m, 0);
     const Eigen::Vector3d ecef = plane.ecef_from_ned(at);
-    d.location_ecef_m = {ecef.x(), ecef.y(), ecef.z()};
+    d.location_ecef_m = dis::to_wire_f64(ecef);
     d.result = pdu::DetonationResult::entity_proximate_detonation;
     return d;
   };
@@ -319,7 +318,7 @@ TEST(Battle, GunRoundsThatHitAddADamageStepEach) {
     d.target_entity_id = kOwnId;
     d.burst = {.munition = kGunRoundType, .quantity = static_cast<std::uint16_t>(rounds)};
     const Eigen::Vector3d ecef = plane.ecef_from_ned(self.position_ned_m);
-    d.location_ecef_m = {ecef.x(), ecef.y(), ecef.z()};
+    d.location_ecef_m = dis::to_wire_f64(ecef);
     d.result = pdu::DetonationResult::entity_impact;
     battle.heard_detonation(d, kBattleUnixS, std::span(&self, 1), reports);
     EXPECT_EQ(battle.damage(0), expected);
