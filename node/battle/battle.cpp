@@ -322,10 +322,7 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
                                  .now_ned_m = own[j].position_ned_m,
                                  .before_ned_m = own[j].position_ned_m,
                                  .attitude = own[j].attitude,
-                                 .radius_m = own[j].radius_m,
-                                 .force_id = own[j].force_id,
-                                 .entity_type = aircraft_[j].entity_type,
-                                 .marking = aircraft_[j].marking},
+                                 .radius_m = own[j].radius_m},
                           own[j].velocity_ned_mps, j});
   }
 
@@ -733,22 +730,18 @@ void Battle::damage(std::size_t i, Damage level, const pdu::EntityId& by, const 
   const Damage before = a.damage;
   a.damage = worse(a.damage, level);
   if (a.damage == before) return;
-  reports.push_back({.kind = Report::Kind::hit,
-                     .aircraft = i,
-                     .id = a.id,
-                     .other = by,
-                     .event = event,
-                     .damage = a.damage,
-                     .miss_m = miss_m});
+  Report hit{.kind = Report::Kind::hit,
+             .aircraft = i,
+             .id = a.id,
+             .other = by,
+             .event = event,
+             .damage = a.damage,
+             .miss_m = miss_m};
+  reports.push_back(hit);
   if (a.damage == Damage::destroyed) {
     ++counters_.destroyed;
-    reports.push_back({.kind = Report::Kind::destroyed,
-                       .aircraft = i,
-                       .id = a.id,
-                       .other = by,
-                       .event = event,
-                       .damage = a.damage,
-                       .miss_m = miss_m});
+    hit.kind = Report::Kind::destroyed;
+    reports.push_back(hit);
   }
 }
 
@@ -780,10 +773,7 @@ std::optional<Battle::Placed> Battle::place(const dis::RemoteEntity& e, double d
                 .now_ned_m = now,
                 .before_ned_m = now - plane_.ned_vector_from_ecef(step_ecef),
                 .attitude = plane_.attitude_from_orientation(e.track.orientation()),
-                .radius_m = radius_of(e.entity_type),
-                .force_id = e.force_id,
-                .entity_type = e.entity_type,
-                .marking = e.marking.text()};
+                .radius_m = radius_of(e.entity_type)};
 }
 
 std::optional<std::size_t> Battle::own_index(const pdu::EntityId& id,

@@ -11,6 +11,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Core>
@@ -233,9 +234,6 @@ class Battle {
     Eigen::Vector3d now_ned_m, before_ned_m;
     Eigen::Quaterniond attitude;  // body to NED
     double radius_m = kDefaultRadiusM;
-    std::uint8_t force_id = 0;
-    pdu::EntityType entity_type;
-    std::string_view marking;
   };
 
   // whether the order's aircraft has any of its weapon left; reports `empty` if not
