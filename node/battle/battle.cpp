@@ -115,8 +115,9 @@ std::vector<MissileView> Battle::missiles() const {
 }
 
 void Battle::frame(double unix_s, double dt_s, std::span<const Own> own,
-                   std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                   const dis::EntityTable& table, std::vector<Outgoing>& out,
                    std::vector<Report>& reports) {
+  const std::span<const dis::RemoteEntity> remote = table.entities();
   // the shots asked for since the last frame; a destroyed aircraft fires nothing
   for (const Order& order : std::exchange(orders_, {})) {
     if (aircraft_[order.aircraft].damage == Damage::destroyed || !own[order.aircraft].flying) {
@@ -131,7 +132,7 @@ void Battle::frame(double unix_s, double dt_s, std::span<const Own> own,
 
   // missiles in flight; those that detonated leave
   for (std::size_t k = 0; k < missiles_.size();) {
-    if (fly(missiles_[k], unix_s, dt_s, own, remote, out, reports)) {
+    if (fly(missiles_[k], unix_s, dt_s, own, table, out, reports)) {
       missiles_.erase(missiles_.begin() + static_cast<std::ptrdiff_t>(k));
     } else {
       ++k;
@@ -409,22 +410,17 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
 }
 
 bool Battle::fly(Missile& m, double unix_s, double dt_s, std::span<const Own> own,
-                 std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                 const dis::EntityTable& remote, std::vector<Outgoing>& out,
                  std::vector<Report>& reports) {
   // where the target is now and was a frame ago; a target that left goes on in a straight line
   Eigen::Vector3d before = m.target_ned_m.value_or(Eigen::Vector3d::Zero());
   Eigen::Vector3d now = before + m.target_velocity_ned_mps * dt_s;
   if (m.target.own) {
     now = own[*m.target.own].position_ned_m;
-  } else {
-    const auto found = std::find_if(remote.begin(), remote.end(), [&](const dis::RemoteEntity& e) {
-      return e.id == m.target.id;
-    });
-    if (found != remote.end()) {
-      if (const auto placed = place(*found, dt_s)) {
-        now = placed->now_ned_m;
-        before = placed->before_ned_m;
-      }
+  } else if (const dis::RemoteEntity* target = remote.find(m.target.id)) {
+    if (const auto placed = place(*target, dt_s)) {
+      now = placed->now_ned_m;
+      before = placed->before_ned_m;
     }
   }
   m.target_velocity_ned_mps = (now - before) / dt_s;

@@ -158,9 +158,8 @@ class Battle {
   // its fuze distance, the ground or the end of its flight), the gun's rounds arriving and the
   // own aircraft checked against every entity and each other for contact over the frame. The
   // PDUs to send go to `out`, what happened to `reports`.
-  void frame(double unix_s, double dt_s, std::span<const Own> own,
-             std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
-             std::vector<Report>& reports);
+  void frame(double unix_s, double dt_s, std::span<const Own> own, const dis::EntityTable& remote,
+             std::vector<Outgoing>& out, std::vector<Report>& reports);
 
   // A Fire PDU of another node: its burst is drawn.
   void heard_fire(const pdu::Fire& fire, double unix_s);
@@ -246,7 +245,7 @@ class Battle {
                 std::vector<Report>& reports);
   // flies missile m over the frame; true when it detonated (its PDUs sent)
   bool fly(Missile& m, double unix_s, double dt_s, std::span<const Own> own,
-           std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+           const dis::EntityTable& remote, std::vector<Outgoing>& out,
            std::vector<Report>& reports);
   void detonate(Missile& m, const Eigen::Vector3d& at_ned_m, pdu::DetonationResult result,
                 double miss_m, double unix_s, std::span<const Own> own, std::vector<Outgoing>& out,

@@ -105,6 +105,11 @@ class EntityTable {
   void hold(double frozen_s);
 
   std::span<const RemoteEntity> entities() const { return entities_; }
+  // The entity of this ID, or nullptr.
+  const RemoteEntity* find(const pdu::EntityId& id) const {
+    const auto found = index_.find(pdu::entity_key(id));
+    return found == index_.end() ? nullptr : &entities_[found->second];
+  }
   std::size_t size() const { return entities_.size(); }
   const EntityTableSettings& settings() const { return settings_; }
 

@@ -145,8 +145,8 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   place_own();
   take_waiting();
   if (!freeze_.frozen) {
-    battle_.frame(unix_s, frame_step_s_ * static_cast<double>(frames), own_, table_.entities(),
-                  outbox_, reports_);
+    battle_.frame(unix_s, frame_step_s_ * static_cast<double>(frames), own_, table_, outbox_,
+                  reports_);
   }
   carry_out(unix_s);
 

@@ -54,7 +54,7 @@ class RemoteAircraft {
   void advance(double unix_s) {
     table_.advance(unix_s, [](const dis::RemoteEntity&) {});
   }
-  std::span<const dis::RemoteEntity> entities() const { return table_.entities(); }
+  const dis::EntityTable& table() const { return table_; }
 
  private:
   dyn::TangentPlane plane_;
@@ -118,7 +118,7 @@ TEST(Battle, AHeadOnPassIsCaughtBetweenFramesAtTenAndSixtyHertz) {
       const Own self = own_a4(Eigen::Vector3d(10 + 100 * t, 0, -500), own_velocity);
       const Eigen::Vector3d there = remote_start + remote_velocity * t;
       nearest_frame_m = std::min(nearest_frame_m, (there - self.position_ned_m).norm());
-      battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
+      battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.table(), out, reports);
     }
     if (rate_hz == 10) {
       EXPECT_GT(nearest_frame_m, radii_m);  // no frame alone sees it
@@ -153,7 +153,7 @@ TEST(Battle, APassWiderThanBothSpheresIsNoCollision) {
   for (int k = 0; k <= 80; ++k) {
     if (k > 0) remote.advance(kBattleUnixS + k * dt);
     const Own self = own_a4(Eigen::Vector3d(10 + 10.0 * k, 0, -500), {100, 0, 0});
-    battle.frame(kBattleUnixS + k * dt, dt, std::span(&self, 1), remote.entities(), out, reports);
+    battle.frame(kBattleUnixS + k * dt, dt, std::span(&self, 1), remote.table(), out, reports);
   }
   EXPECT_TRUE(of_kind(reports, Report::Kind::collision).empty());
   EXPECT_EQ(battle.damage(0), Damage::none);
@@ -182,7 +182,7 @@ TEST(Battle, AMissileFlownAtACrossingTargetDetonatesWithinItsFuze) {
     if (k > 0) remote.advance(kBattleUnixS + t);
     Own self = shooter;
     self.position_ned_m += shooter.velocity_ned_mps * t;
-    battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
+    battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.table(), out, reports);
     if (!of_kind(reports, Report::Kind::detonation).empty()) detonated_s = t;
   }
   const auto fired = of_kind(reports, Report::Kind::fired);
@@ -245,7 +245,7 @@ TEST(Battle, NoMissileIsFiredWithoutALock) {
     battle.fire(0, config::Weapon::missile);
     std::vector<Outgoing> out;
     std::vector<Report> reports;
-    battle.frame(kBattleUnixS, dt, std::span(&self, 1), remote.entities(), out, reports);
+    battle.frame(kBattleUnixS, dt, std::span(&self, 1), remote.table(), out, reports);
     EXPECT_EQ(of_kind(reports, Report::Kind::no_lock).size(), 1u);
     EXPECT_TRUE(out.empty());
     EXPECT_EQ(battle.missiles_left(0), 2);
@@ -345,7 +345,7 @@ TEST(Battle, AGunBurstFromAsternHitsAndOneFiredWideMisses) {
       const double t = k * dt;
       if (k > 0) remote.advance(kBattleUnixS + t);
       const Own self = own_a4(Eigen::Vector3d(200 * t, 0, -1000), {200, 0, 0});
-      battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.entities(), out, reports);
+      battle.frame(kBattleUnixS + t, dt, std::span(&self, 1), remote.table(), out, reports);
     }
     EXPECT_EQ(battle.rounds_left(0), gun.rounds - config::kRoundsPerBurst);
     const auto fires = decoded<pdu::Fire>(out);
