@@ -382,8 +382,11 @@ void Node::obey(const Datagram& datagram, double unix_s) {
 void Node::heard(double unix_s) {
   if (const auto* fire = std::get_if<pdu::Fire>(&decoded_)) {
     battle_.heard_fire(*fire, unix_s);
-    spdlog::info("fire: {} at {} (event {})", pdu::to_string(fire->firing_entity_id),
-                 pdu::to_string(fire->target_entity_id), pdu::to_string(fire->event_id));
+    if (fire_log_.allow(unix_s)) {
+      spdlog::info("fire: {} at {} (event {}) ({} more since the last report)",
+                   pdu::to_string(fire->firing_entity_id), pdu::to_string(fire->target_entity_id),
+                   pdu::to_string(fire->event_id), fire_log_.held_back());
+    }
   } else if (const auto* d = std::get_if<pdu::Detonation>(&decoded_)) {
     battle_.heard_detonation(*d, unix_s, own_, reports_);
   } else if (const auto* c = std::get_if<pdu::Collision>(&decoded_)) {
@@ -620,7 +623,8 @@ void Node::finish(double unix_s) {
       {"identity conflict", &conflict_log_},
       {"future timestamp", &future_log_},
       {"joined", &joined_log_},
-      {"left", &left_log_}};
+      {"left", &left_log_},
+      {"fire", &fire_log_}};
   for (const auto& [kind, log] : throttled) {
     if (log->pending() > 0) spdlog::info("{} more \"{}\" lines not logged", log->pending(), kind);
   }

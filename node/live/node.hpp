@@ -207,7 +207,7 @@ class Node : public SeatLink {
   double table_unix_s_ = 0;  // the time the remote entities' tracks are at: the last frame's
   bool started_ = false;
   // the log lines a peer can make the node write, each kind once a second at most
-  LogThrottle malformed_log_, conflict_log_, future_log_, joined_log_, left_log_;
+  LogThrottle malformed_log_, conflict_log_, future_log_, joined_log_, left_log_, fire_log_;
 };
 
 }  // namespace disnode::node
