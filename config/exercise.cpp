@@ -503,6 +503,7 @@ void read_aircraft(TableReader& table, Context& context) {
     setup->marking = std::move(*marking);
   }
   pending.dr_algorithm = read_dr_algorithm(table);
+  setup->reserve = table.boolean("reserve").value_or(false);
 
   // what it fires, when, at whom
   if (auto orders = table.tables("fire")) {

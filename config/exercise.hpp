@@ -66,6 +66,8 @@ struct AircraftSetup {
   std::string marking;                  // call sign, at most 11 ASCII characters
   dyn::DrAlgorithm dr_algorithm = dyn::DrAlgorithm::rvb;  // from [network] unless set
   std::vector<FireOrder> fire;                            // in time order
+  // held back: `disnode run` neither flies nor announces it until a Create Entity PDU adds it
+  bool reserve = false;
 };
 
 // A loaded exercise, in SI units and the NED frame of `origin`.

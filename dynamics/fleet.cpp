@@ -20,8 +20,9 @@ auto Fleet::kept_in_order() const {
   };
 }
 
-std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
-                       OrientationMethod method) {
+std::pair<Fleet::Aircraft, Airframe> Fleet::prepared(const AircraftSpec& spec,
+                                                    const InitialState& initial,
+                                                    OrientationMethod method) {
   Aircraft a;
   a.id = initial.id;
   Airframe airframe = make_airframe(spec);
@@ -53,13 +54,25 @@ std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
     a.state.position_ned_m = initial.position_ned_m;
   }
   a.inputs = frame_inputs(airframe, a.controls, -a.state.position_ned_m[2]);
+  return {a, airframe};
+}
 
+std::size_t Fleet::add(const AircraftSpec& spec, const InitialState& initial,
+                       OrientationMethod method) {
+  auto [a, airframe] = prepared(spec, initial, method);
   // aircraft of one airframe share it, and sit together in order_
   a.airframe = airframe_index(airframe);
   const std::size_t index = aircraft_.size();
   aircraft_.push_back(a);
   order_.insert(std::upper_bound(order_.begin(), order_.end(), index, kept_in_order()), index);
   return index;
+}
+
+void Fleet::restart(std::size_t i, const AircraftSpec& spec, const InitialState& initial) {
+  auto [a, airframe] = prepared(spec, initial, aircraft_[i].method);
+  a.airframe = airframe_index(airframe);
+  aircraft_[i] = a;
+  std::stable_sort(order_.begin(), order_.end(), kept_in_order());
 }
 
 std::size_t Fleet::airframe_index(const Airframe& airframe) {
@@ -164,7 +177,7 @@ void Fleet::advance(double frame_dt_s) {
 
   for (const std::size_t i : order_) {
     Aircraft& a = aircraft_[i];
-    if (a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
+    if (a.held || a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
     const int n = prepare_frame(a);
     if (a.method == OrientationMethod::euler) {
       fly_alone(a, n);
@@ -184,7 +197,7 @@ void Fleet::advance(double frame_dt_s) {
   // the ground, once a frame: who reached it stops there
   for (Aircraft& a : aircraft_) {
     if (a.state.position_ned_m.z() >= options_.ground_down_m &&
-        a.ground.touchdown == Touchdown::none && a.freeze_reason == nullptr) {
+        a.ground.touchdown == Touchdown::none && a.freeze_reason == nullptr && !a.held) {
       touch_down(a);
     }
   }

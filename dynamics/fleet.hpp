@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "dynamics/aircraft.hpp"
@@ -104,10 +105,20 @@ class Fleet {
   void disable(std::size_t i, const Controls& held);
   bool disabled(std::size_t i) const { return aircraft_[i].disabled; }
 
+  // Takes aircraft i out of the air: advance() leaves it where it is until restart(i). What a
+  // node does with an aircraft that is not in the exercise (held in reserve, or removed).
+  void hold(std::size_t i) { aircraft_[i].held = true; }
+  bool held(std::size_t i) const { return aircraft_[i].held; }
+
+  // Puts aircraft i back at an initial state as add() would (trimmed, controls and all), from
+  // its specification: flying, not held, disabled, frozen or on the ground any more. Throws as
+  // add() does, leaving aircraft i as it was.
+  void restart(std::size_t i, const AircraftSpec& spec, const InitialState& initial);
+
   // The controls of aircraft i; right after add() a piloted aircraft's trimmed controls.
   const Controls& controls(std::size_t i) const { return aircraft_[i].controls; }
 
-  // Advances every aircraft that is not frozen by one frame of frame_dt_s seconds, in
+  // Advances every aircraft that is not frozen or held by one frame of frame_dt_s seconds, in
   // ceil(timestep_factor * Vt) Heun sub-steps each (Fig. 16).
   void advance(double frame_dt_s);
 
@@ -140,7 +151,12 @@ class Fleet {
     const char* freeze_reason = nullptr;
     GroundContact ground;
     bool disabled = false;
+    bool held = false;
   };
+  // a new aircraft at its initial state (trimmed when piloted), and its airframe
+  static std::pair<Aircraft, Airframe> prepared(const AircraftSpec& spec,
+                                                const InitialState& initial,
+                                                OrientationMethod method);
   // the index of this airframe in airframes_, added if new
   std::size_t airframe_index(const Airframe& airframe);
   // the order of order_: by airframe, then method

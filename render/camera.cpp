@@ -173,6 +173,14 @@ Matrix3d look_at(const Vector3d& eye_ned_m, const Vector3d& target_ned_m) {
   return axes;
 }
 
+View drawable_view(View wanted, const WorldSnapshot& world) {
+  const bool can = wanted == View::cockpit ? world.camera.piloted_id &&
+                                                 find_entity(world, *world.camera.piloted_id)
+                   : wanted == View::chase ? !world.entities.empty()
+                                           : true;
+  return can ? wanted : View::tower;
+}
+
 CameraPose camera_pose(const WorldSnapshot& world, double aspect, const CameraSettings& settings) {
   switch (world.camera.view) {
     case View::cockpit:

@@ -43,6 +43,11 @@ struct CameraPose {
 // the chase view has no entity at all.
 CameraPose camera_pose(const WorldSnapshot& world, double aspect, const CameraSettings& settings);
 
+// `wanted` if this world can be seen from it, else the tower (which always can): the cockpit
+// needs the piloted aircraft in the snapshot and the chase an entity to follow, and a node's
+// aircraft may leave the exercise (Remove Entity) while its views go on.
+View drawable_view(View wanted, const WorldSnapshot& world);
+
 // The rotation from NED offsets (point minus camera position) to OpenGL eye space.
 Eigen::Matrix3f view_rotation(const CameraPose& pose);
 

@@ -75,12 +75,20 @@ Battle::Battle(const config::Exercise& exercise, std::span<const config::Aircraf
     Aircraft& a = aircraft_.emplace_back();
     const config::Specification* spec = exercise.find_specification(setup.initial.type);
     a.weapons = spec != nullptr ? &spec->weapons : nullptr;
-    if (a.weapons != nullptr && a.weapons->gun) a.rounds = a.weapons->gun->rounds;
-    if (a.weapons != nullptr && a.weapons->missile) a.missiles = a.weapons->missile->count;
     a.id = {settings.site, settings.application, static_cast<std::uint16_t>(setup.initial.id)};
     a.entity_type = setup.entity_type;
     a.marking = setup.marking;
   }
+  for (std::size_t i = 0; i < aircraft_.size(); ++i) restore(i);
+}
+
+void Battle::restore(std::size_t i) {
+  Aircraft& a = aircraft_[i];
+  a.rounds = a.weapons != nullptr && a.weapons->gun ? a.weapons->gun->rounds : 0;
+  a.missiles = a.weapons != nullptr && a.weapons->missile ? a.weapons->missile->count : 0;
+  a.damage = Damage::none;
+  a.previous_ned_m.reset();
+  std::erase_if(collided_, [&](const auto& c) { return std::get<0>(c) == i; });
 }
 
 void Battle::fire(std::size_t i, config::Weapon weapon, std::string target) {
@@ -154,7 +162,7 @@ void Battle::frame(double unix_s, double dt_s, std::span<const Own> own,
                        .weapon = config::Weapon::gun,
                        .result = d.result});
     explosions_.push_back({plane_.ned_from_ecef(from_wire(d.location_ecef_m)), unix_s, 3});
-    if (arrival.own_target) {
+    if (arrival.own_target && own[*arrival.own_target].present) {
       take_detonation(*arrival.own_target, d, from_wire(d.location_entity_m).norm(), reports);
     }
   }
@@ -680,7 +688,7 @@ void Battle::heard_detonation(const pdu::Detonation& d, double unix_s, std::span
   const config::MissileSpec* spec = missile_of(d.burst.munition);
   const double reach_m = spec != nullptr ? spec->damage_radius_m : kDefaultDamageRadiusM;
   for (std::size_t i = 0; i < own.size(); ++i) {
-    if (miss_from(i) <= reach_m) take_detonation(i, d, miss_from(i), reports);
+    if (own[i].present && miss_from(i) <= reach_m) take_detonation(i, d, miss_from(i), reports);
   }
 }
 
@@ -775,7 +783,7 @@ std::optional<Battle::Placed> Battle::place(const dis::RemoteEntity& e, double d
 std::optional<std::size_t> Battle::own_index(const pdu::EntityId& id,
                                              std::span<const Own> own) const {
   for (std::size_t i = 0; i < own.size(); ++i) {
-    if (own[i].id == id) return i;
+    if (own[i].present && own[i].id == id) return i;
   }
   return std::nullopt;
 }

@@ -66,7 +66,9 @@ struct Own {
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // body to NED
   double radius_m = kDefaultRadiusM;  // its bounding sphere: half the wing span
   double mass_kg = 0;
-  bool flying = true;  // not on the ground
+  bool flying = true;   // in the exercise and not on the ground
+  bool present = true;  // in the exercise: not held in reserve or removed (then nothing here
+                        // touches it)
 };
 
 // What the battle tells its node, in the order it happened.
@@ -172,6 +174,9 @@ class Battle {
   void heard_collision(const pdu::Collision& collision, double unix_s, std::span<const Own> own,
                        std::vector<Outgoing>& out, std::vector<Report>& reports);
 
+  // Own aircraft i as new, for its return to the exercise (a Create Entity): undamaged and with
+  // every round and missile of its specification.
+  void restore(std::size_t i);
   // Deactivates every missile in flight (the node is leaving): their last PDUs go to `out`.
   void deactivate(double unix_s, std::vector<Outgoing>& out);
   // Marks the missiles' PDUs frozen, or no longer.

@@ -576,8 +576,9 @@ pdu::FrozenBehavior frozen_behavior(const std::string& list) {
   return behavior;
 }
 
-// site:application:0 of "SITE:APPLICATION", each in 1..65533.
-pdu::EntityId application_address(const std::string& text) {
+// site:application:0 of "SITE:APPLICATION", or site:application:entity of
+// "SITE:APPLICATION:ENTITY", each in 1..65533.
+pdu::EntityId manage_address(const std::string& text) {
   const std::vector<std::string_view> parts = config::split_at(text, ':');
   const auto number = [](std::string_view part) -> std::optional<std::uint16_t> {
     if (part.empty() || part.size() > 5 ||
@@ -588,28 +589,35 @@ pdu::EntityId application_address(const std::string& text) {
     if (n < pdu::kMinIdNumber || n > pdu::kMaxIdNumber) return std::nullopt;
     return static_cast<std::uint16_t>(n);
   };
-  if (parts.size() == 2) {
+  if (parts.size() == 2 || parts.size() == 3) {
     const std::optional<std::uint16_t> site = number(parts[0]), application = number(parts[1]);
-    if (site && application) return pdu::simulation_address(*site, *application);
+    const std::optional<std::uint16_t> entity =
+        parts.size() == 3 ? number(parts[2]) : std::optional<std::uint16_t>(pdu::kNoIdNumber);
+    if (site && application && entity) return {*site, *application, *entity};
   }
-  throw CLI::ValidationError(
-      "--to", "expected SITE:APPLICATION, each 1..65533, got " + config::in_quotes(text));
+  throw CLI::ValidationError("--to", "expected SITE:APP or SITE:APP:ENTITY, each 1..65533, got " +
+                                         config::in_quotes(text));
 }
 
 void add_manage(CLI::App& app, ManageOptions& o) {
   CLI::App* manage = app.add_subcommand("manage");
   describe(manage,
-           "Start, freeze, resume or stop an exercise: Simulation Management PDUs, acknowledged",
+           "Start, freeze, resume or stop an exercise, add or remove an aircraft: Simulation "
+           "Management PDUs, acknowledged",
            "Sends Start/Resume (start, resume) or Stop/Freeze (freeze; stop, whose reason is "
            "termination: each node ends its run) on the exercise's group, from the exercise's "
-           "site and --application, to every application or to each --to. Sends it again each "
-           "second to whoever has not acknowledged, until all have or --timeout passes. Without "
-           "--to, it waits for every application heard (Entity State PDUs) or answering for at "
-           "least a heartbeat of the exercise. Prints each application: acknowledged (able or "
-           "unable to comply, and after how long) or never answered. Exit 0 when every one "
-           "complied, 1 otherwise.",
+           "site and --application, to every application or to each --to; or Create Entity "
+           "(create: a node's aircraft held in reserve, or removed, joins at its initial state) "
+           "or Remove Entity (remove: it leaves the exercise) to each aircraft --to names. Sends "
+           "it again each second to whoever has not acknowledged, until all have or --timeout "
+           "passes. Without --to, it waits for every application heard (Entity State PDUs) or "
+           "answering for at least a heartbeat of the exercise. Prints each application or "
+           "aircraft: acknowledged (able or unable to comply, and after how long) or never "
+           "answered. Exit 0 when every one complied, 1 otherwise.",
            {"disnode manage config/exercises/node_a.toml freeze",
-            "disnode manage config/exercises/node_a.toml resume --to 1:2 --to 1:3 --timeout 5"});
+            "disnode manage config/exercises/node_a.toml resume --to 1:2 --to 1:3 --timeout 5",
+            "disnode manage config/exercises/node_a.toml remove --to 1:2:3",
+            "disnode manage config/exercises/node_a.toml create --to 1:2:3"});
   add_file_argument(manage, "exercise", o.exercise, "Exercise file (.toml): its [network]");
   manage
       ->add_option_function<std::string>(
@@ -617,12 +625,13 @@ void add_manage(CLI::App& app, ManageOptions& o) {
           [&o](const std::string& name) {
             const std::optional<ManageAction> action = manage_action(name);
             if (!action) {
-              throw CLI::ValidationError("action", "expected start, freeze, resume or stop, got " +
-                                                       config::in_quotes(name));
+              throw CLI::ValidationError(
+                  "action", "expected start, freeze, resume, stop, create or remove, got " +
+                                config::in_quotes(name));
             }
             o.action = *action;
           },
-          "start, freeze, resume or stop")
+          "start, freeze, resume, stop, create or remove")
       ->option_text("ACTION")
       ->required();
   manage
@@ -652,11 +661,13 @@ void add_manage(CLI::App& app, ManageOptions& o) {
       ->add_option_function<std::vector<std::string>>(
           "--to",
           [&o](const std::vector<std::string>& texts) {
-            for (const std::string& text : texts) o.to.push_back(application_address(text));
+            for (const std::string& text : texts) o.to.push_back(manage_address(text));
           },
-          "An application to ask, SITE:APPLICATION (1..65533 each); may be given again. "
-          "Without it, every application")
-      ->option_text("SITE:APP")
+          "An application to ask, SITE:APP (1..65533 each), or for create and remove an "
+          "aircraft, SITE:APP:ENTITY (create's SITE:APP: that application's first held "
+          "aircraft); may be given again. Without it, every application (start, freeze, resume, "
+          "stop)")
+      ->option_text("SITE:APP[:ENTITY]")
       ->take_all();
   manage
       ->add_option("--timeout", o.timeout_s,

@@ -55,6 +55,11 @@ std::span<const std::byte> Announcer::set_appearance(std::size_t i, std::uint32_
   return encode(i, dyn::kinematics_for_pdu(truth, schedulers_[i].policy().algorithm), truth.time_s);
 }
 
+void Announcer::restart(std::size_t i) {
+  schedulers_[i] = dyn::SendScheduler(schedulers_[i].policy());
+  outgoing_[i].appearance &= kAppearanceFrozen;
+}
+
 void Announcer::set_frozen(bool frozen) {
   for (pdu::EntityState& pdu : outgoing_) {
     pdu.appearance =

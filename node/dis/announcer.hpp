@@ -56,6 +56,10 @@ class Announcer {
   std::span<const std::byte> set_appearance(std::size_t i, std::uint32_t mask, std::uint32_t bits,
                                             const dyn::EntityTruth& truth);
 
+  // Starts aircraft i's announcing afresh, as a new entity: its next update() sends at once,
+  // and its appearance is clear again (but for the frozen bit, which set_frozen keeps).
+  void restart(std::size_t i);
+
   // Marks every later PDU frozen (appearance bit 21) or no longer.
   void set_frozen(bool frozen);
 

@@ -59,6 +59,13 @@ std::string LocalFlight::check_envelope(std::size_t i, const dyn::Snapshot& s) {
   return outside;
 }
 
+void LocalFlight::restart(std::size_t i) {
+  fleet_.restart(i, specs_[i]->spec, setups_[i].initial);
+  trim_controls_[i] = fleet_.controls(i);
+  envelope_warned_[i] = false;
+  contact_reported_[i] = false;
+}
+
 const std::vector<std::size_t>& LocalFlight::new_ground_contacts() {
   new_contacts_.clear();
   for (std::size_t i = 0; i < fleet_.size(); ++i) {

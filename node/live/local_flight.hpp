@@ -94,10 +94,11 @@ class LocalFlight {
 
   // Calls shoot(i, weapon, target) for each shot that aircraft i's controls file (its `fire`
   // column) or the exercise file (its `fire` list, which may name a target's call sign) asks
-  // for after after_s, up to and including upto_s (fleet time, s).
+  // for after after_s, up to and including upto_s (fleet time, s); none of a held aircraft.
   template <typename Shoot>
   void shots_between(double after_s, double upto_s, Shoot&& shoot) const {
     for (std::size_t i = 0; i < setups_.size(); ++i) {
+      if (fleet_.held(i)) continue;
       if (schedules_[i]) {
         schedules_[i]->fires_between(after_s, upto_s,
                                      [&](config::Weapon weapon) { shoot(i, weapon, ""); });
@@ -107,6 +108,10 @@ class LocalFlight {
       }
     }
   }
+
+  // Puts aircraft i back at its initial state, flying (dyn::Fleet::restart): its trim found
+  // again, and its envelope and ground contact reported anew.
+  void restart(std::size_t i);
 
   // The first time aircraft i's snapshot leaves the model's envelope, what is outside it
   // (dyn::outside_envelope); an empty text otherwise and at every later call: one warning per

@@ -96,13 +96,20 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
     world_view_.emplace(options.render->view, options.render->trail_s);
     render_period_s_ = 1.0 / options.render->fps;
   }
+  std::size_t reserve = 0;
+  for (std::size_t i = 0; i < flight_.fleet().size(); ++i) {
+    if (flight_.setup(i).reserve) {
+      flight_.fleet().hold(i);
+      ++reserve;
+    }
+  }
   if (options.wait_start) {
     freeze_.frozen = true;  // from the first frame, which sets since_unix_s
     freeze_.behavior = pdu::FrozenBehavior::transmit_updates | pdu::FrozenBehavior::process_updates;
     set_views_frozen(true);
   }
-  spdlog::info("node {}:{} exercise {}: {} local aircraft, {} {}:{} on {}", network_.site,
-               network_.application, network_.exercise_id, announcer_.size(),
+  spdlog::info("node {}:{} exercise {}: {} local aircraft ({} in reserve), {} {}:{} on {}",
+               network_.site, network_.application, network_.exercise_id, announcer_.size(), reserve,
                network_.transport.mode == TransportMode::multicast ? "multicast" : "datagrams",
                network_.transport.group, network_.transport.port, network_.transport.interface);
 }
@@ -156,6 +163,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   const bool transmit =
       !freeze_.frozen || pdu::has(freeze_.behavior, pdu::FrozenBehavior::transmit_updates);
   for (std::size_t i = 0; i < fleet.size(); ++i) {
+    if (fleet.held(i)) continue;  // not in the exercise
     const dyn::Snapshot& s = snapshots_[i];
     dyn::EntityTruth truth = dis::ecef_truth(s, plane_, unix_s);
     if (freeze_.frozen) {
@@ -364,13 +372,14 @@ void Node::obey(const Datagram& datagram, double unix_s) {
             return;
           }
           ++counters_.management_requests;
-          // Create/Remove Entity: a node flies the aircraft of its exercise file, no others
           pdu::ResponseFlag response = pdu::ResponseFlag::unable_to_comply;
           const std::string from = datagram.source.address().to_string();
           if constexpr (std::is_same_v<Pdu, pdu::StopFreeze>) {
             response = stop_or_freeze(request, from, unix_s);
           } else if constexpr (std::is_same_v<Pdu, pdu::StartResume>) {
             response = start_or_resume(request, from, unix_s);
+          } else {
+            response = create_or_remove(request, from, unix_s);
           }
           acknowledge(request.header, request.originating_id, *flag, response, request.request_id,
                       unix_s);
@@ -395,21 +404,24 @@ void Node::heard(double unix_s) {
 }
 
 void Node::place_own() {
-  const dyn::Fleet& fleet = flight_.fleet();
-  own_.resize(fleet.size());
-  snapshots_.resize(fleet.size());
-  for (std::size_t i = 0; i < fleet.size(); ++i) {
-    const dyn::Snapshot& s = snapshots_[i] = fleet.snapshot(i);
-    const dyn::AircraftSpec& spec = flight_.specification(i).spec;
-    own_[i] = {.id = announcer_.pdu(i).entity_id,
-               .force_id = announcer_.pdu(i).force_id,
-               .position_ned_m = s.position_ned_m,
-               .velocity_ned_mps = s.velocity_ned_mps,
-               .attitude = dyn::eigen_quaternion(s.attitude),
-               .radius_m = 0.5 * spec.span_m,
-               .mass_kg = spec.mass_kg,
-               .flying = s.touchdown == dyn::Touchdown::none && !s.frozen};
-  }
+  own_.resize(flight_.fleet().size());
+  snapshots_.resize(flight_.fleet().size());
+  for (std::size_t i = 0; i < own_.size(); ++i) place_own(i);
+}
+
+void Node::place_own(std::size_t i) {
+  const dyn::Snapshot& s = snapshots_[i] = flight_.fleet().snapshot(i);
+  const dyn::AircraftSpec& spec = flight_.specification(i).spec;
+  const bool present = !flight_.fleet().held(i);
+  own_[i] = {.id = announcer_.pdu(i).entity_id,
+             .force_id = announcer_.pdu(i).force_id,
+             .position_ned_m = s.position_ned_m,
+             .velocity_ned_mps = s.velocity_ned_mps,
+             .attitude = dyn::eigen_quaternion(s.attitude),
+             .radius_m = 0.5 * spec.span_m,
+             .mass_kg = spec.mass_kg,
+             .flying = present && s.touchdown == dyn::Touchdown::none && !s.frozen,
+             .present = present};
 }
 
 void Node::carry_out(double unix_s) {
@@ -505,6 +517,71 @@ pdu::ResponseFlag Node::start_or_resume(const pdu::StartResume& start, const std
   return pdu::ResponseFlag::able_to_comply;
 }
 
+std::vector<std::size_t> Node::addressed(std::uint16_t entity, bool held) const {
+  std::vector<std::size_t> found;
+  const dyn::Fleet& fleet = flight_.fleet();
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    if (fleet.held(i) != held) continue;
+    const std::uint16_t number = announcer_.pdu(i).entity_id.entity;
+    if (entity == pdu::kAllIdNumbers || entity == number ||
+        (entity == pdu::kNoIdNumber && held && found.empty())) {
+      found.push_back(i);
+    }
+  }
+  return found;
+}
+
+template <class Request>
+pdu::ResponseFlag Node::create_or_remove(const Request& request, const std::string& from,
+                                         double unix_s) {
+  constexpr bool create = std::is_same_v<Request, pdu::CreateEntity>;
+  const std::string asker = dis::application_text(request.originating_id);
+  const std::vector<std::size_t> chosen = addressed(request.receiving_id.entity, create);
+  if (chosen.empty()) {
+    const std::uint16_t entity = request.receiving_id.entity;
+    const std::vector<std::size_t> other = addressed(entity, !create);
+    const std::string why =
+        entity == pdu::kNoIdNumber && !create ? "a removal names the aircraft (entity 0 is the "
+                                                "application)"
+        : entity == pdu::kNoIdNumber || entity == pdu::kAllIdNumbers
+            ? std::string(create ? "none of this node's aircraft is held (in reserve or removed)"
+                                 : "none of this node's aircraft is in the exercise")
+        : other.empty() ? "this node has no aircraft " + std::to_string(entity)
+        : create        ? "aircraft " + std::to_string(entity) + " is in the exercise already"
+                        : "aircraft " + std::to_string(entity) +
+                       " is not in the exercise (held in reserve, or removed already)";
+    if (refusal_log_.allow(unix_s)) {
+      spdlog::warn("{} entity {} from {} ({}): {}; unable to comply ({} more since the last report)",
+                   create ? "create" : "remove", pdu::to_string(request.receiving_id), asker, from,
+                   why, refusal_log_.held_back());
+    }
+    return pdu::ResponseFlag::unable_to_comply;
+  }
+  for (const std::size_t i : chosen) {
+    const pdu::EntityId& id = announcer_.pdu(i).entity_id;
+    if constexpr (create) {
+      flight_.restart(i);
+      announcer_.restart(i);
+      battle_.restore(i);
+      ++freeze_.created;
+    } else {
+      // its last word: deactivated, where it is
+      send(i, announcer_.deactivate(i, dis::ecef_truth(snapshots_[i], plane_, unix_s)), unix_s);
+      flight_.fleet().hold(i);
+      ++freeze_.removed;
+    }
+    place_own(i);
+    spdlog::info("aircraft {} \"{}\" {} by {} ({})", id.entity,
+                 config::printable(announcer_.pdu(i).marking.text()),
+                 create ? "created (at its initial state)" : "removed", asker, from);
+    if (logs_) {
+      logs_->event(unix_s, create ? EventKind::created : EventKind::removed, id, 0, {},
+                   request.originating_id);
+    }
+  }
+  return pdu::ResponseFlag::able_to_comply;
+}
+
 void Node::freeze(pdu::FrozenBehavior behavior, double unix_s) {
   freeze_.behavior = behavior;
   if (freeze_.frozen) return;
@@ -567,6 +644,7 @@ void Node::deactivate(double unix_s) {
   constexpr auto kWait = std::chrono::milliseconds(10);
   const dyn::Fleet& fleet = flight_.fleet();
   for (std::size_t i = 0; i < fleet.size(); ++i) {
+    if (fleet.held(i)) continue;  // never announced, or already deactivated
     const std::span<const std::byte> pdu =
         announcer_.deactivate(i, dis::ecef_truth(fleet.snapshot(i), plane_, unix_s));
     for (int attempt = 1; !send(i, pdu, unix_s) && attempt < kTries; ++attempt) {
@@ -624,7 +702,8 @@ void Node::finish(double unix_s) {
       {"future timestamp", &future_log_},
       {"joined", &joined_log_},
       {"left", &left_log_},
-      {"fire", &fire_log_}};
+      {"fire", &fire_log_},
+      {"unable to comply", &refusal_log_}};
   for (const auto& [kind, log] : throttled) {
     if (log->pending() > 0) spdlog::info("{} more \"{}\" lines not logged", log->pending(), kind);
   }
@@ -703,6 +782,8 @@ Json Node::summary(double unix_s, HistoryRange range) const {
       {"frozen", freeze_.frozen},
       {"freezes", freeze_.freezes},
       {"frozen_s", freeze_.frozen_s + frozen_now_s},
+      {"entities_created", freeze_.created},
+      {"entities_removed", freeze_.removed},
       {"ended_by", freeze_.stopped_by ? json(*freeze_.stopped_by) : json(nullptr)}};
   if (render_) {
     summary["frames_rendered"] = render_->frames_written();
@@ -743,6 +824,7 @@ Json Node::summary(double unix_s, HistoryRange range) const {
     const std::optional<int> rounds = battle_.rounds_left(i), missiles = battle_.missiles_left(i);
     local.push_back({{"entity", pdu.entity_id.entity},
                      {"marking", json_bytes(pdu.marking.text())},
+                     {"present", !flight_.fleet().held(i)},
                      {"pdus_sent", announcer_.sent(i)},
                      {"ground", ground},
                      {"damage", battle::to_string(battle_.damage(i))},

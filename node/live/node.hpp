@@ -68,6 +68,7 @@ struct FreezeState {
   double since_unix_s = 0;                                   // when the freeze began
   double frozen_s = 0;  // time spent frozen, the freezes before this one
   std::uint64_t freezes = 0;
+  std::uint64_t created = 0, removed = 0;  // local aircraft put in and taken out by request
   // a Stop/Freeze with reason termination ends the run: its reason and who sent it
   std::optional<std::string> stopped_by;
 };
@@ -154,6 +155,14 @@ class Node : public SeatLink {
                                    double unix_s);
   pdu::ResponseFlag start_or_resume(const pdu::StartResume& start, const std::string& from,
                                     double unix_s);
+  // a Create or Remove Entity carried out; the answer
+  template <class Request>
+  pdu::ResponseFlag create_or_remove(const Request& request, const std::string& from,
+                                     double unix_s);
+  // the local aircraft a Create (held ones) or Remove (present ones) Entity names by its
+  // receiving ID's entity number: that one; every one for 0xFFFF; for a create, 0 (the
+  // application itself) names the first held in the file's order
+  std::vector<std::size_t> addressed(std::uint16_t entity, bool held) const;
   void freeze(pdu::FrozenBehavior behavior, double unix_s);
   void resume(double unix_s);
   // the announcer's PDUs and the views marked frozen, or no longer
@@ -167,6 +176,7 @@ class Node : public SeatLink {
   void heard(double unix_s);
   // the local aircraft this frame, into snapshots_ and (as the battle sees them) own_
   void place_own();
+  void place_own(std::size_t i);
   // sends the battle's PDUs and carries out and logs what it reported
   void carry_out(double unix_s);
   void report(const battle::Report& r, double unix_s);
@@ -207,7 +217,8 @@ class Node : public SeatLink {
   double table_unix_s_ = 0;  // the time the remote entities' tracks are at: the last frame's
   bool started_ = false;
   // the log lines a peer can make the node write, each kind once a second at most
-  LogThrottle malformed_log_, conflict_log_, future_log_, joined_log_, left_log_, fire_log_;
+  LogThrottle malformed_log_, conflict_log_, future_log_, joined_log_, left_log_, fire_log_,
+      refusal_log_;
 };
 
 }  // namespace disnode::node

@@ -8,6 +8,7 @@
 
 #include "config/text.hpp"
 #include "node/io/usage_error.hpp"
+#include "render/camera.hpp"
 
 namespace disnode::node {
 
@@ -114,11 +115,13 @@ void RenderWorker::draw_loop() {
       has_pending_ = false;
       busy_ = true;
     }
-    // one frame from each camera: draw it and hand it on; a failure stops the drawing, not the
-    // run
+    // one frame from each camera: draw it and hand it on (a view the world cannot give, the
+    // cockpit of an aircraft removed from the exercise, say, is the tower's meanwhile); a
+    // failure stops the drawing, not the run
     try {
       for (const render::CameraSpec& camera : cameras) {
         world.camera = camera;
+        world.camera.view = render::drawable_view(camera.view, world);
         sink_(renderer_->render(world), camera);
       }
     } catch (const std::exception& e) {

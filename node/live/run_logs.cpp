@@ -183,6 +183,10 @@ std::string_view to_string(EventKind kind) {
       return "destroyed";
     case EventKind::collision:
       return "collision";
+    case EventKind::created:
+      return "created";
+    case EventKind::removed:
+      return "removed";
   }
   return "unknown";
 }

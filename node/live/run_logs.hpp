@@ -56,6 +56,8 @@ enum class EventKind {
   hit,                // a local aircraft was damaged (other: who did it)
   destroyed,          // a local aircraft was destroyed (other: who did it)
   collision,          // a local aircraft collided (other: with what)
+  created,            // a Create Entity put a local aircraft in the exercise (other: who asked)
+  removed,            // a Remove Entity took it out (other: who asked)
 };
 
 std::string_view to_string(EventKind kind);

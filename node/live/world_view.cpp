@@ -84,6 +84,7 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
   // (after take(), the storage of the snapshot it swapped in)
   world_.entities.reserve(fleet.size() + (remote != nullptr ? remote->size() : 0));
   for (std::size_t i = 0; i < fleet.size(); ++i) {
+    if (fleet.held(i)) continue;  // not in the exercise
     const dyn::Snapshot s = fleet.snapshot(i);
     const config::AircraftSetup& setup = flight.setup(i);
     const auto id = static_cast<std::uint64_t>(setup.initial.id);
@@ -178,6 +179,7 @@ void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
   // the same entities in the same order as update(): local aircraft, then remote ones
   const dyn::Fleet& fleet = flight.fleet();
   for (std::size_t i = 0; i < fleet.size(); ++i) {
+    if (fleet.held(i)) continue;
     const pdu::EntityState& pdu = announcer.pdu(i);
     const bool piloted = flight.setup(i).initial.status == dyn::FlightStatus::piloted;
     EntityFacts& f =

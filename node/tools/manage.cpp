@@ -1,5 +1,6 @@
 #include "node/tools/manage.hpp"
 
+#include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "config/exercise.hpp"
 #include "config/text.hpp"
 #include "dis/management.hpp"
+#include "node/io/usage_error.hpp"
 #include "node/net/event_loop.hpp"
 #include "node/net/transport.hpp"
 #include "node/net/unix_clock.hpp"
@@ -20,14 +22,57 @@
 namespace disnode::node {
 namespace {
 
-constexpr const char* kActionNames[] = {"start", "freeze", "resume", "stop"};
+constexpr const char* kActionNames[] = {"start", "freeze", "resume", "stop", "create", "remove"};
 
-// What one application said, or that it was heard and has not answered (yet).
+// What one application (or aircraft) said, or that it was heard and has not answered (yet).
 struct Answer {
-  pdu::EntityId address;  // site:application:0
+  pdu::EntityId address;    // site:application:0, or an aircraft's site:application:entity
+  std::uint32_t request_id;  // of the request it answers: one per address named
   std::optional<pdu::ResponseFlag> response = std::nullopt;
   double after_s = 0;  // from the first request to the acknowledgement
 };
+
+bool entity_action(ManageAction action) {
+  return action == ManageAction::create || action == ManageAction::remove;
+}
+
+pdu::AcknowledgeFlag flag_of(ManageAction action) {
+  switch (action) {
+    case ManageAction::start:
+    case ManageAction::resume:
+      return pdu::AcknowledgeFlag::start_resume;
+    case ManageAction::freeze:
+    case ManageAction::stop:
+      return pdu::AcknowledgeFlag::stop_freeze;
+    case ManageAction::create:
+      return pdu::AcknowledgeFlag::create_entity;
+    case ManageAction::remove:
+      return pdu::AcknowledgeFlag::remove_entity;
+  }
+  return pdu::AcknowledgeFlag::stop_freeze;
+}
+
+// create and remove name aircraft (remove each one by its number), the others applications
+void check_addresses(const ManageOptions& o) {
+  const char* action = kActionNames[static_cast<std::size_t>(o.action)];
+  if (entity_action(o.action) && o.to.empty()) {
+    throw UsageError(std::string("manage ") + action + " needs --to " +
+                     (o.action == ManageAction::create ? "SITE:APP:ENTITY (or SITE:APP: its first "
+                                                         "held aircraft)"
+                                                       : "SITE:APP:ENTITY") +
+                     ", the aircraft to " + action);
+  }
+  for (const pdu::EntityId& to : o.to) {
+    if (o.action == ManageAction::remove && to.entity == pdu::kNoIdNumber) {
+      throw UsageError("manage remove --to " + dis::application_text(to) +
+                       ": name the aircraft, SITE:APP:ENTITY");
+    }
+    if (!entity_action(o.action) && to.entity != pdu::kNoIdNumber) {
+      throw UsageError(std::string("manage ") + action + " --to " + pdu::to_string(to) +
+                       ": asks applications, SITE:APP (an entity number is for create and remove)");
+    }
+  }
+}
 
 // The request of an action, addressed to `to`, from `me`.
 pdu::Pdu request_of(const ManageOptions& o, const config::NetworkSettings& network,
@@ -37,6 +82,14 @@ pdu::Pdu request_of(const ManageOptions& o, const config::NetworkSettings& netwo
   header.protocol_version = network.protocol_version();
   header.exercise_id = network.exercise_id;
   header.timestamp = pdu::encode_timestamp(unix_s, pdu::TimeReference::absolute);
+  if (o.action == ManageAction::create) {
+    return pdu::CreateEntity{
+        .header = header, .originating_id = me, .receiving_id = to, .request_id = request_id};
+  }
+  if (o.action == ManageAction::remove) {
+    return pdu::RemoveEntity{
+        .header = header, .originating_id = me, .receiving_id = to, .request_id = request_id};
+  }
   if (o.action == ManageAction::start || o.action == ManageAction::resume) {
     pdu::StartResume start;
     start.header = header;  // the encoder writes the type and family
@@ -73,6 +126,7 @@ std::optional<ManageAction> manage_action(const std::string& name) {
 }
 
 int manage(const ManageOptions& options) {
+  check_addresses(options);
   const config::Exercise exercise = config::load_exercise(options.exercise);
   const config::NetworkSettings& network = exercise.network;
   boost::asio::io_context io;
@@ -85,31 +139,34 @@ int manage(const ManageOptions& options) {
   // a request ID of this moment: a retry keeps it, a later manage has another
   const double start_s = unix_s(std::chrono::system_clock::now());
   const auto request_id = static_cast<std::uint32_t>(std::fmod(start_s * 1000.0, 4294967296.0));
-  const auto flag = options.action == ManageAction::start || options.action == ManageAction::resume
-                        ? pdu::AcknowledgeFlag::start_resume
-                        : pdu::AcknowledgeFlag::stop_freeze;
+  const pdu::AcknowledgeFlag flag = flag_of(options.action);
 
-  // who is awaited: those named, or every application heard or answering
+  // who is awaited: those named (each with a request ID of its own, its answer known by it), or
+  // every application heard or answering
   std::map<std::uint64_t, Answer> answers;  // by entity_key of the address
-  const auto await = [&](const pdu::EntityId& address) {
-    const pdu::EntityId a = pdu::simulation_address(address.site, address.application);
-    if (a != me) answers.try_emplace(pdu::entity_key(a), Answer{.address = a});
+  const auto await = [&](const pdu::EntityId& address, std::uint32_t id) {
+    if (pdu::simulation_address(address.site, address.application) == me) return;
+    answers.try_emplace(pdu::entity_key(address), Answer{.address = address, .request_id = id});
   };
-  for (const pdu::EntityId& to : options.to) await(to);
+  for (std::size_t k = 0; k < options.to.size(); ++k) {
+    await(options.to[k], request_id + static_cast<std::uint32_t>(k));
+  }
+  const auto heard = [&](const pdu::EntityId& id) {
+    await(pdu::simulation_address(id.site, id.application), request_id);
+  };
 
   std::array<std::byte, pdu::kMaxPduSize> bytes{};
   const auto send_requests = [&](double now_s) {
-    const auto send_to = [&](const pdu::EntityId& to) {
-      const std::size_t n =
-          pdu::encode_pdu(request_of(options, network, me, to, request_id, now_s), bytes);
+    const auto send_to = [&](const pdu::EntityId& to, std::uint32_t id) {
+      const std::size_t n = pdu::encode_pdu(request_of(options, network, me, to, id, now_s), bytes);
       transport.send(std::span<const std::byte>(bytes.data(), n));
     };
     if (everyone) {
-      send_to(all);
+      send_to(all, request_id);
       return;
     }
     for (const auto& [key, answer] : answers) {
-      if (!answer.response) send_to(answer.address);
+      if (!answer.response) send_to(answer.address, answer.request_id);
     }
   };
   const auto all_answered = [&] {
@@ -127,7 +184,10 @@ int manage(const ManageOptions& options) {
               options.action == ManageAction::freeze
                   ? (" (" + std::string(pdu::to_string(options.reason)) + ")").c_str()
                   : "",
-              everyone ? "every application" : "the applications named", network.exercise_id,
+              everyone                         ? "every application"
+              : entity_action(options.action) ? "the aircraft named"
+                                               : "the applications named",
+              network.exercise_id,
               network.transport.group.c_str(), network.transport.port, request_id);
   std::fflush(stdout);
   send_requests(start_s);
@@ -141,15 +201,16 @@ int manage(const ManageOptions& options) {
         if (pdu::decode_pdu(d.bytes, incoming).status != pdu::DecodeStatus::ok) return;
         if (pdu::header_of(incoming).exercise_id != network.exercise_id) return;
         if (const auto* es = std::get_if<pdu::EntityState>(&incoming)) {
-          if (everyone) await(es->entity_id);
+          if (everyone) heard(es->entity_id);
         } else if (const auto* ack = std::get_if<pdu::Acknowledge>(&incoming)) {
-          if (ack->request_id != request_id || ack->receiving_id != me ||
-              ack->acknowledge_flag != flag) {
-            return;
-          }
-          if (everyone) await(ack->originating_id);
-          const auto found = answers.find(pdu::entity_key(
-              pdu::simulation_address(ack->originating_id.site, ack->originating_id.application)));
+          if (ack->receiving_id != me || ack->acknowledge_flag != flag) return;
+          if (everyone && ack->request_id == request_id) heard(ack->originating_id);
+          // the request it answers, of the application that answers
+          const auto found = std::find_if(answers.begin(), answers.end(), [&](const auto& a) {
+            return a.second.request_id == ack->request_id &&
+                   a.second.address.site == ack->originating_id.site &&
+                   a.second.address.application == ack->originating_id.application;
+          });
           if (found == answers.end() || found->second.response) return;
           found->second.response = ack->response_flag;
           found->second.after_s = unix_s(d.received_at) - start_s;
@@ -168,8 +229,10 @@ int manage(const ManageOptions& options) {
   int complied = 0;
   for (const auto& [key, answer] : answers) {
     if (answer.response == pdu::ResponseFlag::able_to_comply) ++complied;
-    std::printf("  %-12s %s", dis::application_text(answer.address).c_str(),
-                response_text(answer.response).c_str());
+    const std::string who = answer.address.entity == pdu::kNoIdNumber
+                                ? dis::application_text(answer.address)
+                                : pdu::to_string(answer.address);
+    std::printf("  %-12s %s", who.c_str(), response_text(answer.response).c_str());
     if (answer.response) std::printf(" (%.2f s)", answer.after_s);
     std::printf("\n");
   }

@@ -259,6 +259,15 @@ fire = [{ t_s = 12.5, weapon = "gun" }, { t_s = 4, weapon = "missile", target = 
   bad("\"gun\"", "aircraft[0].fire: expected an array of tables");
 }
 
+TEST_F(ExerciseTest, AReserveAircraftIsMarkedAndOnlyByABoolean) {
+  const Exercise e = load_exercise(exercise("[[aircraft]]\nid = 1\nreserve = true\n"));
+  EXPECT_TRUE(e.aircraft[0].reserve);
+  EXPECT_FALSE(load_exercise(exercise("[[aircraft]]\nid = 1\n")).aircraft[0].reserve);
+  const auto path = exercise("[[aircraft]]\nid = 1\nreserve = 1\n");
+  expect_error(parse_error_of([&] { load_exercise(path); }), path, 5,
+               {"aircraft[0].reserve: expected"});
+}
+
 TEST_F(ExerciseTest, NewIdAddsAnAircraft) {
   const Exercise e = load_exercise(exercise(R"(
 [[aircraft]]

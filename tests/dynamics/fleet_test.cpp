@@ -353,6 +353,60 @@ TEST(Fleet, SameRunTwiceIsBitIdentical) {
   EXPECT_TRUE(bit_identical(a, b));
 }
 
+TEST(Fleet, AHeldAircraftStaysWhereItIsWhileTheOthersFly) {
+  // eight A-4s, one batch: the fourth held; the others fly as a fleet without it would
+  Fleet fleet, without;
+  for (int k = 0; k < 8; ++k) {
+    fleet.add(test::a4_spec(), test::a4_cruise());
+    if (k != 3) without.add(test::a4_spec(), test::a4_cruise());
+  }
+  fleet.hold(3);
+  const std::vector<double> held_state = numbers_of(fleet.state(3));
+  for (int k = 0; k < 300; ++k) {
+    fleet.advance(kFrameS);
+    without.advance(kFrameS);
+  }
+  EXPECT_TRUE(fleet.held(3));
+  EXPECT_FALSE(fleet.held(2));
+  EXPECT_TRUE(bit_identical(numbers_of(fleet.state(3)), held_state));
+  EXPECT_TRUE(bit_identical(numbers_of(fleet.state(2)), numbers_of(without.state(2))));
+  EXPECT_GT((fleet.snapshot(2).position_ned_m - fleet.snapshot(3).position_ned_m).norm(), 0.99 * 150 * 5);  // 5 s at 150 m/s
+}
+
+TEST(Fleet, ARestartedAircraftFliesAsANewOneWould) {
+  // a scripted aircraft disabled (so flying the model, engine dead, stick forward) until it
+  // crashes, then restarted as a piloted one: from then on it flies as one added at that moment
+  // to a fleet of its own (a second fleet, the oracle)
+  Fleet fleet;
+  InitialState turn = test::a4_cruise();
+  turn.status = FlightStatus::level_turn;
+  turn.bank_rad = 0.5;
+  fleet.add(test::a4_spec(), turn);
+  fleet.disable(0, Controls{.elevator = -0.5, .aileron = 0.3, .rudder = 0, .throttle = 0});
+  for (int k = 0; k < 6000 && fleet.ground_contact(0).touchdown == Touchdown::none; ++k) {
+    fleet.advance(kFrameS);
+  }
+  ASSERT_EQ(fleet.ground_contact(0).touchdown, Touchdown::crashed);
+  fleet.hold(0);
+
+  fleet.restart(0, test::a4_spec(), test::a4_cruise());
+  Fleet fresh = trimmed_a4();
+  EXPECT_FALSE(fleet.held(0));
+  EXPECT_FALSE(fleet.disabled(0));
+  EXPECT_EQ(fleet.ground_contact(0).touchdown, Touchdown::none);
+  EXPECT_TRUE(bit_identical(numbers_of(fleet.state(0)), numbers_of(fresh.state(0))));
+  for (int k = 0; k < 120; ++k) {
+    fleet.advance(kFrameS);
+    fresh.advance(kFrameS);
+  }
+  EXPECT_TRUE(bit_identical(numbers_of(fleet.state(0)), numbers_of(fresh.state(0))));
+  // its controls move it again (it is no longer disabled)
+  Controls c = fleet.controls(0);
+  c.throttle = 0.123;
+  fleet.set_controls(0, c);
+  EXPECT_DOUBLE_EQ(fleet.controls(0).throttle, 0.123);
+}
+
 TEST(Fleet, EachAircraftFliesAsIfAlone) {
   // thirteen aircraft added interleaved: nine piloted A-4s on quaternions (a batch of eight and
   // one left over), one on Euler angles, one scripted, two propeller aircraft; each at its own

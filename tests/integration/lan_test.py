@@ -19,8 +19,9 @@ Cases (one ctest test each; each its own namespaces, so they may run in parallel
                identity conflict; after --application sets them apart both see each other
                (identity.py)
   manage       three hosts flying, a fourth whose cable is out, an instructor on a fifth:
-               `disnode manage` freeze, resume and stop are acknowledged by the three, positions
-               do not advance while frozen, the unreachable one is reported as never answering;
+               `disnode manage` freeze, resume and stop are acknowledged by the three, remove
+               and create by the one asked (its aircraft leaves and joins again), positions do
+               not advance while frozen, the unreachable one is reported as never answering;
                tshark decodes every management PDU
 Skipped (77) when not root or when namespaces cannot be made here.
 """
@@ -348,6 +349,21 @@ def case_manage(checks, lan):
         rc, out = manage(checks, lan, 4, instructor, "resume", "--timeout", "8")
         checks.check(rc == 0 and answers(out) == {"1:1": able, "2:1": able, "3:1": able},
                      "manage resume: the three acknowledge, exit 0", f"exit {rc}, {answers(out)}")
+        # one aircraft of host 2 out of the exercise and back; one it does not have
+        time.sleep(1)
+        rc, out = manage(checks, lan, 4, instructor, "remove", "--to", "2:1:5", "--timeout", "8")
+        checks.check(rc == 0 and answers(out) == {"2:1:5": able},
+                     "manage remove --to 2:1:5: acknowledged, exit 0", f"exit {rc}, {answers(out)}")
+        rc, out = manage(checks, lan, 4, instructor, "remove", "--to", "2:1:9", "--to", "2:1:5",
+                         "--timeout", "4")
+        unable = "acknowledged: unable to comply"
+        checks.check(rc == 1 and answers(out) == {"2:1:9": unable, "2:1:5": unable},
+                     "manage remove of an aircraft host 2 lacks or removed: unable, exit 1",
+                     f"exit {rc}, {answers(out)}")
+        time.sleep(2)
+        rc, out = manage(checks, lan, 4, instructor, "create", "--to", "2:1:5", "--timeout", "8")
+        checks.check(rc == 0 and answers(out) == {"2:1:5": able},
+                     "manage create --to 2:1:5: acknowledged, exit 0", f"exit {rc}, {answers(out)}")
         time.sleep(2)
         rc, out = manage(checks, lan, 4, instructor, "stop", "--timeout", "8")
         checks.check(rc == 0, "manage stop: exit 0", f"exit {rc}")
@@ -359,6 +375,21 @@ def case_manage(checks, lan):
         harness.stop_capture(tshark)
 
     no_errors(checks, nodes[:3], status)
+    # host 1 saw host 2's aircraft 5 leave (deactivated) and join again (then leave at the
+    # stop, if it heard that); host 2 logged why
+    seen = [e["kind"] for e in nodes[0].events()
+            if (e["site"], e["application"], e["entity"]) == (2, 1, 5)
+            and e["kind"] in ("joined", "left")]
+    checks.check(seen[:3] == ["joined", "left", "joined"] and len(seen) <= 4,
+                 "ws1: host 2's aircraft 5 joined, left when removed, joined when created",
+                 str(seen))
+    changes = [(e["kind"], e["other"]) for e in nodes[1].events()
+               if e["kind"] in ("created", "removed")]
+    checks.check(changes == [("removed", "1:65533:0"), ("created", "1:65533:0")],
+                 "ws2: events.csv says who removed and created its aircraft", str(changes))
+    present = {a["entity"]: a["present"] for a in nodes[1].summary()["local"]}
+    checks.check(present == {2: True, 5: True}, "ws2: both aircraft present at the end",
+                 str(present))
     for n in nodes[:3]:
         name = n.folder.name
         checks.check(n.summary()["management"]["ended_by"] == "termination by 1:65533",
@@ -388,10 +419,12 @@ def case_manage(checks, lan):
                              "dis.request_id", "-e", "dis.response_flag", "-e", "_ws.malformed"],
                             capture_output=True, text=True, check=True).stdout.splitlines()
     rows = [line.split(",") for line in fields if line and not line.startswith("1,")]
-    requests = {r[1] for r in rows if r[0] in ("13", "14")}
+    requests = {r[1] for r in rows if r[0] in ("11", "12", "13", "14")}
     acks = [r for r in rows if r[0] == "15"]
     malformed = [r for r in rows if r[3]]
-    checks.check(requests and acks and not malformed and all(a[1] in requests for a in acks),
+    kinds = {r[0] for r in rows}
+    checks.check(requests and acks and not malformed and all(a[1] in requests for a in acks)
+                 and {"11", "12", "13", "14", "15"} <= kinds,
                  "tshark: the requests and acknowledgements decode, each ack names a request",
                  f"{len(requests)} requests, {len(acks)} acks, {len(malformed)} malformed")
 

@@ -246,6 +246,24 @@ TEST(ToolsCommandLine, AStrayArgumentIsNamedAsSuch) {
   }
 }
 
+TEST(ToolsCommandLine, ManageAsksForTheAddressesItsActionNeeds) {
+  // the checks come before a socket is opened: nothing is sent
+  const std::string exercise = kConfig + "/exercises/node_a.toml";
+  const std::pair<std::string, std::string> cases[] = {
+      {"remove", "manage remove needs --to SITE:APP:ENTITY"},
+      {"create", "manage create needs --to SITE:APP:ENTITY (or SITE:APP"},
+      {"remove --to 1:2", "manage remove --to 1:2: name the aircraft, SITE:APP:ENTITY"},
+      {"freeze --to 1:2:3", "manage freeze --to 1:2:3: asks applications, SITE:APP"},
+      {"create --to 1:2:0", "--to: expected SITE:APP or SITE:APP:ENTITY, each 1..65533"},
+      {"create --to 1:2:3:4", "--to: expected SITE:APP or SITE:APP:ENTITY"},
+      {"spawn", "expected start, freeze, resume, stop, create or remove, got 'spawn'"}};
+  for (const auto& [args, expected] : cases) {
+    const testing::CommandResult r = run_disnode("manage " + exercise + " " + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
+  }
+}
+
 class ToolsCommandLineFiles : public testing::ScratchDirectoryTest {
  protected:
   ToolsCommandLineFiles() : ScratchDirectoryTest("cli") {}

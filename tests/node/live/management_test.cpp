@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -277,22 +278,168 @@ TEST(NodeManagement, TerminationEndsTheRunAndTheSummarySaysWhoEndedIt) {
   EXPECT_NE(events.find(",stopped,1,65533,"), std::string::npos) << events;
 }
 
-TEST(NodeManagement, CreateAndRemoveEntityAreAnsweredUnableToComply) {
+// A Create or Remove Entity PDU from the manager to `to`.
+template <class Request>
+Request entity_request(pdu::EntityId to, std::uint32_t request_id) {
+  Request r;
+  r.originating_id = kManager;
+  r.receiving_id = to;
+  r.request_id = request_id;
+  return r;
+}
+
+// Where the plane of node_a.toml puts an aircraft's NED position on the wire: ECEF, as a PDU
+// carries it.
+Eigen::Vector3d ecef_of(const Node& node, const Eigen::Vector3d& ned_m) {
+  return node.plane().ecef_from_ned(ned_m);
+}
+
+// The Entity State PDUs of entity number `entity` the manager heard, in order.
+std::vector<pdu::EntityState> of_entity(const Manager& manager, std::uint16_t entity) {
+  std::vector<pdu::EntityState> found;
+  for (const pdu::EntityState& es : manager.entity_states) {
+    if (es.entity_id == pdu::EntityId{1, 1, entity}) found.push_back(es);
+  }
+  return found;
+}
+
+TEST(NodeManagement, RemoveEntityTakesAnAircraftOutAndCreateEntityBringsItBackAsNew) {
   Managed m(24);
   Node& node = m.node;
   Manager& manager = m.manager;
-  pdu::CreateEntity create;
-  create.originating_id = kManager;
-  create.receiving_id = pdu::simulation_address(1, 1);
-  create.request_id = 77;
-  manager.send(create);
-  const double t = frames_until_requests(node, kStartUnixS, 1);
-  run_frames(node, t, 0.2);
+  // node_a.toml: aircraft 1 (index 0, piloted) and 4 (index 1, a scripted turn from
+  // 2000, 0, -1500 m)
+  const Eigen::Vector3d start_ned_m(2000, 0, -1500);
+  double t = run_frames(node, kStartUnixS, 1.0);
+  ASSERT_GT((node.flight().fleet().snapshot(1).position_ned_m - start_ned_m).norm(), 150);
+
+  manager.send(entity_request<pdu::RemoveEntity>({1, 1, 4}, 77));
+  t = frames_until_requests(node, t, 1);
+  const Eigen::Vector3d removed_at = node.flight().fleet().snapshot(1).position_ned_m;
+  t = run_frames(node, t, 6.0);  // past a heartbeat
+  EXPECT_TRUE(node.flight().fleet().held(1));
+  EXPECT_EQ(node.flight().fleet().snapshot(1).position_ned_m, removed_at);
+  EXPECT_GT((node.flight().fleet().snapshot(0).position_ned_m -
+             node.flight().setup(0).initial.position_ned_m).norm(),
+            1000);  // the other flies on
+  manager.collect();
+  ASSERT_EQ(manager.acks.size(), 1u);
+  EXPECT_EQ(manager.acks[0].acknowledge_flag, pdu::AcknowledgeFlag::remove_entity);
+  EXPECT_EQ(manager.acks[0].response_flag, pdu::ResponseFlag::able_to_comply);
+  EXPECT_EQ(manager.acks[0].request_id, 77u);
+  // its last word is deactivated, and there is no other after it; the other aircraft is still
+  // heard
+  const std::vector<pdu::EntityState> four = of_entity(manager, 4);
+  ASSERT_FALSE(four.empty());
+  EXPECT_NE(four.back().appearance & dis::kAppearanceDeactivated, 0u);
+  EXPECT_EQ(std::count_if(four.begin(), four.end(),
+                          [](const pdu::EntityState& es) {
+                            return (es.appearance & dis::kAppearanceDeactivated) != 0;
+                          }),
+            1);
+  EXPECT_GE(of_entity(manager, 1).size(), 3u);
+  nlohmann::json summary = node.summary(t);
+  EXPECT_EQ(summary["local"][1]["present"], false);
+  EXPECT_EQ(summary["local"][0]["present"], true);
+  EXPECT_EQ(summary["management"]["entities_removed"], 1);
+
+  // what cannot be done is answered so: it is out already, no aircraft 9, remove needs a number
+  manager.acks.clear();
+  manager.send(entity_request<pdu::RemoveEntity>({1, 1, 4}, 78));
+  manager.send(entity_request<pdu::RemoveEntity>({1, 1, 9}, 79));
+  manager.send(entity_request<pdu::RemoveEntity>(pdu::simulation_address(1, 1), 80));
+  manager.send(entity_request<pdu::CreateEntity>({1, 1, 1}, 81));  // aircraft 1 is flying
+  t = frames_until_requests(node, t, 5);
+  t = run_frames(node, t, 0.2);
+  manager.collect();
+  ASSERT_EQ(manager.acks.size(), 4u);
+  for (const pdu::Acknowledge& ack : manager.acks) {
+    EXPECT_EQ(ack.response_flag, pdu::ResponseFlag::unable_to_comply) << ack.request_id;
+  }
+  EXPECT_TRUE(node.flight().fleet().held(1));
+  EXPECT_FALSE(node.flight().fleet().held(0));
+
+  // back at its initial state: where a fresh flight of the same file has it (the oracle), and
+  // its first PDU says so, active and undamaged
+  manager.acks.clear();
+  manager.entity_states.clear();
+  manager.send(entity_request<pdu::CreateEntity>({1, 1, 4}, 82));
+  const double created_at = t = frames_until_requests(node, t, 6);
+  const LocalFlight fresh(m.exercise, dyn::OrientationMethod::quaternion);
+  t = run_frames(node, t, 1.0);
   manager.collect();
   ASSERT_EQ(manager.acks.size(), 1u);
   EXPECT_EQ(manager.acks[0].acknowledge_flag, pdu::AcknowledgeFlag::create_entity);
-  EXPECT_EQ(manager.acks[0].response_flag, pdu::ResponseFlag::unable_to_comply);
-  EXPECT_EQ(manager.acks[0].request_id, 77u);
+  EXPECT_EQ(manager.acks[0].response_flag, pdu::ResponseFlag::able_to_comply);
+  EXPECT_FALSE(node.flight().fleet().held(1));
+  const std::vector<pdu::EntityState> back = of_entity(manager, 4);
+  ASSERT_FALSE(back.empty());
+  EXPECT_EQ(back.front().appearance & dis::kAppearanceDeactivated, 0u);
+  const Eigen::Vector3d first_at(back.front().location_ecef_m[0], back.front().location_ecef_m[1],
+                                 back.front().location_ecef_m[2]);
+  EXPECT_LT((first_at - ecef_of(node, fresh.fleet().snapshot(1).position_ned_m)).norm(), 0.01);
+  // and it flies again: a second of its turn at 180 m/s from there
+  const double flown_m =
+      (node.flight().fleet().snapshot(1).position_ned_m - start_ned_m).norm();
+  EXPECT_NEAR(flown_m, 180 * (t - created_at), 15);
+  summary = node.summary(t);
+  EXPECT_EQ(summary["local"][1]["present"], true);
+  EXPECT_EQ(summary["management"]["entities_created"], 1);
+}
+
+TEST(NodeManagement, AReserveAircraftIsSilentUntilCreatedAndTheLogsSaySo) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("disnode_node_reserve_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  NodeOptions options;
+  options.log_dir = dir;
+  config::Exercise exercise = managed_exercise(25);
+  exercise.aircraft[1].reserve = true;
+  boost::asio::io_context io;
+  Node node(io, exercise, options);
+  Manager manager(exercise);
+
+  double t = run_frames(node, kStartUnixS, 1.0);
+  EXPECT_TRUE(node.flight().fleet().held(1));
+  EXPECT_EQ(node.flight().fleet().snapshot(1).position_ned_m,
+            exercise.aircraft[1].initial.position_ned_m);
+  manager.collect();
+  EXPECT_TRUE(of_entity(manager, 4).empty());
+  EXPECT_FALSE(of_entity(manager, 1).empty());
+
+  // SITE:APP alone: the first held aircraft
+  manager.send(entity_request<pdu::CreateEntity>(pdu::simulation_address(1, 1), 90));
+  t = frames_until_requests(node, t, 1);
+  t = run_frames(node, t, 0.5);
+  EXPECT_FALSE(node.flight().fleet().held(1));
+  manager.collect();
+  ASSERT_EQ(manager.acks.size(), 1u);
+  EXPECT_EQ(manager.acks[0].response_flag, pdu::ResponseFlag::able_to_comply);
+  EXPECT_FALSE(of_entity(manager, 4).empty());
+  // none held now: the next is refused
+  manager.send(entity_request<pdu::CreateEntity>(pdu::simulation_address(1, 1), 91));
+  t = frames_until_requests(node, t, 2);
+  t = run_frames(node, t, 0.2);
+  manager.collect();
+  ASSERT_EQ(manager.acks.size(), 2u);
+  EXPECT_EQ(manager.acks[1].response_flag, pdu::ResponseFlag::unable_to_comply);
+
+  node.finish(t);
+  std::ifstream events_file(dir / "events.csv");
+  const std::string events((std::istreambuf_iterator<char>(events_file)), {});
+  std::ifstream local_file(dir / "local.csv");
+  std::string line;
+  std::size_t rows_of_4_while_held = 0;
+  std::getline(local_file, line);
+  while (std::getline(local_file, line)) {
+    const double row_t = std::stod(line.substr(0, line.find(',')));
+    const std::string id = line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) -
+                                                               line.find(',') - 1);
+    if (id == "4" && row_t < kStartUnixS + 0.9) ++rows_of_4_while_held;
+  }
+  std::filesystem::remove_all(dir);
+  EXPECT_NE(events.find(",created,1,1,4,0,,1:65533"), std::string::npos) << events;
+  EXPECT_EQ(rows_of_4_while_held, 0u);
 }
 
 }  // namespace
