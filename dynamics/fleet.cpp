@@ -21,8 +21,8 @@ auto Fleet::kept_in_order() const {
 }
 
 std::pair<Fleet::Aircraft, Airframe> Fleet::prepared(const AircraftSpec& spec,
-                                                    const InitialState& initial,
-                                                    OrientationMethod method) {
+                                                     const InitialState& initial,
+                                                     OrientationMethod method) {
   Aircraft a;
   a.id = initial.id;
   Airframe airframe = make_airframe(spec);

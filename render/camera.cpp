@@ -174,8 +174,8 @@ Matrix3d look_at(const Vector3d& eye_ned_m, const Vector3d& target_ned_m) {
 }
 
 View drawable_view(View wanted, const WorldSnapshot& world) {
-  const bool can = wanted == View::cockpit ? world.camera.piloted_id &&
-                                                 find_entity(world, *world.camera.piloted_id)
+  const bool can = wanted == View::cockpit
+                       ? world.camera.piloted_id && find_entity(world, *world.camera.piloted_id)
                    : wanted == View::chase ? !world.entities.empty()
                                            : true;
   return can ? wanted : View::tower;

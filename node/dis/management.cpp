@@ -78,4 +78,10 @@ std::string application_text(const pdu::EntityId& address) {
   return std::to_string(address.site) + ":" + std::to_string(address.application);
 }
 
+std::string addressee_text(const pdu::EntityId& to) {
+  if (to.entity == pdu::kNoIdNumber) return application_text(to);
+  return application_text(to) + ":" +
+         (to.entity == pdu::kAllIdNumbers ? std::string("all") : std::to_string(to.entity));
+}
+
 }  // namespace disnode::dis

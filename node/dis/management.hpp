@@ -37,4 +37,8 @@ std::string freeze_reason_names();
 // "site:application" of an address, for logs and reports; "all" for 0xFFFF in both.
 std::string application_text(const pdu::EntityId& address);
 
+// Whom a request is addressed to: application_text, and for a Create or Remove Entity that names
+// an aircraft its entity number after it ("2:1:5"; "2:1:all" for 0xFFFF).
+std::string addressee_text(const pdu::EntityId& to);
+
 }  // namespace disnode::dis

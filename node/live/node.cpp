@@ -109,7 +109,8 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
     set_views_frozen(true);
   }
   spdlog::info("node {}:{} exercise {}: {} local aircraft ({} in reserve), {} {}:{} on {}",
-               network_.site, network_.application, network_.exercise_id, announcer_.size(), reserve,
+               network_.site, network_.application, network_.exercise_id, announcer_.size(),
+               reserve,
                network_.transport.mode == TransportMode::multicast ? "multicast" : "datagrams",
                network_.transport.group, network_.transport.port, network_.transport.interface);
 }
@@ -551,9 +552,10 @@ pdu::ResponseFlag Node::create_or_remove(const Request& request, const std::stri
                         : "aircraft " + std::to_string(entity) +
                        " is not in the exercise (held in reserve, or removed already)";
     if (refusal_log_.allow(unix_s)) {
-      spdlog::warn("{} entity {} from {} ({}): {}; unable to comply ({} more since the last report)",
-                   create ? "create" : "remove", pdu::to_string(request.receiving_id), asker, from,
-                   why, refusal_log_.held_back());
+      spdlog::warn(
+          "{} entity {} from {} ({}): {}; unable to comply ({} more since the last report)",
+          create ? "create" : "remove", pdu::to_string(request.receiving_id), asker, from, why,
+          refusal_log_.held_back());
     }
     return pdu::ResponseFlag::unable_to_comply;
   }

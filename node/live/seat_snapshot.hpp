@@ -23,6 +23,7 @@ struct EntityFacts {
   pdu::EntityType entity_type;
   std::uint8_t dr_algorithm = 0;
   bool local = false, piloted = false;
+  std::optional<std::size_t> aircraft;  // a local aircraft's index in the node's fleet
   double speed_mps = 0;
   std::uint64_t pdus = 0;
   double last_heard_unix_s = 0;  // local aircraft: the snapshot's time
@@ -32,8 +33,8 @@ struct EntityFacts {
 };
 
 // The world at one frame for a seat: entity k is scene.entities[k], its facts facts[k]. The node's
-// local aircraft come first, in its fleet's order (aircraft i is entity i), then the remote
-// entities.
+// local aircraft in the exercise come first, in its fleet's order, then the remote entities, then
+// the node's missiles.
 struct SeatSnapshot {
   double unix_s = 0;
   render::WorldSnapshot scene;

@@ -151,10 +151,10 @@ struct Describe {
 
   static Described request(const pdu::EntityId& from, const pdu::EntityId& to,
                            std::uint32_t request_id, const std::string& more) {
-    return {dis::application_text(from) + " -> " + dis::application_text(to) + more + " request " +
+    return {dis::application_text(from) + " -> " + dis::addressee_text(to) + more + " request " +
                 std::to_string(request_id),
             {{"from", dis::application_text(from)},
-             {"to", dis::application_text(to)},
+             {"to", dis::addressee_text(to)},
              {"request_id", request_id}}};
   }
   static std::string fixed(double value, int decimals) {

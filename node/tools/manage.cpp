@@ -26,7 +26,7 @@ constexpr const char* kActionNames[] = {"start", "freeze", "resume", "stop", "cr
 
 // What one application (or aircraft) said, or that it was heard and has not answered (yet).
 struct Answer {
-  pdu::EntityId address;    // site:application:0, or an aircraft's site:application:entity
+  pdu::EntityId address;     // site:application:0, or an aircraft's site:application:entity
   std::uint32_t request_id;  // of the request it answers: one per address named
   std::optional<pdu::ResponseFlag> response = std::nullopt;
   double after_s = 0;  // from the first request to the acknowledgement
@@ -184,11 +184,11 @@ int manage(const ManageOptions& options) {
               options.action == ManageAction::freeze
                   ? (" (" + std::string(pdu::to_string(options.reason)) + ")").c_str()
                   : "",
-              everyone                         ? "every application"
+              everyone                        ? "every application"
               : entity_action(options.action) ? "the aircraft named"
-                                               : "the applications named",
-              network.exercise_id,
-              network.transport.group.c_str(), network.transport.port, request_id);
+                                              : "the applications named",
+              network.exercise_id, network.transport.group.c_str(), network.transport.port,
+              request_id);
   std::fflush(stdout);
   send_requests(start_s);
 
@@ -229,10 +229,8 @@ int manage(const ManageOptions& options) {
   int complied = 0;
   for (const auto& [key, answer] : answers) {
     if (answer.response == pdu::ResponseFlag::able_to_comply) ++complied;
-    const std::string who = answer.address.entity == pdu::kNoIdNumber
-                                ? dis::application_text(answer.address)
-                                : pdu::to_string(answer.address);
-    std::printf("  %-12s %s", who.c_str(), response_text(answer.response).c_str());
+    std::printf("  %-12s %s", dis::addressee_text(answer.address).c_str(),
+                response_text(answer.response).c_str());
     if (answer.response) std::printf(" (%.2f s)", answer.after_s);
     std::printf("\n");
   }

@@ -594,8 +594,9 @@ std::shared_ptr<const SeatSnapshot> WebServer::world() {
   // the memory locks other threads held
   std::unique_ptr<SeatSnapshot> w = spare_worlds_->take();
   node_.snapshot(unix_now_s(), *w);
-  for (std::size_t i = 0; i < protocol_.aircraft_count(); ++i)
-    w->facts[i].live = protocol_.flown(i);
+  for (EntityFacts& f : w->facts) {
+    if (f.aircraft) f.live = protocol_.flown(*f.aircraft);
+  }
   world_ =
       std::shared_ptr<const SeatSnapshot>(w.release(), [spare = spare_worlds_](SeatSnapshot* done) {
         spare->give(std::unique_ptr<SeatSnapshot>(done));

@@ -370,7 +370,8 @@ TEST(Fleet, AHeldAircraftStaysWhereItIsWhileTheOthersFly) {
   EXPECT_FALSE(fleet.held(2));
   EXPECT_TRUE(bit_identical(numbers_of(fleet.state(3)), held_state));
   EXPECT_TRUE(bit_identical(numbers_of(fleet.state(2)), numbers_of(without.state(2))));
-  EXPECT_GT((fleet.snapshot(2).position_ned_m - fleet.snapshot(3).position_ned_m).norm(), 0.99 * 150 * 5);  // 5 s at 150 m/s
+  EXPECT_GT((fleet.snapshot(2).position_ned_m - fleet.snapshot(3).position_ned_m).norm(),
+            0.99 * 150 * 5);  // 5 s at 150 m/s
 }
 
 TEST(Fleet, ARestartedAircraftFliesAsANewOneWould) {

@@ -86,6 +86,24 @@ TEST(CameraPose, ChaseFollowsTheFirstEntityWithoutAPilotAndFailsWithNone) {
   EXPECT_LT(pose.position_ned_m.x(), 1000);  // behind a north-flying aircraft
 }
 
+TEST(CameraPose, ADrawableViewIsTheOneAskedForWhenItCanBeAndTheTowerWhenNot) {
+  WorldSnapshot world = test::piloted_snapshot(0, 0, 0);
+  for (const View view : {View::cockpit, View::chase, View::tower, View::map}) {
+    EXPECT_EQ(drawable_view(view, world), view);
+  }
+  world.camera.piloted_id = 99;  // the piloted aircraft left
+  EXPECT_EQ(drawable_view(View::cockpit, world), View::tower);
+  EXPECT_EQ(drawable_view(View::chase, world), View::chase);
+  world.entities.clear();  // every aircraft left
+  EXPECT_EQ(drawable_view(View::chase, world), View::tower);
+  EXPECT_EQ(drawable_view(View::map, world), View::map);
+  // and what it gives can be drawn: every view falls back to one without an error
+  for (const View view : {View::cockpit, View::chase, View::tower, View::map}) {
+    world.camera.view = drawable_view(view, world);
+    EXPECT_EQ(pose_error(world), "") << view_name(view);
+  }
+}
+
 TEST(CameraPose, ChaseOfAVerticalClimbStaysFinite) {
   WorldSnapshot world = test::piloted_snapshot(0, 90 * kRadPerDeg, 0, 400);
   world.camera.view = View::chase;

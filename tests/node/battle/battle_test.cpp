@@ -325,6 +325,51 @@ TEST(Battle, GunRoundsThatHitAddADamageStepEach) {
   }
 }
 
+// An aircraft out of the exercise (held or removed) takes nothing; restored for its return,
+// it is as new: undamaged, its guns and missiles full again.
+TEST(Battle, AnAircraftOutOfTheExerciseIsUntouchedAndRestoredAsNew) {
+  const config::Exercise exercise = a4_exercise();
+  const config::Weapons& weapons = exercise.specifications[0].weapons;
+  const dyn::TangentPlane plane(dyn::geodetic_from_deg(36.6, -121.9, 0));
+  Own self = own_a4({0, 0, -1000}, {200, 0, 0});
+  Battle battle(exercise, exercise.aircraft, plane, {});
+  pdu::Detonation d;
+  d.firing_entity_id = kRemoteId;
+  d.target_entity_id = kOwnId;
+  d.burst = {.munition = kGunRoundType, .quantity = 4};
+  d.location_ecef_m = dis::to_wire_f64(plane.ecef_from_ned(self.position_ned_m));
+  d.result = pdu::DetonationResult::entity_impact;
+  std::vector<Report> reports;
+
+  self.present = self.flying = false;
+  battle.heard_detonation(d, kBattleUnixS, std::span(&self, 1), reports);
+  d.target_entity_id = pdu::kNoEntity;  // by reach: it is not there either
+  battle.heard_detonation(d, kBattleUnixS, std::span(&self, 1), reports);
+  EXPECT_EQ(battle.damage(0), Damage::none);
+  EXPECT_TRUE(reports.empty());
+
+  // back in: it fires a burst, then is destroyed, and fires nothing more
+  self.present = self.flying = true;
+  RemoteAircraft bandit(plane, 1.0 / 60);
+  bandit.report({600, 0, -1000}, {-200, 0, 0}, kBattleUnixS);
+  std::vector<Outgoing> out;
+  battle.fire(0, config::Weapon::gun);
+  battle.frame(kBattleUnixS, 1.0 / 60, std::span(&self, 1), bandit.table(), out, reports);
+  ASSERT_EQ(battle.rounds_left(0), weapons.gun->rounds - config::kRoundsPerBurst);
+  d.target_entity_id = kOwnId;
+  battle.heard_detonation(d, kBattleUnixS, std::span(&self, 1), reports);
+  ASSERT_EQ(battle.damage(0), Damage::destroyed);
+  out.clear();
+  battle.fire(0, config::Weapon::missile);
+  battle.frame(kBattleUnixS, 1.0 / 60, std::span(&self, 1), bandit.table(), out, reports);
+  EXPECT_TRUE(decoded<pdu::Fire>(out).empty());
+
+  battle.restore(0);
+  EXPECT_EQ(battle.damage(0), Damage::none);
+  EXPECT_EQ(battle.rounds_left(0), weapons.gun->rounds);
+  EXPECT_EQ(battle.missiles_left(0), weapons.missile->count);
+}
+
 // A burst fired from 400 m dead astern of a target flying straight on: rounds along their
 // ballistic paths (they drop 0.8 m over 0.4 s) hit it, and one Detonation says how many, when
 // the first arrives; fired wide, none hit and the burst ends with a dud detonation.

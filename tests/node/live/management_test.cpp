@@ -320,7 +320,8 @@ TEST(NodeManagement, RemoveEntityTakesAnAircraftOutAndCreateEntityBringsItBackAs
   EXPECT_TRUE(node.flight().fleet().held(1));
   EXPECT_EQ(node.flight().fleet().snapshot(1).position_ned_m, removed_at);
   EXPECT_GT((node.flight().fleet().snapshot(0).position_ned_m -
-             node.flight().setup(0).initial.position_ned_m).norm(),
+             node.flight().setup(0).initial.position_ned_m)
+                .norm(),
             1000);  // the other flies on
   manager.collect();
   ASSERT_EQ(manager.acks.size(), 1u);
@@ -342,6 +343,20 @@ TEST(NodeManagement, RemoveEntityTakesAnAircraftOutAndCreateEntityBringsItBackAs
   EXPECT_EQ(summary["local"][1]["present"], false);
   EXPECT_EQ(summary["local"][0]["present"], true);
   EXPECT_EQ(summary["management"]["entities_removed"], 1);
+  // the seat's world has it no more; the aircraft left is known by its fleet index
+  SeatSnapshot seat;
+  node.snapshot(t, seat);
+  ASSERT_EQ(seat.facts.size(), seat.scene.entities.size());
+  std::size_t local = 0;
+  for (const EntityFacts& f : seat.facts) {
+    EXPECT_NE(f.id, (pdu::EntityId{1, 1, 4}));
+    if (f.aircraft) {
+      ++local;
+      EXPECT_EQ(*f.aircraft, 0u);
+      EXPECT_EQ(f.id, (pdu::EntityId{1, 1, 1}));
+    }
+  }
+  EXPECT_EQ(local, 1u);
 
   // what cannot be done is answered so: it is out already, no aircraft 9, remove needs a number
   manager.acks.clear();
@@ -379,8 +394,7 @@ TEST(NodeManagement, RemoveEntityTakesAnAircraftOutAndCreateEntityBringsItBackAs
                                  back.front().location_ecef_m[2]);
   EXPECT_LT((first_at - ecef_of(node, fresh.fleet().snapshot(1).position_ned_m)).norm(), 0.01);
   // and it flies again: a second of its turn at 180 m/s from there
-  const double flown_m =
-      (node.flight().fleet().snapshot(1).position_ned_m - start_ned_m).norm();
+  const double flown_m = (node.flight().fleet().snapshot(1).position_ned_m - start_ned_m).norm();
   EXPECT_NEAR(flown_m, 180 * (t - created_at), 15);
   summary = node.summary(t);
   EXPECT_EQ(summary["local"][1]["present"], true);
@@ -433,8 +447,8 @@ TEST(NodeManagement, AReserveAircraftIsSilentUntilCreatedAndTheLogsSaySo) {
   std::getline(local_file, line);
   while (std::getline(local_file, line)) {
     const double row_t = std::stod(line.substr(0, line.find(',')));
-    const std::string id = line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) -
-                                                               line.find(',') - 1);
+    const std::string id =
+        line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1);
     if (id == "4" && row_t < kStartUnixS + 0.9) ++rows_of_4_while_held;
   }
   std::filesystem::remove_all(dir);
