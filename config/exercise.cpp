@@ -333,7 +333,58 @@ void read_exercise(TableReader& table, Context& context) {
   adopt(resolve_types(std::move(files)), context);
 }
 
-// [network]: transport, DIS identity, send policy
+// "a.b.c.d" as a number (host order), or nullopt
+std::optional<std::uint32_t> dotted_quad(std::string_view text) {
+  const std::vector<std::string_view> parts = split_at(text, '.');
+  if (parts.size() != 4) return std::nullopt;
+  std::uint32_t address = 0;
+  for (const std::string_view part : parts) {
+    if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != part.npos) {
+      return std::nullopt;
+    }
+    const int n = std::stoi(std::string(part));
+    if (n > 255) return std::nullopt;
+    address = address << 8 | static_cast<std::uint32_t>(n);
+  }
+  return address;
+}
+
+// [network.area_of_interest]
+AreaOfInterest read_area_of_interest(TableReader& table, const TransportSettings& transport) {
+  AreaOfInterest a;
+  a.cell_m = table.number("cell_m", above(0)).value_or(a.cell_m);
+  a.radius_m = table.number("radius_m", at_least(0)).value_or(a.radius_m);
+  a.margin_m = table.number("margin_m", at_least(0)).value_or(a.margin_m);
+  if (const auto groups = table.string("groups")) {
+    // a block of multicast groups, a.b.c.d/n, whole: its address the block's first, none of it
+    // in 224.0.0.0/24 (local network control, never forwarded nor snooped)
+    const std::vector<std::string_view> parts = split_at(*groups, '/');
+    const std::optional<std::uint32_t> first =
+        parts.size() == 2 ? dotted_quad(parts[0]) : std::nullopt;
+    const bool length_ok = parts.size() == 2 && !parts[1].empty() && parts[1].size() <= 2 &&
+                           parts[1].find_first_not_of("0123456789") == parts[1].npos;
+    const int length = length_ok ? std::stoi(std::string(parts[1])) : -1;
+    const std::uint64_t count = length >= 4 && length <= 32 ? std::uint64_t{1} << (32 - length) : 0;
+    const bool whole = first && count > 0 && (*first & (count - 1)) == 0;
+    const bool multicast = first && (*first >> 28) == 0xE && (*first + count - 1) >> 28 == 0xE;
+    const bool control = first && *first <= 0xE00000FF;
+    if (!whole || !multicast || control) {
+      table.fail_value("groups",
+                       "a block of multicast groups \"a.b.c.d/n\" (a.b.c.d its first address, "
+                       "inside 224.0.0.0/4 and above 224.0.0.255), such as \"239.2.0.0/16\"");
+    }
+    a.first_group = *first;
+    a.prefix_length = length;
+  }
+  const std::optional<std::uint32_t> main = dotted_quad(transport.group);
+  if (main && *main >= a.first_group && *main - a.first_group < a.group_count()) {
+    table.fail("groups", "a block without the exercise's group " + transport.group,
+               in_quotes(transport.group, '"') + " inside it");
+  }
+  return a;
+}
+
+// [network]: transport, DIS identity, send policy, area of interest
 void read_network(TableReader& table, Context& context) {
   NetworkSettings& n = context.exercise.network;
   TransportSettings& t = n.transport;
@@ -403,6 +454,15 @@ void read_network(TableReader& table, Context& context) {
                                     .value_or(p.rate_change_threshold_dps);
   p.heartbeat_s = table.number("heartbeat_s", off_or_positive).value_or(p.heartbeat_s);
   p.fixed_rate_hz = table.number("fixed_rate_hz", off_or_positive).value_or(p.fixed_rate_hz);
+
+  if (auto aoi = table.table("area_of_interest")) {
+    if (t.mode != TransportMode::multicast) {
+      table.fail("area_of_interest", "mode = \"multicast\" (the cells are multicast groups)",
+                 t.mode == TransportMode::broadcast ? "mode \"broadcast\"" : "mode \"unicast\"");
+    }
+    n.area_of_interest = read_area_of_interest(*aoi, t);
+    aoi->finish();
+  }
 }
 
 // [[aircraft]]: changes the flight record with its id, or adds an aircraft

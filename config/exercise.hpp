@@ -35,6 +35,21 @@ struct GeodeticOrigin {
 inline constexpr std::size_t kMaxEntityLimit = 1'000'000;
 
 // The [network] table: the sockets, the node's DIS identity, what it holds and its send rules.
+// [network.area_of_interest]: the world cut into square cells on the exercise's tangent plane,
+// the Entity State PDUs of the aircraft in each cell on a multicast group of the cell's, and each
+// node listening to the cells around its own aircraft (docs/area-of-interest.md). Every node of
+// an exercise must give the same table and the same [exercise] origin.
+struct AreaOfInterest {
+  double cell_m = 10000;    // side of a cell
+  double radius_m = 20000;  // a node holds the group of each cell within this of an aircraft
+  double margin_m = 2000;   // and leaves it only once the cell is beyond radius + margin
+  std::uint32_t first_group = 0xEF020000;  // the groups' block, "239.2.0.0/16": its first
+  int prefix_length = 16;                  // address (host order) and prefix length
+
+  // Groups in the block: 2^(32 - prefix_length).
+  std::uint64_t group_count() const { return std::uint64_t{1} << (32 - prefix_length); }
+};
+
 struct NetworkSettings {
   TransportSettings transport;       // mode, group, port, interface, ttl, ...
   std::uint8_t exercise_id = 1;      // 1..255
@@ -43,6 +58,7 @@ struct NetworkSettings {
   std::uint8_t dis_version = 7;      // 6 or 7
   std::size_t entity_limit = 10000;  // remote entities held, 0..kMaxEntityLimit
   dyn::SendPolicy send_policy;  // thresholds, heartbeat, fixed rate; algorithm = the default DR
+  std::optional<AreaOfInterest> area_of_interest;  // off (one group for everything) by default
 
   // dis_version as the wire names it.
   pdu::ProtocolVersion protocol_version() const {

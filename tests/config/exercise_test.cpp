@@ -155,6 +155,28 @@ TEST_F(ExerciseTest, DefaultsWithoutTables) {
   EXPECT_NEAR(s.roll_rad, 20 * kRadPerDeg, kTol);
 }
 
+TEST_F(ExerciseTest, AreaOfInterestIsOffUnlessGivenAndTakesItsDefaults) {
+  EXPECT_FALSE(load_exercise(exercise("")).network.area_of_interest.has_value());
+  const AreaOfInterest defaults =
+      *load_exercise(exercise("[network.area_of_interest]\n")).network.area_of_interest;
+  EXPECT_EQ(defaults.cell_m, 10000);
+  EXPECT_EQ(defaults.radius_m, 20000);
+  EXPECT_EQ(defaults.margin_m, 2000);
+  EXPECT_EQ(defaults.first_group, 0xEF020000u);
+  EXPECT_EQ(defaults.group_count(), 65536u);
+  const AreaOfInterest a = *load_exercise(exercise(R"([network.area_of_interest]
+cell_m = 5000.0
+radius_m = 7500.0
+margin_m = 500.0
+groups = "239.192.16.0/20"
+)")).network.area_of_interest;
+  EXPECT_EQ(a.cell_m, 5000);
+  EXPECT_EQ(a.radius_m, 7500);
+  EXPECT_EQ(a.margin_m, 500);
+  EXPECT_EQ(a.first_group, (239u << 24) | (192u << 16) | (16u << 8));
+  EXPECT_EQ(a.group_count(), 4096u);
+}
+
 TEST_F(ExerciseTest, NetworkTable) {
   const Exercise e = load_exercise(exercise(R"(
 [network]
@@ -466,6 +488,24 @@ INSTANTIATE_TEST_SUITE_P(
         BadExercise{"[network]\nmode = \"unicast\"\npeers = [\"127.0.0.1:30x\"]\n", 5,
                     "got \"127.0.0.1:30x\""},
         BadExercise{"[network]\ngroup = \"\"\n", 4, "network.group: expected an address"},
+        // [network.area_of_interest]
+        BadExercise{"[network.area_of_interest]\ncell_m = 0\n", 4,
+                    "network.area_of_interest.cell_m: expected a number > 0"},
+        BadExercise{"[network.area_of_interest]\nradius_m = -1\n", 4,
+                    "network.area_of_interest.radius_m: expected a number >= 0"},
+        BadExercise{"[network.area_of_interest]\ngroups = \"239.2.0.1/16\"\n", 4,
+                    "network.area_of_interest.groups: expected a block of multicast groups"},
+        BadExercise{"[network.area_of_interest]\ngroups = \"10.2.0.0/16\"\n", 4, "got \"10.2"},
+        BadExercise{"[network.area_of_interest]\ngroups = \"224.0.0.0/16\"\n", 4,
+                    "above 224.0.0.255"},
+        BadExercise{"[network.area_of_interest]\ngroups = \"239.2.0.0\"\n", 4, "a.b.c.d/n"},
+        BadExercise{"[network.area_of_interest]\ngroups = \"239.0.0.0/8\"\n", 4,
+                    "network.area_of_interest.groups: expected a block without the exercise's "
+                    "group 239.1.2.3"},
+        BadExercise{"[network]\nmode = \"broadcast\"\n[network.area_of_interest]\n", 5,
+                    "network.area_of_interest: expected mode = \"multicast\""},
+        BadExercise{"[network.area_of_interest]\ncells = 3\n", 4,
+                    "network.area_of_interest.cells: unknown key"},
         BadExercise{"[network]\nttl = 256\n", 4, "network.ttl: expected an integer in 0..255"},
         BadExercise{"[network]\nloop = \"yes\"\n", 4, "network.loop: expected true or false"},
         BadExercise{"[network]\nexercise_id = 0\n", 4,
