@@ -3,7 +3,9 @@
 #include "dynamics/model_lanes.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
+#include <cstring>
 #include <string_view>
 #include <utility>
 
@@ -96,9 +98,15 @@ template <class L>
     flying &= finite | ~stepping;
     for_each_var([&](auto k) { b.x[k] = select(stepping & finite, next[k], b.x[k]); });
   }
+  // every value written out once, then each aircraft's state read back from there: taking lane i
+  // of the values in registers wrote each whole value to the stack again for every lane
+  std::array<std::array<double, kLaneCount<L>>, kVarCount> lanes;
+  for_each_var([&](auto k) { std::memcpy(lanes[k].data(), &b.x[k], sizeof lanes[k]); });
   unsigned stopped = 0;
   for (int i = 0; i < count; ++i) {
-    store_lane<OrientationMethod::quaternion>(b.x, i, *batch.states[first + i]);
+    Vars<double> x;
+    for_each_var([&](auto k) { x[k] = lanes[k][i]; });
+    store_lane<OrientationMethod::quaternion>(x, 0, *batch.states[first + i]);
     stopped |= lane(flying, i) ? 0u : 1u << (first + i);
   }
   return stopped;
