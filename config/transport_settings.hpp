@@ -38,6 +38,9 @@ struct TransportSettings {
   std::vector<std::string>
       peers;  // unicast only: "a.b.c.d:port" numeric IPv4 (node/net/address.hpp)
   std::size_t receive_buffer_bytes = std::size_t{4} << 20;  // SO_RCVBUF request
+  // multicast: groups besides `group` will be joined (area of interest), so the receiving
+  // sockets bind the port on every address and take the datagrams of the groups they joined
+  bool more_groups = false;
 };
 
 }  // namespace disnode::config

@@ -4,11 +4,13 @@
 #include <ifaddrs.h>
 #include <linux/sock_diag.h>
 #include <poll.h>
+#include <sys/epoll.h>
 
 #include <boost/asio/ip/multicast.hpp>
 #include <cerrno>
 #include <climits>
 #include <cstring>
+#include <fstream>
 #include <optional>
 
 #include "node/net/address.hpp"
@@ -127,6 +129,14 @@ bool wait_for(int fd, short events, std::chrono::nanoseconds timeout) {
   return ppoll(&descriptor, 1, &limit, nullptr) > 0 && (descriptor.revents & events) != 0;
 }
 
+// Groups one socket may join: net.ipv4.igmp_max_memberships (of this network namespace), or
+// the kernel's default when it cannot be read.
+std::size_t kernel_membership_limit() {
+  std::ifstream file("/proc/sys/net/ipv4/igmp_max_memberships");
+  std::size_t limit = 0;
+  return file >> limit && limit > 0 ? limit : 20;
+}
+
 std::chrono::system_clock::time_point to_time_point(const timespec& time) {
   return std::chrono::system_clock::time_point(
       std::chrono::duration_cast<std::chrono::system_clock::duration>(
@@ -143,12 +153,20 @@ struct Transport::Addresses {
 };
 
 Transport::Transport(asio::io_context& io, const TransportSettings& settings)
-    : socket_(io), send_socket_(io) {
+    : socket_(io), send_socket_(io), settings_(settings), readiness_(io) {
   const Addresses addresses = plan_addresses(settings);
-  open_socket(settings);
+  open_socket(socket_, settings);
   bind_and_join(settings, addresses);
   open_sender(settings, addresses);
   prepare_messages();
+
+  // readiness: an epoll instance of the receiving sockets (one, until more groups need more)
+  const int epoll = epoll_create1(EPOLL_CLOEXEC);
+  if (epoll < 0) throw TransportError("cannot create an epoll instance: " + last_errno().message());
+  readiness_.assign(epoll);
+  add_receiver(socket_);
+  if (settings.mode == TransportMode::multicast) receiver_groups_[0] = 1;  // the exercise's
+  if (settings.more_groups) membership_limit_ = kernel_membership_limit();
 }
 
 Transport::Transport(const TransportSettings& settings)
@@ -203,19 +221,19 @@ Transport::Addresses Transport::plan_addresses(const TransportSettings& settings
   return a;
 }
 
-void Transport::open_socket(const TransportSettings& settings) {
+void Transport::open_socket(udp::socket& socket, const TransportSettings& settings) {
   // the socket, shareable by several nodes on one host
   boost::system::error_code ec;
-  socket_.open(udp::v4(), ec);
+  socket.open(udp::v4(), ec);
   check(ec, "cannot open a UDP socket");
-  const int fd = socket_.native_handle();
-  socket_.set_option(udp::socket::reuse_address(true), ec);
+  const int fd = socket.native_handle();
+  socket.set_option(udp::socket::reuse_address(true), ec);
   check(ec, "cannot set SO_REUSEADDR");
 
   // a receive buffer for bursts: SO_RCVBUFFORCE passes net.core.rmem_max (needs CAP_NET_ADMIN)
   const int buffer_bytes = static_cast<int>(settings.receive_buffer_bytes);
   if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &buffer_bytes, sizeof buffer_bytes) != 0) {
-    socket_.set_option(udp::socket::receive_buffer_size(buffer_bytes), ec);
+    socket.set_option(udp::socket::receive_buffer_size(buffer_bytes), ec);
     check(ec, "cannot set SO_RCVBUF");
   }
   // read natively: Asio halves SO_RCVBUF on Linux to hide the kernel's doubling
@@ -236,12 +254,27 @@ void Transport::open_socket(const TransportSettings& settings) {
   }
 }
 
+void Transport::add_receiver(udp::socket& socket) {
+  epoll_event event{};
+  event.events = EPOLLIN;
+  if (epoll_ctl(readiness_.native_handle(), EPOLL_CTL_ADD, socket.native_handle(), &event) != 0) {
+    throw TransportError("cannot watch a receiving socket (epoll): " + last_errno().message());
+  }
+  receivers_.push_back(&socket);
+  receiver_groups_.push_back(0);
+  kernel_drops_seen_.push_back(0);
+}
+
 void Transport::bind_and_join(const TransportSettings& settings, const Addresses& addresses) {
   boost::system::error_code ec;
-  const udp::endpoint local(addresses.bind_address, static_cast<std::uint16_t>(settings.port));
+  // with more groups to come, the port on every address: IP_MULTICAST_ALL off keeps out the
+  // groups this socket did not join
+  const address_v4 bind_address = settings.more_groups && settings.mode == TransportMode::multicast
+                                      ? address_v4::any()
+                                      : addresses.bind_address;
+  const udp::endpoint local(bind_address, static_cast<std::uint16_t>(settings.port));
   socket_.bind(local, ec);
-  check(ec, "cannot bind UDP " + addresses.bind_address.to_string() + ":" +
-                std::to_string(settings.port));
+  check(ec, "cannot bind UDP " + bind_address.to_string() + ":" + std::to_string(settings.port));
   if (settings.mode == TransportMode::multicast) {
     socket_.set_option(
         asio::ip::multicast::join_group(addresses.group, addresses.interface.address), ec);
@@ -289,6 +322,62 @@ void Transport::prepare_messages() {
     send_headers_[i].msg_hdr.msg_iovlen = 1;
     send_headers_[i].msg_hdr.msg_namelen = sizeof(sockaddr_in);
   }
+}
+
+std::error_code Transport::send_to(std::span<const std::byte> datagram, std::uint32_t group) {
+  const sockaddr_in to = make_sockaddr(address_v4(group), settings_.port);
+  ssize_t sent = 0;
+  do {
+    sent = sendto(send_socket_.native_handle(), datagram.data(), datagram.size(), MSG_DONTWAIT,
+                  reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  } while (sent < 0 && errno == EINTR);
+  if (sent < 0) {
+    ++counters_.send_errors;
+    return last_errno();
+  }
+  ++counters_.datagrams_sent;
+  counters_.bytes_sent += static_cast<std::uint64_t>(sent);
+  return {};
+}
+
+std::error_code Transport::join(std::uint32_t group) {
+  const auto at =
+      std::lower_bound(memberships_.begin(), memberships_.end(), std::pair(group, std::size_t{0}));
+  if (at != memberships_.end() && at->first == group) return {};
+  // the first socket with room, or a new one (bound as the first is)
+  std::size_t k = 0;
+  while (k < receivers_.size() && receiver_groups_[k] >= membership_limit_) ++k;
+  if (k == receivers_.size()) {
+    auto& socket =
+        more_receivers_.emplace_back(std::make_unique<udp::socket>(readiness_.get_executor()));
+    open_socket(*socket, settings_);
+    boost::system::error_code ec;
+    socket->bind(udp::endpoint(address_v4::any(), static_cast<std::uint16_t>(settings_.port)), ec);
+    check(ec, "cannot bind UDP 0.0.0.0:" + std::to_string(settings_.port));
+    add_receiver(*socket);
+  }
+  boost::system::error_code ec;
+  receivers_[k]->set_option(asio::ip::multicast::join_group(address_v4(group), interface_address_),
+                            ec);
+  if (ec) return {ec.value(), std::system_category()};
+  ++receiver_groups_[k];
+  memberships_.insert(
+      std::lower_bound(memberships_.begin(), memberships_.end(), std::pair(group, k)),
+      std::pair(group, k));
+  return {};
+}
+
+std::error_code Transport::leave(std::uint32_t group) {
+  const auto at =
+      std::lower_bound(memberships_.begin(), memberships_.end(), std::pair(group, std::size_t{0}));
+  if (at == memberships_.end() || at->first != group) return {};
+  const std::size_t k = at->second;
+  memberships_.erase(at);
+  --receiver_groups_[k];
+  boost::system::error_code ec;
+  receivers_[k]->set_option(asio::ip::multicast::leave_group(address_v4(group), interface_address_),
+                            ec);
+  return ec ? std::error_code(ec.value(), std::system_category()) : std::error_code{};
 }
 
 std::error_code Transport::send(std::span<const std::byte> datagram) {
@@ -347,11 +436,16 @@ std::span<const Datagram> Transport::receive_batch(std::size_t max_datagrams) {
     header.msg_controllen = sizeof(ControlBuffer);
     header.msg_flags = 0;
   }
+  // this receiving socket now; the next one after it once it is empty
+  const std::size_t k = next_receiver_;
   int read = 0;
   do {
-    read = recvmmsg(socket_.native_handle(), receive_headers_.data(), static_cast<unsigned>(wanted),
-                    MSG_DONTWAIT, nullptr);
+    read = recvmmsg(receivers_[k]->native_handle(), receive_headers_.data(),
+                    static_cast<unsigned>(wanted), MSG_DONTWAIT, nullptr);
   } while (read < 0 && errno == EINTR);
+  if (read < 0 || static_cast<std::size_t>(read) < wanted) {
+    next_receiver_ = (k + 1) % receivers_.size();
+  }
   if (read < 0) {
     if (errno != EAGAIN && errno != EWOULDBLOCK) ++counters_.receive_errors;
     return {};
@@ -378,7 +472,7 @@ std::span<const Datagram> Transport::receive_batch(std::size_t max_datagrams) {
       } else if (control->cmsg_type == SO_RXQ_OVFL) {
         std::uint32_t kernel_drops = 0;
         std::memcpy(&kernel_drops, CMSG_DATA(control), sizeof kernel_drops);
-        note_kernel_drops(kernel_drops);
+        note_kernel_drops(k, kernel_drops);
       }
     }
     ++counters_.datagrams_received;
@@ -389,7 +483,7 @@ std::span<const Datagram> Transport::receive_batch(std::size_t max_datagrams) {
 }
 
 bool Transport::wait_readable(std::chrono::nanoseconds timeout) {
-  return wait_for(socket_.native_handle(), POLLIN, timeout);
+  return wait_for(readiness_.native_handle(), POLLIN, timeout);
 }
 
 bool Transport::wait_writable(std::chrono::nanoseconds timeout) {
@@ -397,21 +491,24 @@ bool Transport::wait_writable(std::chrono::nanoseconds timeout) {
 }
 
 void Transport::update_drop_count() {
-  std::array<std::uint32_t, SK_MEMINFO_VARS> memory_info{};
-  socklen_t size = sizeof memory_info;
-  if (getsockopt(socket_.native_handle(), SOL_SOCKET, SO_MEMINFO, memory_info.data(), &size) == 0 &&
-      size > SK_MEMINFO_DROPS * sizeof(std::uint32_t)) {
-    note_kernel_drops(memory_info[SK_MEMINFO_DROPS]);
+  for (std::size_t k = 0; k < receivers_.size(); ++k) {
+    std::array<std::uint32_t, SK_MEMINFO_VARS> memory_info{};
+    socklen_t size = sizeof memory_info;
+    if (getsockopt(receivers_[k]->native_handle(), SOL_SOCKET, SO_MEMINFO, memory_info.data(),
+                   &size) == 0 &&
+        size > SK_MEMINFO_DROPS * sizeof(std::uint32_t)) {
+      note_kernel_drops(k, memory_info[SK_MEMINFO_DROPS]);
+    }
   }
 }
 
-void Transport::note_kernel_drops(std::uint32_t kernel_drops) {
+void Transport::note_kernel_drops(std::size_t k, std::uint32_t kernel_drops) {
   // the count only grows (modulo 2^32); a queued datagram may carry a count older than one
   // already read through SO_MEMINFO, so only a step forward counts
-  const auto step = static_cast<std::int32_t>(kernel_drops - kernel_drops_seen_);
+  const auto step = static_cast<std::int32_t>(kernel_drops - kernel_drops_seen_[k]);
   if (step <= 0) return;
   counters_.datagrams_dropped += static_cast<std::uint64_t>(step);
-  kernel_drops_seen_ = kernel_drops;
+  kernel_drops_seen_[k] = kernel_drops;
 }
 
 }  // namespace disnode::node

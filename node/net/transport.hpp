@@ -13,6 +13,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/address_v4.hpp>
 #include <boost/asio/ip/udp.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -78,8 +79,27 @@ class Transport {
   // blocking; errors are counted and the last one returned.
   std::error_code send_batch(std::span<const std::span<const std::byte>> datagrams);
 
+  // Sends one datagram to another multicast group (an IPv4 address in host order) on the port,
+  // as send() does to the exercise's.
+  std::error_code send_to(std::span<const std::byte> datagram, std::uint32_t group);
+
+  // Joins a multicast group (host order) on the interface, and leaves it: for a transport opened
+  // with more_groups. A socket holds at most membership_limit() groups (the kernel's
+  // net.ipv4.igmp_max_memberships), so past that the transport opens another receiving socket.
+  // The kernel's refusal of a membership is returned; a socket that cannot be opened is a
+  // TransportError. Joining a group held, or leaving one not held, does nothing.
+  std::error_code join(std::uint32_t group);
+  std::error_code leave(std::uint32_t group);
+  // Groups joined by join() and held now.
+  std::size_t groups_held() const { return memberships_.size(); }
+  // Receiving sockets open (1 + those opened for more groups).
+  std::size_t receiving_sockets() const { return receivers_.size(); }
+  // Groups one socket holds at most, as the kernel says (20 unless changed).
+  std::size_t membership_limit() const { return membership_limit_; }
+
   // Reads what is waiting, at most max_datagrams (capped at kBatchDatagrams), with one
-  // non-blocking recvmmsg; empty when nothing is waiting.
+  // non-blocking recvmmsg on one receiving socket; empty when nothing is waiting there. A batch
+  // shorter than asked for emptied that socket: the next call reads the next one.
   std::span<const Datagram> receive_batch(std::size_t max_datagrams = kBatchDatagrams);
 
   // Calls on_datagram(const Datagram&) for each waiting datagram, batch by batch, until the
@@ -99,11 +119,12 @@ class Transport {
   // (without reading it); cancel() ends the wait with operation_aborted.
   template <typename Handler>
   void async_wait_readable(Handler&& handler) {
-    socket_.async_wait(boost::asio::ip::udp::socket::wait_read, std::forward<Handler>(handler));
+    readiness_.async_wait(boost::asio::posix::stream_descriptor::wait_read,
+                          std::forward<Handler>(handler));
   }
 
   // Cancels a pending async_wait_readable.
-  void cancel() { socket_.cancel(); }
+  void cancel() { readiness_.cancel(); }
 
   // Where this transport's datagrams come from: the sending socket's address and port.
   const boost::asio::ip::udp::endpoint& sender() const { return sender_; }
@@ -139,13 +160,15 @@ class Transport {
   // preallocated message headers
   struct Addresses;
   Addresses plan_addresses(const TransportSettings& settings);
-  void open_socket(const TransportSettings& settings);
+  void open_socket(boost::asio::ip::udp::socket& socket, const TransportSettings& settings);
+  // watches a receiving socket's readiness and reads it in turn with the others
+  void add_receiver(boost::asio::ip::udp::socket& socket);
   void bind_and_join(const TransportSettings& settings, const Addresses& addresses);
   void open_sender(const TransportSettings& settings, const Addresses& addresses);
   void prepare_messages();
 
-  // adds the kernel's cumulative drop count (wrapping u32) to the counters
-  void note_kernel_drops(std::uint32_t kernel_drops);
+  // adds receiver k's cumulative kernel drop count (wrapping u32) to the counters
+  void note_kernel_drops(std::size_t k, std::uint32_t kernel_drops);
 
   // room for the SCM_TIMESTAMPNS and SO_RXQ_OVFL control messages of one datagram
   struct alignas(cmsghdr) ControlBuffer {
@@ -160,7 +183,19 @@ class Transport {
   std::vector<sockaddr_in> destinations_;
   std::size_t receive_buffer_bytes_granted_ = 0;
   TransportCounters counters_;
-  std::uint32_t kernel_drops_seen_ = 0;
+
+  // every receiving socket (socket_ first, then those opened for more groups), the groups each
+  // holds and the kernel's drop count each had; an epoll instance of them all, readable when one
+  // of them is; where receive_batch reads next
+  TransportSettings settings_;
+  std::vector<boost::asio::ip::udp::socket*> receivers_;
+  std::vector<std::unique_ptr<boost::asio::ip::udp::socket>> more_receivers_;
+  std::vector<std::size_t> receiver_groups_;
+  std::vector<std::uint32_t> kernel_drops_seen_;
+  std::vector<std::pair<std::uint32_t, std::size_t>> memberships_;  // group, receiver; sorted
+  std::size_t membership_limit_ = 20;
+  boost::asio::posix::stream_descriptor readiness_;
+  std::size_t next_receiver_ = 0;
 
   // receive path, preallocated: kBatchDatagrams buffers of kMaxDatagramBytes
   std::vector<std::byte> receive_storage_;
@@ -176,14 +211,15 @@ class Transport {
 
 template <typename OnDatagram>
 std::size_t Transport::receive_all(OnDatagram&& on_datagram, std::size_t max_datagrams) {
-  std::size_t read = 0;
-  while (read < max_datagrams) {
-    // a short batch means the socket is empty: no need for a call that only says so
+  std::size_t read = 0, empty = 0;
+  while (read < max_datagrams && empty < receivers_.size()) {
+    // a short batch means that socket is empty (receive_batch goes on to the next): no need for
+    // a call that only says so; done when every one was
     const std::size_t wanted = std::min(max_datagrams - read, kBatchDatagrams);
     std::span<const Datagram> batch = receive_batch(wanted);
     for (const Datagram& datagram : batch) on_datagram(datagram);
     read += batch.size();
-    if (batch.size() < wanted) break;
+    empty = batch.size() < wanted ? empty + 1 : 0;
   }
   return read;
 }

@@ -44,8 +44,12 @@ TEST(CellGroups, OneBlockHoldsEachGroupOnceAndTilesTheWorld) {
         EXPECT_EQ(cells.group_of({n + rows, e}), g);
         EXPECT_EQ(cells.group_of({n - rows, e - columns}), g);
         // a neighbour has another, unless the block is too small to give it one
-        if (columns > 1) EXPECT_NE(cells.group_of({n, e + 1}), g);
-        if (rows > 1) EXPECT_NE(cells.group_of({n + 1, e}), g);
+        if (columns > 1) {
+          EXPECT_NE(cells.group_of({n, e + 1}), g);
+        }
+        if (rows > 1) {
+          EXPECT_NE(cells.group_of({n + 1, e}), g);
+        }
       }
     }
     EXPECT_EQ(static_cast<std::int64_t>(seen.size()), count);
@@ -73,8 +77,10 @@ TEST(CellGroups, CellsWithinReachAreThoseABruteForceSearchFinds) {
     std::vector<Cell> expected;
     for (std::int64_t n = -12; n <= 12; ++n) {
       for (std::int64_t e = -12; e <= 12; ++e) {
-        const double nx = std::clamp(p.x(), n * 10000.0, (n + 1) * 10000.0);
-        const double ny = std::clamp(p.y(), e * 10000.0, (e + 1) * 10000.0);
+        const double south = 10000.0 * static_cast<double>(n);
+        const double west = 10000.0 * static_cast<double>(e);
+        const double nx = std::clamp(p.x(), south, south + 10000);
+        const double ny = std::clamp(p.y(), west, west + 10000);
         if (std::hypot(p.x() - nx, p.y() - ny) <= r) expected.push_back({n, e});
       }
     }

@@ -216,6 +216,47 @@ TEST_F(LoopbackMulticast, DifferentGroupsOnOnePortDoNotCross) {
   EXPECT_EQ(collect(b, 5), sequences(100, 5));
 }
 
+// Area of interest's groups: 40 joined on a transport whose sockets hold 20 each (the kernel's
+// default), every one heard, none that was not joined or was left; one sender, to each group.
+TEST_F(LoopbackMulticast, GroupsBeyondOneSocketsLimitAreHeldAndLeft) {
+  TransportSettings settings = multicast(own_port(20), own_group(1));
+  settings.more_groups = true;
+  Transport receiver(settings);
+  Transport sender(multicast(own_port(20), own_group(2)));
+  const auto group = [](int k) {
+    return boost::asio::ip::make_address_v4(own_group(100 + k)).to_uint();
+  };
+  constexpr int kGroups = 40;
+  for (int k = 0; k < kGroups; ++k) ASSERT_FALSE(receiver.join(group(k))) << k;
+  ASSERT_FALSE(receiver.join(group(0)));  // held already: nothing more
+  EXPECT_EQ(receiver.groups_held(), static_cast<std::size_t>(kGroups));
+  const std::size_t limit = receiver.membership_limit();
+  // the exercise's group and 40 more, limit a socket
+  EXPECT_EQ(receiver.receiving_sockets(), (kGroups + 1 + limit - 1) / limit);
+
+  // one datagram to each joined group and to 10 others: the 40 come, once each, in any order
+  const auto send_round = [&](std::uint32_t first) {
+    for (int k = 0; k < kGroups + 10; ++k) {
+      ASSERT_FALSE(sender.send_to(numbered(first + static_cast<std::uint32_t>(k)), group(k)));
+    }
+  };
+  send_round(0);
+  std::vector<std::uint32_t> got = collect(receiver, kGroups);
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, sequences(0, kGroups));
+
+  // the even ones left: only the odd ones come
+  for (int k = 0; k < kGroups; k += 2) ASSERT_FALSE(receiver.leave(group(k)));
+  EXPECT_EQ(receiver.groups_held(), static_cast<std::size_t>(kGroups / 2));
+  send_round(1000);
+  got = collect(receiver, kGroups / 2);
+  std::sort(got.begin(), got.end());
+  std::vector<std::uint32_t> odd;
+  for (int k = 1; k < kGroups; k += 2) odd.push_back(1000 + static_cast<std::uint32_t>(k));
+  EXPECT_EQ(got, odd);
+  EXPECT_EQ(sender.counters().datagrams_sent, 2u * (kGroups + 10));
+}
+
 TEST(TransportUnicast, EachPeerReceivesOneCopy) {
   Transport sender(unicast(own_port(4), {("127.0.0.1:" + std::to_string(own_port(5))),
                                          ("127.0.0.1:" + std::to_string(own_port(6)))}));
