@@ -23,6 +23,8 @@ const char* to_string(SendReason reason) {
       return "heartbeat";
     case SendReason::fixed_rate:
       return "fixed rate";
+    case SendReason::cell_change:
+      return "cell change";
   }
   return "unknown";
 }
@@ -71,9 +73,10 @@ SendScheduler::SendScheduler(const SendPolicy& policy)
   cos_half_over_sq_ = c_over > 0 ? c_over * c_over : 0.0;
 }
 
-SendReason SendScheduler::update(const EntityTruth& truth) {
+SendReason SendScheduler::update(const EntityTruth& truth, bool now) {
   const double t = truth.time_s;
-  const SendReason reason = due(t, truth.location_ecef_m, truth.orientation, truth.body_rates_rps);
+  SendReason reason = due(t, truth.location_ecef_m, truth.orientation, truth.body_rates_rps);
+  if (reason == SendReason::none && now) reason = SendReason::cell_change;
   if (reason == SendReason::none) return reason;
 
   // a send: remember what the receivers held before (take_back) and now dead-reckon from; the

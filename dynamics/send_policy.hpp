@@ -7,6 +7,7 @@
 // (ECEF on the wire), body rates about body axes, orientations body to ECEF.
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -36,7 +37,11 @@ enum class SendReason : std::uint8_t {
   rate_change,        // a body rate changed by more than rate_change_threshold_dps
   heartbeat,          // heartbeat_s without a send
   fixed_rate,         // the fixed_rate_hz schedule
+  cell_change,        // asked for now: the aircraft crossed into another area-of-interest cell
 };
+
+// SendReasons, none included.
+inline constexpr std::size_t kSendReasonCount = 8;
 
 // A short lowercase name of a reason, for logs.
 const char* to_string(SendReason reason);
@@ -70,7 +75,8 @@ class SendScheduler {
   explicit SendScheduler(const SendPolicy& policy);
 
   // Checks the rules against this frame's truth; on a send, last_sent() becomes the PDU content.
-  SendReason update(const EntityTruth& truth);
+  // With `now`, it sends whatever the rules say (SendReason::cell_change when none fires).
+  SendReason update(const EntityTruth& truth, bool now = false);
 
   // The rule update() would send by at this truth (none: no send), changing nothing. Of the
   // truth it needs only these; the body rates are read only with the rate-change rule on.

@@ -29,8 +29,8 @@ Announcer::Announcer(std::span<const LocalEntity> entities, const AnnouncerSetti
 }
 
 std::span<const std::byte> Announcer::update(std::size_t i, const dyn::EntityTruth& truth,
-                                             dyn::SendReason& reason) {
-  reason = schedulers_[i].update(truth);
+                                             dyn::SendReason& reason, bool now) {
+  reason = schedulers_[i].update(truth, now);
   if (reason == dyn::SendReason::none) return {};
   ++reasons_[static_cast<std::size_t>(reason)];
   last_reason_[i] = reason;

@@ -38,10 +38,11 @@ class Announcer {
   // One scheduler and PDU per entity, in this order (the index of every call below).
   Announcer(std::span<const LocalEntity> entities, const AnnouncerSettings& settings);
 
-  // The encoded PDU to send for aircraft i at this truth, or empty when no rule fires;
-  // `reason` says which did. The bytes stay valid until the next call.
+  // The encoded PDU to send for aircraft i at this truth, or empty when no rule fires (with
+  // `now`, one whatever the rules say: dyn::SendScheduler::update); `reason` says which did. The
+  // bytes stay valid until the next call.
   std::span<const std::byte> update(std::size_t i, const dyn::EntityTruth& truth,
-                                    dyn::SendReason& reason);
+                                    dyn::SendReason& reason, bool now = false);
 
   // Takes back aircraft i's PDU of the last update(), which the network refused: the next
   // update() judges the send rules as if it had never been sent, and the counts forget it.
@@ -74,7 +75,7 @@ class Announcer {
   // PDUs encoded for aircraft i so far.
   std::uint64_t sent(std::size_t i) const { return sent_[i]; }
   // PDUs encoded for each send reason, indexed by dyn::SendReason.
-  const std::array<std::uint64_t, 7>& reasons() const { return reasons_; }
+  const std::array<std::uint64_t, dyn::kSendReasonCount>& reasons() const { return reasons_; }
   std::size_t size() const { return outgoing_.size(); }
 
  private:
@@ -85,7 +86,7 @@ class Announcer {
   std::vector<pdu::EntityState> outgoing_;
   std::vector<std::uint64_t> sent_;
   std::vector<dyn::SendReason> last_reason_;
-  std::array<std::uint64_t, 7> reasons_{};
+  std::array<std::uint64_t, dyn::kSendReasonCount> reasons_{};
   std::array<std::byte, pdu::kMaxPduSize> buffer_{};
 };
 

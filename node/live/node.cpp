@@ -2,12 +2,15 @@
 
 #include <spdlog/spdlog.h>
 
+#include <boost/asio/ip/address_v4.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "config/text.hpp"
@@ -32,8 +35,13 @@ config::NetworkSettings with_overrides(config::NetworkSettings n, const NodeOpti
   // the parser and the command line check their ranges
   if (o.site) n.site = *o.site;
   if (o.application) n.application = *o.application;
+  n.transport.more_groups = n.area_of_interest.has_value();
   return n;
 }
+
+// How often the groups of the area of interest are judged again (s of UNIX time): an aircraft
+// at 250 m/s moves 125 m meanwhile, against a margin of kilometres.
+constexpr double kInterestPeriodS = 0.5;
 
 // the statistics of both sample sets together
 dis::DrErrorStats combined(dis::DrErrorStats a, const dis::DrErrorStats& b) {
@@ -103,6 +111,10 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
       ++reserve;
     }
   }
+  if (network_.area_of_interest) {
+    interest_.emplace(*network_.area_of_interest);
+    sent_group_.assign(flight_.fleet().size(), std::nullopt);
+  }
   if (options.wait_start) {
     freeze_.frozen = true;  // from the first frame, which sets since_unix_s
     freeze_.behavior = pdu::FrozenBehavior::transmit_updates | pdu::FrozenBehavior::process_updates;
@@ -151,6 +163,10 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   // what the network brought since the last look, then the battle's frame: shots, missiles,
   // rounds arriving, collisions (frozen, nothing moves)
   place_own();
+  if (interest_ && unix_s >= next_interest_unix_s_) {
+    next_interest_unix_s_ = unix_s + kInterestPeriodS;
+    update_interest(unix_s);
+  }
   take_waiting();
   if (!freeze_.frozen) {
     battle_.frame(unix_s, frame_step_s_ * static_cast<double>(frames), own_, table_, outbox_,
@@ -172,9 +188,11 @@ void Node::frame(double unix_s, std::uint64_t frames) {
       truth.acceleration_ecef_mps2.setZero();
       truth.body_rates_rps.setZero();
     }
+    // area of interest: an aircraft that crossed into another cell's group is announced at once
+    const bool crossed = interest_ && sent_group_[i] != group_of(i);
     dyn::SendReason reason{};
     const std::span<const std::byte> pdu =
-        transmit ? announcer_.update(i, truth, reason) : std::span<const std::byte>{};
+        transmit ? announcer_.update(i, truth, reason, crossed) : std::span<const std::byte>{};
     if (!pdu.empty() && !send(i, pdu, unix_s)) announcer_.take_back(i);
     if (const std::string outside = flight_.check_envelope(i, s); !outside.empty()) {
       spdlog::warn("aircraft {} left the model's envelope: {} (further excursions not reported)",
@@ -625,7 +643,76 @@ void Node::acknowledge(const pdu::PduHeader& request, const pdu::EntityId& asker
 }
 
 bool Node::send(std::size_t i, std::span<const std::byte> pdu, double unix_s) {
-  return send(announcer_.pdu(i).entity_id, pdu, unix_s);
+  if (!interest_) return send(announcer_.pdu(i).entity_id, pdu, unix_s);
+  // to the group of its cell, and after a crossing to the group it left too, so that the nodes
+  // on either side see it go
+  const std::uint32_t group = group_of(i);
+  const std::optional<std::uint32_t> left = std::exchange(sent_group_[i], group);
+  bool sent = send_to(announcer_.pdu(i).entity_id, pdu, group, unix_s);
+  if (left && *left != group)
+    sent = send_to(announcer_.pdu(i).entity_id, pdu, *left, unix_s) && sent;
+  if (!sent) sent_group_[i] = left;  // judged again at the next frame
+  return sent;
+}
+
+std::uint32_t Node::group_of(std::size_t i) const {
+  const CellGroups& cells = interest_->cells();
+  return cells.group_of(cells.cell_of(flight_.fleet().state(i).position_ned_m));
+}
+
+bool Node::send_to(const pdu::EntityId& id, std::span<const std::byte> pdu, std::uint32_t group,
+                   double unix_s) {
+  if (transport_.send_to(pdu, group)) {
+    ++counters_.send_errors;
+    if (logs_) logs_->event(unix_s, EventKind::send_error, id, pdu.size());
+    return false;
+  }
+  ++counters_.pdus_sent;
+  counters_.bytes_sent += pdu.size();
+  if (logs_) logs_->event(unix_s, EventKind::sent, id, pdu.size());
+  return true;
+}
+
+void Node::update_interest(double unix_s) {
+  // the cells around the aircraft in the exercise
+  interest_positions_.clear();
+  const dyn::Fleet& fleet = flight_.fleet();
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    if (!fleet.held(i)) interest_positions_.push_back(fleet.state(i).position_ned_m);
+  }
+  interest_->update(interest_positions_, joins_, leaves_);
+  for (const std::uint32_t group : leaves_) {
+    transport_.leave(group);
+    ++area_.leaves;
+    if (logs_) logs_->group_event(unix_s, EventKind::group_left, group);
+  }
+  std::size_t refused = 0;
+  for (const std::uint32_t group : joins_) {
+    if (const std::error_code error = transport_.join(group)) {
+      // not held: tried again at the next update
+      interest_->forget(group);
+      ++area_.join_failures;
+      ++refused;
+      if (join_log_.allow(unix_s)) {
+        spdlog::error(
+            "area of interest: cannot join {} on {}: {}; the aircraft of its cell are not heard "
+            "(each socket holds {} groups, net.ipv4.igmp_max_memberships; {} sockets hold {}) "
+            "({} more since the last report)",
+            boost::asio::ip::address_v4(group).to_string(), network_.transport.interface,
+            error.message(), transport_.membership_limit(), transport_.receiving_sockets(),
+            transport_.groups_held(), join_log_.held_back());
+      }
+      continue;
+    }
+    ++area_.joins;
+    if (logs_) logs_->group_event(unix_s, EventKind::group_joined, group);
+  }
+  area_.held_max = std::max(area_.held_max, transport_.groups_held());
+  if (joins_.size() > refused || !leaves_.empty()) {
+    spdlog::info("area of interest: joined {}, left {}: {} cell groups held on {} sockets",
+                 joins_.size() - refused, leaves_.size(), transport_.groups_held(),
+                 transport_.receiving_sockets());
+  }
 }
 
 bool Node::send(const pdu::EntityId& id, std::span<const std::byte> pdu, double unix_s) {
@@ -705,7 +792,8 @@ void Node::finish(double unix_s) {
       {"joined", &joined_log_},
       {"left", &left_log_},
       {"fire", &fire_log_},
-      {"unable to comply", &refusal_log_}};
+      {"unable to comply", &refusal_log_},
+      {"cannot join", &join_log_}};
   for (const auto& [kind, log] : throttled) {
     if (log->pending() > 0) spdlog::info("{} more \"{}\" lines not logged", log->pending(), kind);
   }
@@ -787,6 +875,16 @@ Json Node::summary(double unix_s, HistoryRange range) const {
       {"entities_created", freeze_.created},
       {"entities_removed", freeze_.removed},
       {"ended_by", freeze_.stopped_by ? json(*freeze_.stopped_by) : json(nullptr)}};
+  // area of interest: the cell groups held, now and at most, and their comings and goings
+  summary["area_of_interest"] = nullptr;
+  if (interest_) {
+    summary["area_of_interest"] = {{"groups_joined", transport_.groups_held()},
+                                   {"groups_joined_max", area_.held_max},
+                                   {"joins", area_.joins},
+                                   {"leaves", area_.leaves},
+                                   {"join_failures", area_.join_failures},
+                                   {"receiving_sockets", transport_.receiving_sockets()}};
+  }
   if (render_) {
     summary["frames_rendered"] = render_->frames_written();
     summary["frames_render_skipped"] = render_->frames_skipped();

@@ -28,6 +28,7 @@
 #include "node/live/run_logs.hpp"
 #include "node/live/seat_link.hpp"
 #include "node/live/world_view.hpp"
+#include "node/net/area_of_interest.hpp"
 #include "node/net/transport.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/pdu.hpp"
@@ -184,6 +185,12 @@ class Node : public SeatLink {
   bool send(std::size_t i, std::span<const std::byte> pdu, double unix_s);
   // sends a PDU about entity `about` (counted, logged)
   bool send(const pdu::EntityId& about, std::span<const std::byte> pdu, double unix_s);
+  // area of interest: the same to one group; the group of aircraft i's cell now; the groups
+  // joined and left for the aircraft where they are
+  bool send_to(const pdu::EntityId& about, std::span<const std::byte> pdu, std::uint32_t group,
+               double unix_s);
+  std::uint32_t group_of(std::size_t i) const;
+  void update_interest(double unix_s);
   void note_left(const dis::RemoteEntity& e, double unix_s, const char* state);
   RemoteRecord& record(const dis::RemoteEntity& e, double unix_s);
   void write_summary(const std::filesystem::path& path, double unix_s) const;
@@ -213,12 +220,23 @@ class Node : public SeatLink {
   pdu::EntityState incoming_;  // decode buffer, reused
   pdu::Pdu decoded_;           // the same, for the PDUs that are not Entity State PDUs
   FreezeState freeze_;
+  // area of interest, when the exercise has one: the groups held, the group each aircraft's last
+  // PDU went to, the counts for the summary
+  std::optional<Interest> interest_;
+  std::vector<std::optional<std::uint32_t>> sent_group_;
+  std::vector<Eigen::Vector3d> interest_positions_;
+  std::vector<std::uint32_t> joins_, leaves_;
+  struct {
+    std::uint64_t joins = 0, leaves = 0, join_failures = 0;
+    std::size_t held_max = 0;
+  } area_;
+  double next_interest_unix_s_ = 0;
   double start_unix_s_ = 0;
   double table_unix_s_ = 0;  // the time the remote entities' tracks are at: the last frame's
   bool started_ = false;
   // the log lines a peer can make the node write, each kind once a second at most
   LogThrottle malformed_log_, conflict_log_, future_log_, joined_log_, left_log_, fire_log_,
-      refusal_log_;
+      refusal_log_, join_log_;
 };
 
 }  // namespace disnode::node

@@ -1,5 +1,6 @@
 #include "node/live/run_logs.hpp"
 
+#include <boost/asio/ip/address_v4.hpp>
 #include <exception>
 #include <system_error>
 
@@ -40,6 +41,7 @@ struct EventRow {
   std::size_t bytes;
   pdu::EventId event;
   pdu::EntityId other;
+  std::uint32_t group;  // area of interest: the multicast group joined or left, or 0
 };
 
 // an ID as text, or nothing for none (all zero)
@@ -77,7 +79,8 @@ class RunLogs::Files {
         local_(dir / kLogFileNames[kLocal], state_csv_header()),
         remote_(dir / kLogFileNames[kRemote],
                 "t,site,application,entity,x_n,y_e,z_d,psi,theta,phi"),
-        events_(dir / kLogFileNames[kEvents], "t,kind,site,application,entity,bytes,event,other") {}
+        events_(dir / kLogFileNames[kEvents],
+                "t,kind,site,application,entity,bytes,event,other,group") {}
 
   // Writes the batch's rows while the files are under the limit; counts what it wrote and left.
   void write(const Batch& batch, std::uint64_t limit_bytes, LogCounts& counts) {
@@ -124,6 +127,7 @@ class RunLogs::Files {
       events_.field(static_cast<long long>(row.bytes));
       events_.field(id_text(row.event));
       events_.field(id_text(row.other));
+      events_.field(row.group != 0 ? boost::asio::ip::address_v4(row.group).to_string() : "");
       events_.end_row();
       ++counts.written[kEvents];
     }
@@ -187,6 +191,10 @@ std::string_view to_string(EventKind kind) {
       return "created";
     case EventKind::removed:
       return "removed";
+    case EventKind::group_joined:
+      return "group_joined";
+    case EventKind::group_left:
+      return "group_left";
   }
   return "unknown";
 }
@@ -253,7 +261,11 @@ void RunLogs::remote(double unix_s, const pdu::EntityId& id, const Eigen::Vector
 
 void RunLogs::event(double unix_s, EventKind kind, const pdu::EntityId& id, std::size_t bytes,
                     const pdu::EventId& event, const pdu::EntityId& other) {
-  current_->events.push_back({unix_s, kind, id, bytes, event, other});
+  current_->events.push_back({unix_s, kind, id, bytes, event, other, 0});
+}
+
+void RunLogs::group_event(double unix_s, EventKind kind, std::uint32_t group) {
+  current_->events.push_back({unix_s, kind, {}, 0, {}, pdu::kNoEntity, group});
 }
 
 void RunLogs::end_frame() {

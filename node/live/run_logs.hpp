@@ -58,6 +58,8 @@ enum class EventKind {
   collision,          // a local aircraft collided (other: with what)
   created,            // a Create Entity put a local aircraft in the exercise (other: who asked)
   removed,            // a Remove Entity took it out (other: who asked)
+  group_joined,       // area of interest: the node joined a cell's group (group: which)
+  group_left,         // and left one
 };
 
 std::string_view to_string(EventKind kind);
@@ -99,6 +101,8 @@ class RunLogs {
               const Eigen::Quaterniond& orientation);
   void event(double unix_s, EventKind kind, const pdu::EntityId& id, std::size_t bytes,
              const pdu::EventId& event = {}, const pdu::EntityId& other = pdu::kNoEntity);
+  // An area-of-interest event (group_joined, group_left) of a multicast group, host order.
+  void group_event(double unix_s, EventKind kind, std::uint32_t group);
 
   // Hands the current frame's rows to the writer. Throws RunError once the writer has failed
   // (a full disk, say), naming the file.

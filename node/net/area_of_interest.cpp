@@ -93,4 +93,9 @@ void Interest::update(std::span<const Eigen::Vector3d> positions_ned_m,
   std::swap(held_, next_);
 }
 
+void Interest::forget(std::uint32_t group) {
+  const auto at = std::lower_bound(held_.begin(), held_.end(), group);
+  if (at != held_.end() && *at == group) held_.erase(at);
+}
+
 }  // namespace disnode::node

@@ -55,6 +55,9 @@ class Interest {
   void update(std::span<const Eigen::Vector3d> positions_ned_m, std::vector<std::uint32_t>& join,
               std::vector<std::uint32_t>& leave);
 
+  // Takes a group off the held ones (the kernel refused it): the next update() joins it again.
+  void forget(std::uint32_t group);
+
   // The groups held, sorted.
   const std::vector<std::uint32_t>& held() const { return held_; }
   const CellGroups& cells() const { return cells_; }
