@@ -24,6 +24,7 @@
 #include "node/live/snapshot.hpp"
 #include "node/net/transport_settings.hpp"
 #include "node/sweep/sweep.hpp"
+#include "node/tools/crowd.hpp"
 #include "node/tools/fly.hpp"
 #include "node/tools/inspect.hpp"
 #include "node/tools/manage.hpp"
@@ -226,17 +227,9 @@ void add_snapshot(CLI::App& app, SnapshotOptions& o, OutputFiles& outputs) {
       ->check(number_in(config::within(0, kMaxTrailS), "s"));
 }
 
-void add_run(CLI::App& app, RunOptions& o, OutputFiles& outputs) {
-  CLI::App* run = app.add_subcommand("run");
-  describe(run, "Join an exercise in real time: fly its local aircraft, see everyone else's",
-           "Flies the local aircraft, sends their Entity State PDUs as the send policy says, "
-           "receives and dead-reckons everyone else's. SIGINT or SIGTERM deactivates the local "
-           "aircraft and exits 0. Without --log, a summary of the run (frames, PDUs, entities) "
-           "goes to stderr at the end.",
-           {"disnode run config/exercises/node_a.toml --duration 30 --log out/node_a",
-            "disnode run config/exercises/node_b.toml --web 8080"});
-  add_file_argument(run, "exercise", o.exercise,
-                    "Exercise file (.toml) or aircraft data file (.dat)");
+// The options of `run` and `crowd` for the node itself: how long, how fast, its logs, its DIS
+// identity.
+void add_node_options(CLI::App* run, RunOptions& o) {
   run->add_option("--duration", o.duration_s,
                   "Stop after this many seconds; without it, run until SIGINT or SIGTERM")
       ->option_text("S")
@@ -256,6 +249,27 @@ void add_run(CLI::App& app, RunOptions& o, OutputFiles& outputs) {
       ->check(CLI::Range(std::uint64_t{1} << 16, std::uint64_t{1} << 50))
       ->default_str(shown_bytes(o.node.log_limit_bytes))
       ->needs("--log");
+  run->add_option("--site", o.node.site, "DIS site number, replaces [network] site")
+      ->option_text("N")
+      ->check(CLI::Range(disnode::pdu::kMinIdNumber, disnode::pdu::kMaxIdNumber));
+  run->add_option("--application", o.node.application,
+                  "DIS application number, replaces [network] application")
+      ->option_text("N")
+      ->check(CLI::Range(disnode::pdu::kMinIdNumber, disnode::pdu::kMaxIdNumber));
+}
+
+void add_run(CLI::App& app, RunOptions& o, OutputFiles& outputs) {
+  CLI::App* run = app.add_subcommand("run");
+  describe(run, "Join an exercise in real time: fly its local aircraft, see everyone else's",
+           "Flies the local aircraft, sends their Entity State PDUs as the send policy says, "
+           "receives and dead-reckons everyone else's. SIGINT or SIGTERM deactivates the local "
+           "aircraft and exits 0. Without --log, a summary of the run (frames, PDUs, entities) "
+           "goes to stderr at the end.",
+           {"disnode run config/exercises/node_a.toml --duration 30 --log out/node_a",
+            "disnode run config/exercises/node_b.toml --web 8080"});
+  add_file_argument(run, "exercise", o.exercise,
+                    "Exercise file (.toml) or aircraft data file (.dat)");
+  add_node_options(run, o);
   run->add_option_function<std::string>(
          "--render",
          [&o](const std::string& dir) {
@@ -319,16 +333,36 @@ void add_run(CLI::App& app, RunOptions& o, OutputFiles& outputs) {
       ->capture_default_str()
       ->check(number_in(config::within(0, kMaxTrailS), "s"))
       ->needs("--render");
-  run->add_option("--site", o.node.site, "DIS site number, replaces [network] site")
-      ->option_text("N")
-      ->check(CLI::Range(disnode::pdu::kMinIdNumber, disnode::pdu::kMaxIdNumber));
   run->add_flag("--wait-start", o.node.wait_start,
                 "Join frozen (the aircraft still, announced frozen) and fly on the first "
                 "Start/Resume (disnode manage EXERCISE start)");
-  run->add_option("--application", o.node.application,
-                  "DIS application number, replaces [network] application")
+}
+
+void add_crowd(CLI::App& app, RunOptions& o) {
+  CLI::App* crowd = app.add_subcommand("crowd");
+  describe(crowd, "Put a crowd of scripted aircraft on an exercise: an ordinary node of many",
+           "Runs as disnode run does, with the exercise's aircraft replaced by --count scripted "
+           "ones of its first specification (level and climbing turns at 120 to 250 m/s, 1,000 "
+           "to 6,000 m up) spread at random over a square of --area km on a side around the "
+           "origin, marked CROWD 1, CROWD 2, ...; the same --seed gives the same crowd. Several "
+           "crowds need an identity each (--site or --application).",
+           {"disnode crowd config/exercises/node_a.toml --count 5000 --area 200 --duration 60",
+            "disnode crowd config/exercises/node_b.toml --count 2000 --seed 2 --application 7"});
+  add_file_argument(crowd, "exercise", o.exercise,
+                    "Exercise file (.toml): its [network] and its first specification");
+  CrowdOptions& c = o.crowd.emplace();
+  crowd->add_option("--count", c.count, "Aircraft in the crowd")
       ->option_text("N")
-      ->check(CLI::Range(disnode::pdu::kMinIdNumber, disnode::pdu::kMaxIdNumber));
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{disnode::pdu::kMaxIdNumber}));
+  crowd->add_option("--area", c.area_km, "Side of the square they are spread over, km")
+      ->option_text("KM")
+      ->capture_default_str()
+      ->check(number_in(config::within(0.001, 40000), "km"));
+  crowd->add_option("--seed", c.seed, "Seed of the crowd's random draw")
+      ->option_text("S")
+      ->capture_default_str();
+  add_node_options(crowd, o);
 }
 
 // --group, --port and --interface of the commands that listen to or send on an exercise's group.
@@ -785,6 +819,8 @@ int main(int argc, char** argv) {
   add_fly(app, fly_options, outputs);
   RunOptions run_options;
   add_run(app, run_options, outputs);
+  RunOptions crowd_options;
+  add_crowd(app, crowd_options);
   SnapshotOptions snapshot_options;
   add_snapshot(app, snapshot_options, outputs);
   InspectOptions inspect_options;
@@ -819,6 +855,7 @@ int main(int argc, char** argv) {
     outputs.make_parents();
     if (app.got_subcommand("fly")) return fly(fly_options);
     if (app.got_subcommand("run")) return run(run_options);
+    if (app.got_subcommand("crowd")) return run(crowd_options);
     if (app.got_subcommand("snapshot")) return snapshot(snapshot_options);
     if (app.got_subcommand("inspect")) return inspect(inspect_options);
     if (app.got_subcommand("record")) return record(record_options);

@@ -159,7 +159,8 @@ std::string run_summary(const Json& summary) {
 }
 
 int run(const RunOptions& options) {
-  const config::Exercise exercise = config::load_exercise(options.exercise);
+  config::Exercise exercise = config::load_exercise(options.exercise);
+  if (options.crowd) make_crowd(exercise, *options.crowd);
   const render::View view = options.view.value_or(default_view(exercise));
   std::optional<WebOptions> web_options = options.web;
   if (web_options) {

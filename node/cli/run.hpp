@@ -9,6 +9,7 @@
 #include "node/io/json_text.hpp"
 #include "node/live/node_options.hpp"
 #include "node/live/render_output.hpp"
+#include "node/tools/crowd.hpp"
 #include "node/web/web_options.hpp"
 #include "render/snapshot.hpp"
 
@@ -26,6 +27,7 @@ struct RunOptions {
   std::optional<std::string> web_token;
   std::optional<std::filesystem::path> web_token_file;
   std::vector<std::string> web_hosts, web_origins;
+  std::optional<CrowdOptions> crowd;  // `disnode crowd`: the exercise's aircraft become a crowd
 };
 
 // Runs the node; returns the process exit status. Throws on bad input (see main.cpp). Without

@@ -7,13 +7,16 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "config/exercise.hpp"
@@ -314,6 +317,31 @@ TEST_F(ToolsCommandLineFiles, EveryFileWrittenMakesItsMissingFolders) {
                                      ": cannot create the folder"),
             std::string::npos)
       << under_a_file.output;
+}
+
+TEST_F(ToolsCommandLineFiles, ACrowdIsAnOrdinaryNodeOfManyThatAListenerHearsWhole) {
+  // a listener first, then a crowd of 300 under another site: the listener holds all 300
+  const fs::path exercise = exercise_copy("node_b.toml", own_group(4), own_port(4));
+  auto listener = std::async(std::launch::async, [&] {
+    return run_disnode("run " + exercise.string() + " --duration 3.5 --site 5 --log " +
+                       (dir_ / "listener").string());
+  });
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const testing::CommandResult crowd =
+      run_disnode("crowd " + exercise.string() + " --count 300 --area 20 --seed 3 --duration 1.5 " +
+                  "--site 9 --log " + (dir_ / "crowd").string());
+  ASSERT_EQ(crowd.status, 0) << crowd.output;
+  ASSERT_EQ(listener.get().status, 0);
+
+  const nlohmann::json c = nlohmann::json::parse(testing::read_file(dir_ / "crowd/summary.json"));
+  ASSERT_EQ(c["local"].size(), 300u);
+  EXPECT_EQ(c["local"][0]["marking"], "CROWD 1");
+  EXPECT_EQ(c["local"][299]["entity"], 300);
+  const nlohmann::json l =
+      nlohmann::json::parse(testing::read_file(dir_ / "listener/summary.json"));
+  std::size_t crowd_heard = 0;
+  for (const nlohmann::json& r : l["remote"]) crowd_heard += r["site"] == 9 ? 1 : 0;
+  EXPECT_EQ(crowd_heard, 300u);
 }
 
 TEST_F(ToolsCommandLineFiles, RunWithoutLogEndsWithASummaryAndWebStartsInAViewTheExerciseHas) {
