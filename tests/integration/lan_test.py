@@ -23,6 +23,10 @@ Cases (one ctest test each; each its own namespaces, so they may run in parallel
                and create by the one asked (its aircraft leaves and joins again), positions do
                not advance while frozen, the unreachable one is reported as never answering;
                tshark decodes every management PDU
+  interest     area of interest on an IGMP-snooping switch with its querier: interest over
+               everything, every host sees every other; 20 km of it, two hosts 5 km apart see
+               each other and nothing of a third 100 km away, and the switch carries no
+               datagram between them and it (tshark on the switch's ports)
 Skipped (77) when not root or when namespaces cannot be made here.
 """
 
@@ -429,6 +433,79 @@ def case_manage(checks, lan):
                  f"{len(requests)} requests, {len(acks)} acks, {len(malformed)} malformed")
 
 
+def case_interest(checks, lan):
+    """Area of interest on an IGMP-snooping switch: host 1 at the origin, host 3 5 km east of it,
+    host 2 100 km north. Interest over everything (radius 200 km): every host sees every
+    aircraft. Then 20 km: hosts 1 and 3 see each other and nothing of host 2, which sees
+    neither, and the switch carries no datagram of hosts 1 and 3 to host 2's port nor of host 2
+    to host 1's (counted on the ports, tshark)."""
+    offsets_m = {1: (0.0, 0.0), 2: (100000.0, 0.0), 3: (0.0, 5000.0)}
+    with open(EXERCISES / "node_a.toml", "rb") as f:
+        source = harness.tomllib.load(f)
+
+    def exercise(k, radius_m, run):
+        aircraft = []
+        for a in source["aircraft"]:
+            a = dict(a)
+            x, y, z = a["position_ned_m"]
+            a["position_ned_m"] = [x + offsets_m[k][0], y + offsets_m[k][1], z]
+            if "controls" in a:
+                a["controls"] = str(EXERCISES / a["controls"])
+            aircraft.append(a)
+        network = {"group": GROUP, "port": PORT, "interface": lan.address(k), "ttl": 1,
+                   "area_of_interest": {"cell_m": 10000.0, "radius_m": radius_m,
+                                        "margin_m": 2000.0, "groups": "239.2.0.0/16"}}
+        return harness.write_exercise(EXERCISES / "node_a.toml",
+                                      checks.work / f"ws{k}-{run}.toml", network, aircraft)
+
+    def fly(radius_m, run):
+        captures = {k: harness.start_capture(checks, f"ws{k}", PORT, wrap=lan.on_switch)
+                    for k in (1, 2)}
+        try:
+            nodes = {k: start(checks, lan, k, name=f"ws{k}-{run}", duration_s=8,
+                              exercise=exercise(k, radius_m, run)) for k in (1, 2, 3)}
+            status = harness.wait_all(list(nodes.values()), timeout_s=30)
+        finally:
+            time.sleep(0.5)
+            for tshark, _ in captures.values():
+                harness.stop_capture(tshark)
+        no_errors(checks, list(nodes.values()), status)
+        heard = {k: {r["site"] for r in n.summary()["remote"] if r["pdus"] > 0}
+                 for k, n in nodes.items()}
+        # the sources of the DIS datagrams the switch sent out of each port (to its host)
+        sent_to = {}
+        for k, (_, pcap) in captures.items():
+            rows = subprocess.run(["tshark", "-r", str(pcap), "-T", "fields", "-e", "ip.src",
+                                   "-e", "ip.dst"], capture_output=True, text=True,
+                                  check=True).stdout.split()
+            sources = rows[0::2]
+            sent_to[k] = {src: sources.count(src) for src in set(sources)
+                          if src != lan.address(k)}
+        return nodes, heard, sent_to
+
+    _, heard, sent_to = fly(200000.0, "all")
+    checks.check(heard == {1: {2, 3}, 2: {1, 3}, 3: {1, 2}},
+                 "interest over everything: every host sees every other", str(heard))
+    # the control of the port counts: then the switch did carry them to host 2
+    checks.check(sent_to[2].get(lan.address(1), 0) > 0 and sent_to[2].get(lan.address(3), 0) > 0,
+                 "interest over everything: the switch sent host 2 hosts 1's and 3's datagrams",
+                 str(sent_to[2]))
+    nodes, heard, sent_to = fly(20000.0, "near")
+    checks.check(heard == {1: {3}, 2: set(), 3: {1}},
+                 "20 km of interest: hosts 1 and 3 see each other, host 2 none, none host 2",
+                 str(heard))
+    checks.check(sent_to[2] == {}, "the switch sent host 2 nothing of hosts 1 and 3",
+                 str(sent_to[2]))
+    checks.check(sent_to[1].get(lan.address(3), 0) > 0 and lan.address(2) not in sent_to[1],
+                 "the switch sent host 1 host 3's datagrams and none of host 2's",
+                 str(sent_to[1]))
+    area = nodes[1].summary()["area_of_interest"]
+    checks.check(area["groups_joined"] >= 20 and area["receiving_sockets"] >= 2
+                 and area["join_failures"] == 0,
+                 "host 1 holds its cells' groups on more than one socket (20 a socket here)",
+                 str(area))
+
+
 CASES = {
     "four": (case_four, 5),
     "partition": (case_partition, 3),
@@ -437,7 +514,9 @@ CASES = {
     "shared_host": (case_shared_host, 2),
     "identity": (case_identity, 2),
     "manage": (case_manage, 5),
+    "interest": (case_interest, 3),
 }
+SNOOPING_CASES = {"interest"}  # on an IGMP-snooping switch with its querier
 
 
 def main():
@@ -451,7 +530,7 @@ def main():
     checks = harness.Checks(f"lan_{args.case}", args.disnode)
     # this process's own namespaces: another run of the suite on the machine has its own
     prefix = f"dn{os.getpid()}-{args.case.replace('_', '')[:6]}"
-    lan = netns.require_lan(prefix, hosts, harness.skip)
+    lan = netns.require_lan(prefix, hosts, harness.skip, snooping=args.case in SNOOPING_CASES)
     try:
         body(checks, lan)
     except Exception:

@@ -2,7 +2,9 @@
 for scripts/lan. Standard library plus `ip` and `tc` from iproute2; needs root.
 
 A LAN with prefix P and n hosts is
-  P-lan           a namespace holding the bridge br0 (the switch), with no address;
+  P-lan           a namespace holding the bridge br0 (the switch), with no address; with
+                  snooping, an IGMP-snooping switch and its own querier, as an office switch is,
+                  forwarding a group only to the ports whose hosts joined it;
   P-ws1 ... P-wsn one namespace per host: lo up, and eth0, one end of a veth pair whose other
                   end (wsK) is a port of br0, with the address 198.18.0.K/24.
 198.18.0.0/15 is the benchmarking range (RFC 2544): nothing of it exists outside these
@@ -52,9 +54,10 @@ def _on_signal(number, _frame):
 class Lan:
     """A bridge and `hosts` workstations; use as a context manager."""
 
-    def __init__(self, prefix, hosts):
+    def __init__(self, prefix, hosts, snooping=False):
         self.prefix = prefix
         self.hosts = hosts
+        self.snooping = snooping
         self.made = False
 
     # --- names and addresses ----------------------------------------------------------------
@@ -105,9 +108,19 @@ class Lan:
         self.made = True
         _ip("netns", "add", self.switch)
         self._sh(self.switch, "ip link set lo up")
-        self._sh(self.switch, "ip link add br0 type bridge && ip link set br0 up")
+        if not self.snooping:
+            self._sh(self.switch, "ip link add br0 type bridge && ip link set br0 up")
+        else:
+            # snooping with intervals in centiseconds short enough for a test (a query every 2
+            # s, answered within 1 s); the querier only once they are set: a querier started
+            # with the defaults floods every group for about 10 s
+            self._sh(self.switch, "ip link add br0 type bridge mcast_snooping 1 mcast_querier 0 "
+                                  "mcast_query_interval 200 mcast_query_response_interval 100 "
+                                  "mcast_startup_query_interval 50 && ip link set br0 up")
         for k in range(1, self.hosts + 1):
             self.add_host(k)
+        if self.snooping:
+            self._sh(self.switch, "ip link set br0 type bridge mcast_querier 1")
 
     def add_host(self, k):
         """Makes host k and plugs it into the bridge."""
@@ -116,6 +129,9 @@ class Lan:
         _ip("link", "add", "eth0", "netns", ns, "type", "veth", "peer", "name", f"ws{k}",
             "netns", self.switch)
         self._sh(self.switch, f"ip link set ws{k} master br0 && ip link set ws{k} up")
+        if self.snooping:
+            # a group no host on the port joined is not flooded there either
+            self._sh(self.switch, f"bridge link set dev ws{k} mcast_flood off")
         self._sh(ns, f"ip link set lo up && ip addr add {self.address(k)}/{PREFIX_LENGTH} "
                      f"dev eth0 && ip link set eth0 up")
 
@@ -146,9 +162,9 @@ class Lan:
                        capture_output=True, text=True)
 
 
-def require_lan(prefix, hosts, skip):
+def require_lan(prefix, hosts, skip, snooping=False):
     """A Lan made and entered, or skip(reason) when namespaces cannot be made here."""
-    lan = Lan(prefix, hosts)
+    lan = Lan(prefix, hosts, snooping)
     try:
         return lan.__enter__()
     except LanUnavailable as e:
