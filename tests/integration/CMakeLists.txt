@@ -47,3 +47,9 @@ foreach(case IN LISTS lan_cases)
   set_tests_properties(integration.lan_${case} PROPERTIES
     TIMEOUT 150 SKIP_RETURN_CODE 77 LABELS "integration;lan")
 endforeach()
+# Two routed subnets with pimd between them; skipped (77) where the kernel cannot route IPv4
+# multicast (CONFIG_IP_MROUTE off), as on the machines this project is built on
+add_test(NAME integration.routed
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/routed_test.py --disnode $<TARGET_FILE:disnode>)
+set_tests_properties(integration.routed PROPERTIES
+  TIMEOUT 150 SKIP_RETURN_CODE 77 LABELS "integration;lan")
