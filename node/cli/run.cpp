@@ -176,6 +176,7 @@ int run(const RunOptions& options) {
   }
   for (const std::string& warning : exercise.warnings) spdlog::warn("{}", warning);
   NodeOptions node_options = options.node;
+  node_options.listen_to_cells = !options.crowd;  // a crowd is heard, it does not listen
   if (options.render) {
     node_options.render = options.render_options;
     node_options.render->view = view;

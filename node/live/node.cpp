@@ -112,6 +112,7 @@ Node::Node(boost::asio::io_context& io, const config::Exercise& exercise,
     }
   }
   if (network_.area_of_interest) {
+    listen_to_cells_ = options.listen_to_cells;
     interest_.emplace(*network_.area_of_interest);
     sent_group_.assign(flight_.fleet().size(), std::nullopt);
   }
@@ -163,7 +164,7 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   // what the network brought since the last look, then the battle's frame: shots, missiles,
   // rounds arriving, collisions (frozen, nothing moves)
   place_own();
-  if (interest_ && unix_s >= next_interest_unix_s_) {
+  if (interest_ && listen_to_cells_ && unix_s >= next_interest_unix_s_) {
     next_interest_unix_s_ = unix_s + kInterestPeriodS;
     update_interest(unix_s);
   }

@@ -231,6 +231,7 @@ class Node : public SeatLink {
     std::size_t held_max = 0;
   } area_;
   double next_interest_unix_s_ = 0;
+  bool listen_to_cells_ = true;
   double start_unix_s_ = 0;
   double table_unix_s_ = 0;  // the time the remote entities' tracks are at: the last frame's
   bool started_ = false;

@@ -20,6 +20,9 @@ struct NodeOptions {
   std::optional<std::uint16_t> application;               // replaces [network] application
   std::optional<RenderOptions> render;                    // --render DIR and its settings
   bool wait_start = false;  // --wait-start: join frozen, fly on the first Start/Resume
+  // area of interest: join the groups of the cells around the aircraft (a crowd, heard and not
+  // listening, joins none)
+  bool listen_to_cells = true;
 };
 
 }  // namespace disnode::node

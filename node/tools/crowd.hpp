@@ -2,7 +2,9 @@
 // `disnode crowd`: a node whose aircraft are a crowd, for loading a battlefield from one machine.
 // The exercise's own aircraft give way to `count` scripted ones (the paper's autonomous flight:
 // level and climbing turns) of its first specification, spread at random over a square of the
-// tangent plane; the node then runs as `disnode run` does, an ordinary node on the wire.
+// tangent plane; the node then runs as `disnode run` does, an ordinary node on the wire, but for
+// listening: with an area of interest it joins no cell's group (it is heard, and needs to hear
+// nothing but simulation management, on the exercise's group).
 
 #include <cstddef>
 #include <cstdint>

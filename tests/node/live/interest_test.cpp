@@ -7,12 +7,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
 
 #include "node/live/node.hpp"
 #include "node/net/area_of_interest.hpp"
+#include "node/tools/crowd.hpp"
+#include "pdu/pdu.hpp"
 #include "tests/node/own_network.hpp"
 
 namespace disnode::node {
@@ -77,6 +80,59 @@ TEST(NodeAreaOfInterest, EachNodeHearsTheCellsAroundItsAircraftAndNoFurther) {
   const nlohmann::json b_summary = node_b.summary(t);
   EXPECT_GE(b_summary["send_reasons"]["cell change"].get<int>(), 1) << b_summary["send_reasons"];
   EXPECT_EQ(summary["send_reasons"]["cell change"], 0) << summary["send_reasons"];
+}
+
+// A node whose aircraft enters a crowd's cells (a reserve aircraft there, created) hears each of
+// the crowd's aircraft at its next PDU: within a heartbeat, plus the half second between the
+// judgements of interest, of the Create Entity.
+TEST(NodeAreaOfInterest, ANewlyEnteredCellsAircraftAreHeardWithinAHeartbeat) {
+  // the crowd: 20 aircraft in steady turns (heartbeats only) within 5 km of (0, 50 km)
+  config::Exercise crowd = exercise_at(3, 2, {0, 0, 0});
+  make_crowd(crowd, {.count = 20, .area_km = 10, .seed = 4});
+  for (config::AircraftSetup& a : crowd.aircraft) a.initial.position_ned_m.y() += 50000;
+  // node A: aircraft 1 at the origin, aircraft 4 held in reserve among the crowd
+  config::Exercise a = exercise_at(3, 1, {0, 0, 0});
+  a.aircraft[1].reserve = true;
+  a.aircraft[1].initial.position_ned_m = {0, 50000, -1500};
+  boost::asio::io_context io;
+  NodeOptions heard_only;
+  heard_only.listen_to_cells = false;  // as disnode crowd runs
+  Node node_a(io, a, {}), node_b(io, crowd, heard_only);
+  const auto crowd_heard = [&] {
+    std::size_t n = 0;
+    for (const dis::RemoteEntity& e : node_a.entities().entities()) n += e.id.site == 2 ? 1 : 0;
+    return n;
+  };
+  const auto fly = [&](double& t, double until_s, auto&& done) {
+    for (; t < until_s && !done(); t += kInterestStepS) {
+      node_b.frame(t);
+      node_a.transport().wait_readable(std::chrono::milliseconds(1));
+      node_a.frame(t);
+    }
+  };
+  double t = kInterestStartUnixS;
+  fly(t, kInterestStartUnixS + 6.2, [] { return false; });
+  ASSERT_EQ(crowd_heard(), 0u);  // its cells are 50 km off
+
+  // the Create Entity, from a manager's socket
+  TransportSettings manager;
+  manager.group = a.network.transport.group;
+  manager.port = a.network.transport.port;
+  Transport sender(manager);
+  const pdu::CreateEntity create{.originating_id = pdu::simulation_address(1, 65533),
+                                 .receiving_id = {1, 1, 4},
+                                 .request_id = 1};
+  std::vector<std::byte> bytes(pdu::encoded_size(pdu::Pdu(create)));
+  pdu::encode_pdu(create, bytes);
+  ASSERT_FALSE(sender.send(bytes));
+  const double asked_s = t;
+  fly(t, asked_s + 8, [&] { return crowd_heard() == 20; });
+  ASSERT_EQ(crowd_heard(), 20u);
+  EXPECT_EQ(node_b.summary(t)["area_of_interest"]["groups_joined"], 0);  // heard, not listening
+  EXPECT_TRUE(node_b.entities().entities().empty());
+  const double heard_after_s = t - asked_s;
+  EXPECT_LE(heard_after_s, a.network.send_policy.heartbeat_s + 0.5 + 2 * kInterestStepS);
+  std::printf("the crowd's 20 aircraft heard %.2f s after the create\n", heard_after_s);
 }
 
 TEST(NodeAreaOfInterest, OffByDefaultTheSummarySaysSo) {

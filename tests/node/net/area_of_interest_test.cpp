@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <vector>
@@ -147,6 +148,39 @@ TEST(Interest, AnAircraftWeavingAlongACellEdgeNeitherJoinsNorLeavesAgain) {
   }
   EXPECT_EQ(left, 0u);
   for (const std::uint32_t g : joined) EXPECT_EQ(joined.count(g), 1u) << g;
+}
+
+// An aircraft crossing the world at 250 m/s, judged every 0.5 s as the node does: flying due
+// north it enters a new row of cells every 40 s (10 km) and leaves one behind, five groups each
+// way with the defaults (the rows 2 cells away are 5 wide at the radius, the corners falling
+// out): 7.5 joins and 7.5 leaves a minute. In any other direction about the same: the disc of
+// interest sweeps the same area a minute whichever way it goes.
+TEST(Interest, CrossingTheWorldAt250MetresASecondJoinsAndLeavesAtTheRateTheGeometryGives) {
+  const config::AreaOfInterest a = area(10000, 20000, 2000, 16);
+  const auto per_minute = [&](const Eigen::Vector3d& direction) {
+    Interest interest(a);
+    std::vector<std::uint32_t> join, leave;
+    std::size_t joins = 0, leaves = 0;
+    const double minutes = 20;
+    for (int k = 0; k <= minutes * 120; ++k) {
+      const std::vector<Eigen::Vector3d> at = {Eigen::Vector3d(5000, 5000, -1000) +
+                                               direction.normalized() * 250 * 0.5 * k};
+      interest.update(at, join, leave);
+      if (k > 0) {
+        joins += join.size();
+        leaves += leave.size();
+      }
+    }
+    return std::pair(static_cast<double>(joins) / minutes, static_cast<double>(leaves) / minutes);
+  };
+  const auto [north_joins, north_leaves] = per_minute({1, 0, 0});
+  EXPECT_NEAR(north_joins, 7.5, 0.5);
+  EXPECT_NEAR(north_leaves, 7.5, 0.5);
+  const auto [diagonal_joins, diagonal_leaves] = per_minute({1, 1, 0});
+  EXPECT_NEAR(diagonal_joins, north_joins, 0.15 * north_joins);
+  EXPECT_NEAR(diagonal_joins, diagonal_leaves, 0.5);
+  std::printf("joins/leaves a minute at 250 m/s: north %.2f/%.2f, north-east %.2f/%.2f\n",
+              north_joins, north_leaves, diagonal_joins, diagonal_leaves);
 }
 
 }  // namespace
