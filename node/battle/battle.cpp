@@ -591,22 +591,23 @@ void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> o
           self.attitude.conjugate() * (r * (self.radius_m / (self.radius_m + radius_m)));
       collide(i, self, other, contact, relative_velocity.norm(), unix_s, out, reports);
     };
+    // the 27 neighbouring cubes as 9 runs of the sorted grid: the three cubes above one another
+    // have consecutive keys (z is the key's low bits)
     const Eigen::Vector3i centre = cell_of(self.position_ned_m);
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const std::uint64_t key = key_of(centre + Eigen::Vector3i(dx, dy, dz));
-          auto it = std::lower_bound(grid_.begin(), grid_.end(), std::pair{key, std::uint32_t{0}});
-          for (; it != grid_.end() && it->first == key; ++it) {
-            const std::size_t k = it->second;
-            if (k < remote.size()) {
-              if (const auto placed = place(remote[k], dt_s)) {
-                touch(remote[k].id, placed->before_ned_m, placed->now_ned_m, placed->radius_m);
-              }
-            } else if (const std::size_t j = k - remote.size(); j != i) {
-              touch(own[j].id, aircraft_[j].previous_ned_m.value_or(own[j].position_ned_m),
-                    own[j].position_ned_m, own[j].radius_m);
+        const std::uint64_t first = key_of(centre + Eigen::Vector3i(dx, dy, -1));
+        const std::uint64_t last = key_of(centre + Eigen::Vector3i(dx, dy, 1));
+        auto it = std::lower_bound(grid_.begin(), grid_.end(), std::pair{first, std::uint32_t{0}});
+        for (; it != grid_.end() && it->first <= last; ++it) {
+          const std::size_t k = it->second;
+          if (k < remote.size()) {
+            if (const auto placed = place(remote[k], dt_s)) {
+              touch(remote[k].id, placed->before_ned_m, placed->now_ned_m, placed->radius_m);
             }
+          } else if (const std::size_t j = k - remote.size(); j != i) {
+            touch(own[j].id, aircraft_[j].previous_ned_m.value_or(own[j].position_ned_m),
+                  own[j].position_ned_m, own[j].radius_m);
           }
         }
       }
