@@ -531,7 +531,10 @@ void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> o
     fastest_own_mps = std::max(fastest_own_mps, o.velocity_ned_mps.norm());
     widest_m = std::max(widest_m, o.radius_m);
   }
-  const double cell_m = (fastest_own_mps + kFastestMps) * dt_s + 2 * widest_m;
+  // (an own aircraft faster than anything the test looks out for, a wreck the model flung off,
+  // would make one cube of the whole sky and every pair a candidate)
+  const double cell_m =
+      (std::min(fastest_own_mps, kFastestMps) + kFastestMps) * dt_s + 2 * widest_m;
   const auto cell_of = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d c = (p / cell_m).array().floor();
     return Eigen::Vector3i(static_cast<int>(c.x()), static_cast<int>(c.y()),
