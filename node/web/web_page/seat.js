@@ -136,6 +136,10 @@ async function pollSummary() {
       ["dropped", s.dropped], ["late frames", `${s.late_frames} of ${s.frames}`],
       ["skipped frames", s.frames_skipped],
       ["frames to this seat", s.web.frames_sent], ["frames dropped", s.web.frames_dropped],
+      // the area of interest, when the exercise has one: the cell groups held and their traffic
+      ...(s.area_of_interest ? [["cell groups held", `${s.area_of_interest.groups_joined} (at most ` +
+        `${s.area_of_interest.groups_joined_max}; ${s.area_of_interest.joins} joined, ` +
+        `${s.area_of_interest.leaves} left)`]] : []),
     ]);
     lastSummary = s;
   } catch (error) {
