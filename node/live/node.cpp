@@ -649,9 +649,9 @@ bool Node::send(std::size_t i, std::span<const std::byte> pdu, double unix_s) {
   // on either side see it go
   const std::uint32_t group = group_of(i);
   const std::optional<std::uint32_t> left = std::exchange(sent_group_[i], group);
-  bool sent = send_to(announcer_.pdu(i).entity_id, pdu, group, unix_s);
-  if (left && *left != group)
-    sent = send_to(announcer_.pdu(i).entity_id, pdu, *left, unix_s) && sent;
+  const pdu::EntityId& id = announcer_.pdu(i).entity_id;
+  bool sent = send(id, pdu, unix_s, group);
+  if (left && *left != group) sent = send(id, pdu, unix_s, *left) && sent;
   if (!sent) sent_group_[i] = left;  // judged again at the next frame
   return sent;
 }
@@ -659,19 +659,6 @@ bool Node::send(std::size_t i, std::span<const std::byte> pdu, double unix_s) {
 std::uint32_t Node::group_of(std::size_t i) const {
   const CellGroups& cells = interest_->cells();
   return cells.group_of(cells.cell_of(flight_.fleet().state(i).position_ned_m));
-}
-
-bool Node::send_to(const pdu::EntityId& id, std::span<const std::byte> pdu, std::uint32_t group,
-                   double unix_s) {
-  if (transport_.send_to(pdu, group)) {
-    ++counters_.send_errors;
-    if (logs_) logs_->event(unix_s, EventKind::send_error, id, pdu.size());
-    return false;
-  }
-  ++counters_.pdus_sent;
-  counters_.bytes_sent += pdu.size();
-  if (logs_) logs_->event(unix_s, EventKind::sent, id, pdu.size());
-  return true;
 }
 
 void Node::update_interest(double unix_s) {
@@ -716,8 +703,9 @@ void Node::update_interest(double unix_s) {
   }
 }
 
-bool Node::send(const pdu::EntityId& id, std::span<const std::byte> pdu, double unix_s) {
-  if (transport_.send(pdu)) {
+bool Node::send(const pdu::EntityId& id, std::span<const std::byte> pdu, double unix_s,
+                std::optional<std::uint32_t> group) {
+  if (group ? transport_.send_to(pdu, *group) : transport_.send(pdu)) {
     ++counters_.send_errors;
     if (logs_) logs_->event(unix_s, EventKind::send_error, id, pdu.size());
     return false;

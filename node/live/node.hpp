@@ -183,12 +183,11 @@ class Node : public SeatLink {
   void report(const battle::Report& r, double unix_s);
   // sends aircraft i's PDU; false (counted, logged) when the kernel refused it
   bool send(std::size_t i, std::span<const std::byte> pdu, double unix_s);
-  // sends a PDU about entity `about` (counted, logged)
-  bool send(const pdu::EntityId& about, std::span<const std::byte> pdu, double unix_s);
-  // area of interest: the same to one group; the group of aircraft i's cell now; the groups
-  // joined and left for the aircraft where they are
-  bool send_to(const pdu::EntityId& about, std::span<const std::byte> pdu, std::uint32_t group,
-               double unix_s);
+  // sends a PDU about entity `about` (counted, logged) to the exercise's group, or to `group`
+  bool send(const pdu::EntityId& about, std::span<const std::byte> pdu, double unix_s,
+            std::optional<std::uint32_t> group = std::nullopt);
+  // area of interest: the group of aircraft i's cell now; the groups joined and left for the
+  // aircraft where they are
   std::uint32_t group_of(std::size_t i) const;
   void update_interest(double unix_s);
   void note_left(const dis::RemoteEntity& e, double unix_s, const char* state);
