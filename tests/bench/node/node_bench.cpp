@@ -52,16 +52,17 @@ config::Exercise bench_exercise(int aircraft, const char* group, std::uint16_t p
   exercise.network.transport.port = port;
   exercise.network.site = 1;
   exercise.network.transport.receive_buffer_bytes = 64u << 20;
+  exercise.network.entity_limit = 200000;
   // remote entities stay for the whole run: no timeouts inside a benchmark
   exercise.network.send_policy.heartbeat_s = 1e6;
   return exercise;
 }
 
-// ESPDUs of `entities` remote aircraft (site 2) near the origin, all at one time.
+// ESPDUs of `entities` remote aircraft (sites 2, 3, ...: 60,000 a site) near the origin, all at
+// one time.
 std::vector<std::vector<std::byte>> remote_pdus(int entities, double unix_s) {
   std::vector<std::vector<std::byte>> out;
   pdu::EntityState pdu;
-  pdu.entity_id.site = 2;
   pdu.entity_id.application = 1;
   pdu.location_ecef_m = {-2707135.985, -4353750.737, 3781611.558};
   pdu.linear_velocity_ecef_mps = {100.0F, 50.0F, 0.0F};
@@ -69,7 +70,8 @@ std::vector<std::vector<std::byte>> remote_pdus(int entities, double unix_s) {
   pdu.dead_reckoning.angular_velocity_body_rps = {0.0F, 0.0F, 0.05F};
   pdu.header.timestamp = pdu::encode_timestamp(unix_s, pdu::TimeReference::absolute);
   for (int e = 0; e < entities; ++e) {
-    pdu.entity_id.entity = static_cast<std::uint16_t>(e + 1);
+    pdu.entity_id.site = static_cast<std::uint16_t>(2 + e / 60000);
+    pdu.entity_id.entity = static_cast<std::uint16_t>(1 + e % 60000);
     std::vector<std::byte> bytes(pdu::kEntityStateSize);
     pdu::encode_entity_state(pdu, bytes);
     out.push_back(std::move(bytes));
@@ -209,7 +211,11 @@ BENCHMARK(BM_Frame)->Args({1000, 10000})->Unit(benchmark::kMillisecond);
 void BM_SeatSnapshot(benchmark::State& state) {
   run_frames(state, "239.77.2.4", 23213, std::nullopt, Measure::seat_snapshots);
 }
-BENCHMARK(BM_SeatSnapshot)->Args({1, 10000})->Args({1000, 10000})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SeatSnapshot)
+    ->Args({1, 10000})
+    ->Args({1000, 10000})
+    ->Args({1, 100000})
+    ->Unit(benchmark::kMillisecond);
 
 // BM_Frame with --log: the rows of 1,000 local and 10,000 remote aircraft each frame go to
 // local.csv, remote.csv and events.csv in a temporary folder (about 1.5 MB a frame; at the
@@ -260,7 +266,8 @@ void BM_FrameWithMissiles(benchmark::State& state) {
   for (int e = 0; e < remote; ++e) {
     const Eigen::Vector3d at =
         plane.ecef_from_ned({4500.0 + 0.5 * e, 60.0 * (e % 50) - 200, -1000.0 - e % 7});
-    pdu.entity_id.entity = static_cast<std::uint16_t>(e + 1);
+    pdu.entity_id.site = static_cast<std::uint16_t>(2 + e / 60000);
+    pdu.entity_id.entity = static_cast<std::uint16_t>(1 + e % 60000);
     pdu.location_ecef_m = dis::to_wire_f64(at);
     std::vector<std::byte> bytes(pdu::kEntityStateSize);
     pdu::encode_entity_state(pdu, bytes);
