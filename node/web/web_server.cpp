@@ -504,11 +504,24 @@ void WebServer::get(std::string_view target, std::function<void(WebAnswer)> done
     }
   }
   if (path == "/api/entities") {
+    // one page of the world: `limit` entities from the `offset`-th, every one by default
+    constexpr std::size_t kAll = std::numeric_limits<std::size_t>::max();
+    const std::optional<std::size_t> offset = count_in(query_of(target), "offset", 0, kAll);
+    const std::optional<std::size_t> limit = count_in(query_of(target), "limit", kAll, kAll);
+    if (!offset || !limit) {
+      ++counters_.bad_requests;
+      done({.status = 400, .body = "offset, limit: counts\n"});
+      return;
+    }
     // the world's snapshot here; its JSON on the serialising thread
     prepare(
-        [w = world(), &plane = node_.plane()] {
+        [w = world(), &plane = node_.plane(), first = *offset, count = *limit] {
+          std::vector<std::size_t> page = all_entities(*w);
+          page.erase(page.begin(),
+                     page.begin() + static_cast<std::ptrdiff_t>(std::min(first, page.size())));
+          page.resize(std::min(count, page.size()));
           return WebAnswer{.status = 200,
-                           .body = json_text(entities_json(*w, plane, all_entities(*w))),
+                           .body = json_text(entities_json(*w, plane, page)),
                            .type = "application/json"};
         },
         std::move(done));

@@ -517,7 +517,16 @@ def body(checks):
         origin = tomllib.load(f)["exercise"]["origin"]
     plane = harness.TangentPlane(origin["latitude_deg"], origin["longitude_deg"],
                                  origin["altitude_m"])
-    check_entities(checks, plane, get_json(WEB_PORT, "/api/entities"), peer_markings)
+    everyone = get_json(WEB_PORT, "/api/entities")
+    check_entities(checks, plane, everyone, peer_markings)
+    # a page of it: from the offset-th, at most limit; past the end, none; a bad count, 400
+    names = [e["marking"] for e in everyone]
+    pages = [[e["marking"] for e in get_json(WEB_PORT, f"/api/entities?offset={o}&limit={n}")]
+             for o, n in ((1, 1), (0, 2), (len(names), 5))]
+    checks.check(pages == [names[1:2], names[0:2], []]
+                 and http_get(WEB_PORT, "/api/entities?limit=x")[0] == 400,
+                 "/api/entities?offset=&limit= gives that page of the list; a bad count is 400",
+                 f"{pages} of {names}")
     live = get_json(WEB_PORT, "/api/summary")
 
     ws = WebSocket(WEB_PORT)
