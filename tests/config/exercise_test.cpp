@@ -169,7 +169,8 @@ cell_m = 5000.0
 radius_m = 7500.0
 margin_m = 500.0
 groups = "239.192.16.0/20"
-)")).network.area_of_interest;
+)"))
+                                .network.area_of_interest;
   EXPECT_EQ(a.cell_m, 5000);
   EXPECT_EQ(a.radius_m, 7500);
   EXPECT_EQ(a.margin_m, 500);
