@@ -140,19 +140,20 @@ void blend_over() {
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 }
 
-void* byte_offset(std::size_t offset) {
-  return reinterpret_cast<void*>(offset);
+// vertex attribute `index` of the bound array buffer: `components` floats at `offset` bytes into
+// each record of `stride` bytes
+void float_attribute(GLuint index, GLint components, GLsizei stride, std::size_t offset) {
+  glEnableVertexAttribArray(index);
+  glVertexAttribPointer(index, components, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offset));
 }
 
 // the vertex layout of OverlayVertex, bound to the current vertex array
 void overlay_attributes() {
   const auto stride = static_cast<GLsizei>(sizeof(OverlayVertex));
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(OverlayVertex, x)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(OverlayVertex, u)));
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, byte_offset(offsetof(OverlayVertex, r)));
+  float_attribute(0, 3, stride, offsetof(OverlayVertex, x));
+  float_attribute(1, 2, stride, offsetof(OverlayVertex, u));
+  float_attribute(2, 4, stride, offsetof(OverlayVertex, r));
 }
 
 // an atlas as a one-channel texture, mipmapped for the runway numbers seen from afar
@@ -231,28 +232,16 @@ struct ShapeBuffers {
                  static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(MeshVertex)),
                  mesh.vertices.data(), GL_STATIC_DRAW);
     const auto stride = static_cast<GLsizei>(sizeof(MeshVertex));
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
-                          byte_offset(offsetof(MeshVertex, position_body_m)));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                          byte_offset(offsetof(MeshVertex, normal_body)));
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride,
-                          byte_offset(offsetof(MeshVertex, paint)));
+    float_attribute(0, 3, stride, offsetof(MeshVertex, position_body_m));
+    float_attribute(1, 3, stride, offsetof(MeshVertex, normal_body));
+    float_attribute(2, 1, stride, offsetof(MeshVertex, paint));
 
     // per instance (divisor 1)
     glBindBuffer(GL_ARRAY_BUFFER, instances.get());
     const auto istride = static_cast<GLsizei>(sizeof(Instance));
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, istride,
-                          byte_offset(offsetof(Instance, attitude)));
-    glEnableVertexAttribArray(4);
-    glVertexAttribPointer(4, 3, GL_FLOAT, GL_FALSE, istride,
-                          byte_offset(offsetof(Instance, offset)));
-    glEnableVertexAttribArray(5);
-    glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, istride,
-                          byte_offset(offsetof(Instance, paint_scale)));
+    float_attribute(3, 4, istride, offsetof(Instance, attitude));
+    float_attribute(4, 3, istride, offsetof(Instance, offset));
+    float_attribute(5, 4, istride, offsetof(Instance, paint_scale));
     for (GLuint a = 3; a <= 5; ++a) glVertexAttribDivisor(a, 1);
     glBindVertexArray(0);
   }
@@ -267,18 +256,10 @@ struct SpriteBuffers {
     glBindVertexArray(vao.get());
     glBindBuffer(GL_ARRAY_BUFFER, vbo.get());
     const auto stride = static_cast<GLsizei>(sizeof(SpriteVertex));
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
-                          byte_offset(offsetof(SpriteVertex, offset)));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride,
-                          byte_offset(offsetof(SpriteVertex, corner)));
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride,
-                          byte_offset(offsetof(SpriteVertex, colour)));
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride,
-                          byte_offset(offsetof(SpriteVertex, radius_m)));
+    float_attribute(0, 3, stride, offsetof(SpriteVertex, offset));
+    float_attribute(1, 2, stride, offsetof(SpriteVertex, corner));
+    float_attribute(2, 4, stride, offsetof(SpriteVertex, colour));
+    float_attribute(3, 2, stride, offsetof(SpriteVertex, radius_m));
     glBindVertexArray(0);
   }
 };
@@ -353,8 +334,7 @@ struct Renderer::Gpu {
 
     glBindVertexArray(sky_vao.get());
     glBindBuffer(GL_ARRAY_BUFFER, sky_vbo.get());
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vector2f), nullptr);
+    float_attribute(0, 2, sizeof(Vector2f), 0);
     glBindVertexArray(0);
 
     if (s.msaa_samples > 1) make_msaa_target();
