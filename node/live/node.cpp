@@ -551,6 +551,20 @@ std::vector<std::size_t> Node::addressed(std::uint16_t entity, bool held) const 
   return found;
 }
 
+std::string Node::refusal_reason(std::uint16_t entity, bool create) const {
+  if (entity == pdu::kNoIdNumber && !create) {
+    return "a removal names the aircraft (entity 0 is the application)";
+  }
+  if (entity == pdu::kNoIdNumber || entity == pdu::kAllIdNumbers) {
+    return create ? "none of this node's aircraft is held (in reserve or removed)"
+                  : "none of this node's aircraft is in the exercise";
+  }
+  const std::string aircraft = "aircraft " + std::to_string(entity);
+  if (addressed(entity, !create).empty()) return "this node has no " + aircraft;
+  return create ? aircraft + " is in the exercise already"
+                : aircraft + " is not in the exercise (held in reserve, or removed already)";
+}
+
 template <class Request>
 pdu::ResponseFlag Node::create_or_remove(const Request& request, const std::string& from,
                                          double unix_s) {
@@ -558,23 +572,11 @@ pdu::ResponseFlag Node::create_or_remove(const Request& request, const std::stri
   const std::string asker = dis::application_text(request.originating_id);
   const std::vector<std::size_t> chosen = addressed(request.receiving_id.entity, create);
   if (chosen.empty()) {
-    const std::uint16_t entity = request.receiving_id.entity;
-    const std::vector<std::size_t> other = addressed(entity, !create);
-    const std::string why =
-        entity == pdu::kNoIdNumber && !create ? "a removal names the aircraft (entity 0 is the "
-                                                "application)"
-        : entity == pdu::kNoIdNumber || entity == pdu::kAllIdNumbers
-            ? std::string(create ? "none of this node's aircraft is held (in reserve or removed)"
-                                 : "none of this node's aircraft is in the exercise")
-        : other.empty() ? "this node has no aircraft " + std::to_string(entity)
-        : create        ? "aircraft " + std::to_string(entity) + " is in the exercise already"
-                        : "aircraft " + std::to_string(entity) +
-                       " is not in the exercise (held in reserve, or removed already)";
     if (refusal_log_.allow(unix_s)) {
       spdlog::warn(
           "{} entity {} from {} ({}): {}; unable to comply ({} more since the last report)",
-          create ? "create" : "remove", pdu::to_string(request.receiving_id), asker, from, why,
-          refusal_log_.held_back());
+          create ? "create" : "remove", pdu::to_string(request.receiving_id), asker, from,
+          refusal_reason(request.receiving_id.entity, create), refusal_log_.held_back());
     }
     return pdu::ResponseFlag::unable_to_comply;
   }

@@ -164,6 +164,8 @@ class Node : public SeatLink {
   // receiving ID's entity number: that one; every one for 0xFFFF; for a create, 0 (the
   // application itself) names the first held in the file's order
   std::vector<std::size_t> addressed(std::uint16_t entity, bool held) const;
+  // why a Create (create) or Remove Entity naming `entity` found no aircraft to act on
+  std::string refusal_reason(std::uint16_t entity, bool create) const;
   void freeze(pdu::FrozenBehavior behavior, double unix_s);
   void resume(double unix_s);
   // the announcer's PDUs and the views marked frozen, or no longer
