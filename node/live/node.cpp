@@ -586,12 +586,12 @@ pdu::ResponseFlag Node::create_or_remove(const Request& request, const std::stri
       flight_.restart(i);
       announcer_.restart(i);
       battle_.restore(i);
-      ++freeze_.created;
+      ++counters_.entities_created;
     } else {
       // its last word: deactivated, where it is
       send(i, announcer_.deactivate(i, dis::ecef_truth(snapshots_[i], plane_, unix_s)), unix_s);
       flight_.fleet().hold(i);
-      ++freeze_.removed;
+      ++counters_.entities_removed;
     }
     place_own(i);
     spdlog::info("aircraft {} \"{}\" {} by {} ({})", id.entity,
@@ -863,8 +863,8 @@ Json Node::summary(double unix_s, HistoryRange range) const {
       {"frozen", freeze_.frozen},
       {"freezes", freeze_.freezes},
       {"frozen_s", freeze_.frozen_s + frozen_now_s},
-      {"entities_created", freeze_.created},
-      {"entities_removed", freeze_.removed},
+      {"entities_created", counters_.entities_created},
+      {"entities_removed", counters_.entities_removed},
       {"ended_by", freeze_.stopped_by ? json(*freeze_.stopped_by) : json(nullptr)}};
   // area of interest: the cell groups held, now and at most, and their comings and goings
   summary["area_of_interest"] = nullptr;

@@ -60,6 +60,7 @@ struct NodeCounters {
   std::uint64_t acknowledgements_sent = 0;
   std::uint64_t updates_ignored_frozen = 0;  // ESPDUs (and interactions) not processed frozen
   std::uint64_t interactions_received = 0;   // Fire, Detonation and Collision PDUs of others
+  std::uint64_t entities_created = 0, entities_removed = 0;  // local aircraft, by request
 };
 
 // Whether and how the node is frozen by simulation management (Stop/Freeze, Start/Resume).
@@ -69,7 +70,6 @@ struct FreezeState {
   double since_unix_s = 0;                                   // when the freeze began
   double frozen_s = 0;  // time spent frozen, the freezes before this one
   std::uint64_t freezes = 0;
-  std::uint64_t created = 0, removed = 0;  // local aircraft put in and taken out by request
   // a Stop/Freeze with reason termination ends the run: its reason and who sent it
   std::optional<std::string> stopped_by;
 };
