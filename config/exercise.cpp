@@ -634,6 +634,17 @@ void read_sweep(TableReader& table, Context& context) {
   axis("jitter_ms", within(0, 60000), s.jitter_ms, 0.0);
   axis("duplicate", within(0, 1), s.duplicate, 0.0);
   axis("reorder", within(0, 1), s.reorder, 0.0);
+  // area of interest: [network.area_of_interest]'s cells and radius unless given (0: off)
+  const std::optional<AreaOfInterest>& area = context.exercise.network.area_of_interest;
+  axis("aoi_cell_m", off_or_positive, s.aoi_cell_m, area ? area->cell_m : 0.0);
+  axis("aoi_radius_m", off_or_positive, s.aoi_radius_m, area.value_or(AreaOfInterest{}).radius_m);
+  if (auto crowd = table.table("crowd")) {
+    Crowd& c = s.crowd.emplace();
+    c.count = static_cast<std::size_t>(crowd->integer("count", 1, kMaxCrowd).value_or(c.count));
+    c.area_km = crowd->number("area_km", within(0.001, 20000)).value_or(c.area_km);
+    c.seed = static_cast<std::uint64_t>(crowd->integer("seed", 0, kUnbounded).value_or(1));
+    crowd->finish();
+  }
   context.exercise.sweep = std::move(s);
 }
 

@@ -3,12 +3,25 @@
 // network-load experiment. Each axis holds one value or a list; the grid of configurations is
 // the product of the lists. docs/network-load.md lists every key.
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "dynamics/dead_reckoning.hpp"
 
 namespace disnode::config {
+
+// The most aircraft of a sweep's crowd.
+inline constexpr long long kMaxCrowd = 1'000'000;
+
+// A crowd of scripted aircraft spread at random over a square of the tangent plane (`disnode
+// crowd`, and a sweep's [sweep.crowd]): the same settings, the same crowd.
+struct Crowd {
+  std::size_t count = 1000;  // aircraft
+  double area_km = 100;      // the side of the square, centred on the origin
+  std::uint64_t seed = 1;
+};
 
 // Every key of [sweep]. Absent thresholds take the [network] table's value; a 0 switches the
 // rule off, as in [network].
@@ -30,6 +43,11 @@ struct SweepAxes {
   std::vector<double> jitter_ms{0.0};   // extra delay, uniform in [0, jitter)
   std::vector<double> duplicate{0.0};   // fraction delivered twice, 0..1
   std::vector<double> reorder{0.0};     // fraction delivered behind the next PDU, 0..1
+  // area of interest: cell side (0: off, one group for everything) and radius; margin and
+  // groups from [network.area_of_interest] (or its defaults)
+  std::vector<double> aoi_cell_m{0.0};
+  std::vector<double> aoi_radius_m{20000.0};
+  std::optional<Crowd> crowd;  // [sweep.crowd]: senders beside the file's aircraft
 };
 
 }  // namespace disnode::config

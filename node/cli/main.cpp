@@ -350,7 +350,7 @@ void add_crowd(CLI::App& app, RunOptions& o) {
             "disnode crowd config/exercises/node_b.toml --count 2000 --seed 2 --application 7"});
   add_file_argument(crowd, "exercise", o.exercise,
                     "Exercise file (.toml): its [network] and its first specification");
-  CrowdOptions& c = o.crowd.emplace();
+  config::Crowd& c = o.crowd.emplace();
   crowd->add_option("--count", c.count, "Aircraft in the crowd")
       ->option_text("N")
       ->capture_default_str()

@@ -27,7 +27,7 @@ struct RunOptions {
   std::optional<std::string> web_token;
   std::optional<std::filesystem::path> web_token_file;
   std::vector<std::string> web_hosts, web_origins;
-  std::optional<CrowdOptions> crowd;  // `disnode crowd`: the exercise's aircraft become a crowd
+  std::optional<config::Crowd> crowd;  // `disnode crowd`: the exercise's aircraft become a crowd
 };
 
 // Runs the node; returns the process exit status. Throws on bad input (see main.cpp). Without

@@ -110,15 +110,23 @@ void LocalFlight::set_live_controls(std::size_t i, std::optional<dyn::Controls> 
   live_controls_[i] = controls;
 }
 
+pdu::EntityId aircraft_entity_id(const config::NetworkSettings& network, int id) {
+  const int past = (id - 1) / pdu::kMaxIdNumber;  // 0 for every id of an exercise file
+  return {network.site, static_cast<std::uint16_t>(network.application + past),
+          static_cast<std::uint16_t>(id - past * pdu::kMaxIdNumber)};
+}
+
+int aircraft_id(const config::NetworkSettings& network, const pdu::EntityId& entity) {
+  return (entity.application - network.application) * pdu::kMaxIdNumber + entity.entity;
+}
+
 dis::Announcer make_announcer(const LocalFlight& flight, const config::NetworkSettings& network,
                               pdu::TimeReference time_reference,
                               std::optional<dyn::DrAlgorithm> algorithm) {
   std::vector<dis::LocalEntity> entities;
   for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
     const config::AircraftSetup& setup = flight.setup(i);
-    // the exercise parser keeps ids inside the entity numbers of DIS
-    entities.push_back({.entity_id = {network.site, network.application,
-                                      static_cast<std::uint16_t>(setup.initial.id)},
+    entities.push_back({.entity_id = aircraft_entity_id(network, setup.initial.id),
                         .entity_type = setup.entity_type,
                         .force_id = setup.force_id,
                         .marking = setup.marking,

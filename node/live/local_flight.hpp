@@ -143,8 +143,15 @@ class LocalFlight {
   std::vector<std::size_t> new_contacts_;
 };
 
-// The announcer of a flight's aircraft, with the [network] table's identity, version and send
-// policy: each aircraft's own DR algorithm unless `algorithm` names one for all.
+// The DIS entity id of the aircraft with this id, of a node with this [network]: its site and
+// application, the id as the entity number. An id past the entity numbers (a sweep's crowd, over
+// 65533) goes on in the applications after [network]'s: 65534 is application + 1, entity 1.
+pdu::EntityId aircraft_entity_id(const config::NetworkSettings& network, int id);
+// The id of the aircraft of that DIS entity id (its inverse).
+int aircraft_id(const config::NetworkSettings& network, const pdu::EntityId& entity);
+
+// The announcer of a flight's aircraft, with the [network] table's identity (aircraft_entity_id),
+// version and send policy: each aircraft's own DR algorithm unless `algorithm` names one for all.
 dis::Announcer make_announcer(const LocalFlight& flight, const config::NetworkSettings& network,
                               pdu::TimeReference time_reference,
                               std::optional<dyn::DrAlgorithm> algorithm = std::nullopt);

@@ -39,10 +39,6 @@ config::NetworkSettings with_overrides(config::NetworkSettings n, const NodeOpti
   return n;
 }
 
-// How often the groups of the area of interest are judged again (s of UNIX time): an aircraft
-// at 250 m/s moves 125 m meanwhile, against a margin of kilometres.
-constexpr double kInterestPeriodS = 0.5;
-
 // the statistics of both sample sets together
 dis::DrErrorStats combined(dis::DrErrorStats a, const dis::DrErrorStats& b) {
   a.samples += b.samples;

@@ -1,6 +1,5 @@
 #include "node/live/run_logs.hpp"
 
-#include <boost/asio/ip/address_v4.hpp>
 #include <exception>
 #include <system_error>
 
@@ -9,6 +8,7 @@
 #include "node/io/csv_writer.hpp"
 #include "node/io/usage_error.hpp"
 #include "node/live/local_flight.hpp"
+#include "node/net/area_of_interest.hpp"
 
 namespace disnode::node {
 
@@ -127,7 +127,7 @@ class RunLogs::Files {
       events_.field(static_cast<long long>(row.bytes));
       events_.field(id_text(row.event));
       events_.field(id_text(row.other));
-      events_.field(row.group != 0 ? boost::asio::ip::address_v4(row.group).to_string() : "");
+      events_.field(row.group != 0 ? group_text(row.group) : "");
       events_.end_row();
       ++counts.written[kEvents];
     }

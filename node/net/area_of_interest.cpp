@@ -21,6 +21,11 @@ void sort_unique(std::vector<std::uint32_t>& groups) {
 
 }  // namespace
 
+std::string group_text(std::uint32_t group) {
+  return std::to_string(group >> 24) + '.' + std::to_string((group >> 16) & 0xFF) + '.' +
+         std::to_string((group >> 8) & 0xFF) + '.' + std::to_string(group & 0xFF);
+}
+
 CellGroups::CellGroups(const config::AreaOfInterest& area) : area_(area) {
   // the block's address bits split between north (the extra one, if odd) and east
   const int bits = 32 - area.prefix_length;

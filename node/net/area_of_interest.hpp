@@ -9,17 +9,25 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "config/exercise.hpp"
 
 namespace disnode::node {
 
+// How often a node judges the groups of its area of interest again, s: an aircraft at 250 m/s
+// moves 125 m meanwhile, against a margin of kilometres.
+inline constexpr double kInterestPeriodS = 0.5;
+
 // A cell: floor(x_n / cell_m), floor(y_e / cell_m).
 struct Cell {
   std::int64_t north = 0, east = 0;
   bool operator==(const Cell&) const = default;
 };
+
+// A group's dotted form, "239.2.0.17" (host order in).
+std::string group_text(std::uint32_t group);
 
 class CellGroups {
  public:

@@ -20,11 +20,13 @@
 #include "node/io/child_process.hpp"
 #include "node/io/csv_writer.hpp"
 #include "node/io/usage_error.hpp"
+#include "node/live/local_flight.hpp"
 #include "node/sweep/sweep_engine.hpp"
 #include "node/sweep/sweep_files.hpp"
 #include "node/sweep/sweep_live.hpp"
 #include "node/sweep/sweep_merge.hpp"
 #include "node/sweep/sweep_report.py.hpp"  // generated from node/sweep_report.py
+#include "node/tools/crowd.hpp"
 #include "node/tools/fly.hpp"
 
 namespace disnode::node {
@@ -48,6 +50,9 @@ struct ConfigurationResult {
   std::vector<BusiestSecond> busiest;  // of each aircraft, then of all together
   std::uint64_t frames = 0;            // frames run
   std::vector<SendEvent> timeline;
+  std::vector<ListenerLoad> listeners;                                 // each receiving node's
+  std::map<std::pair<std::int64_t, std::int64_t>, CellTraffic> cells;  // area of interest
+  std::optional<CellGroups> cell_groups;
 };
 
 // The progress bar on stderr: configurations done, aircraft-seconds per second, time left.
@@ -90,10 +95,11 @@ class ProgressBar {
 
 // the scenario and its [sweep] table; ParseError for a grid too large or too long
 struct Scenario {
-  config::Exercise exercise;
+  config::Exercise exercise;  // the file's aircraft, then its crowd's
   config::SweepAxes axes;
   std::size_t grid = 0;
-  std::string hash;  // scenario_hash of the file
+  std::string hash;           // scenario_hash of the file
+  std::size_t listeners = 0;  // the file's own aircraft: the receiving nodes
 };
 
 // The bounds of `disnode fly` on each configuration (kMaxDurationS, kMaxFlyFrames) and a bound
@@ -163,6 +169,19 @@ Scenario load_scenario(const SweepOptions& options) {
   if (s.exercise.aircraft.empty()) {
     throw config::ParseError({options.scenario, 0}, "expected at least one aircraft");
   }
+  s.listeners = s.exercise.aircraft.size();
+  if (s.axes.crowd) {
+    append_crowd(s.exercise, *s.axes.crowd);
+    // past 65533 aircraft, the crowd's go on in the next applications (aircraft_entity_id)
+    const pdu::EntityId last =
+        aircraft_entity_id(s.exercise.network, s.exercise.aircraft.back().initial.id);
+    if (last.application < s.exercise.network.application || last.application > pdu::kMaxIdNumber) {
+      throw config::ParseError({options.scenario, s.axes.line},
+                               "sweep.crowd.count: the aircraft need applications " +
+                                   std::to_string(s.exercise.network.application) +
+                                   " and on, past 65533; a lower [network] application");
+    }
+  }
   s.grid = grid_size(s.axes);
   if (s.grid > kMaxConfigurationsUnforced && !options.force) {
     throw config::ParseError(
@@ -206,16 +225,17 @@ std::vector<ConfigurationResult> run_grid(const Scenario& s, IndexRange range, s
         try {
           if (!runs[j]) {
             runs[j].emplace(truth, s.exercise.network, configuration_at(s.axes, range.begin + j),
-                            s.axes.seed, s.axes.heartbeat_stagger);
+                            s.axes.seed, s.axes.heartbeat_stagger, s.listeners);
           }
           runs[j]->run(block);
           if (last) {
+            runs[j]->finish();
             const std::span<const AircraftLoad> loads = runs[j]->loads();
-            results[j] = {runs[j]->configuration(),
-                          {loads.begin(), loads.end()},
-                          runs[j]->busiest_seconds(),
-                          runs[j]->frames(),
-                          runs[j]->timeline()};
+            const ListenerLoads& heard = runs[j]->listeners();
+            results[j] = {runs[j]->configuration(),   {loads.begin(), loads.end()},
+                          runs[j]->busiest_seconds(), runs[j]->frames(),
+                          runs[j]->timeline(),        {heard.loads().begin(), heard.loads().end()},
+                          heard.cells_traffic(),      heard.cells()};
             runs[j].reset();
             ++configurations_done;
           }
@@ -262,6 +282,8 @@ void configuration_fields(CsvWriter& csv, const Configuration& c, const char* al
   csv.field(c.jitter_ms);
   csv.field(c.network.duplicate);
   csv.field(c.network.reorder);
+  csv.field(c.aoi_cell_m);
+  csv.field(c.aoi_radius_m);
 }
 
 // What a row reports from `pdus` on: sends, their busiest second, and the receiver's error over
@@ -294,7 +316,39 @@ void write_results(PartialFiles& files, const Scenario& s,
                    const std::vector<ConfigurationResult>& results) {
   CsvWriter csv(files.path("results.csv"), kResultsHeader);
   CsvWriter timeline(files.path("timeline.csv"), kTimelineHeader);
+  CsvWriter receivers(files.path("receivers.csv"), kReceiversHeader);
+  CsvWriter cells(files.path("cells.csv"), kCellsHeader);
+  const double duration_s = s.axes.duration_s;
   for (const ConfigurationResult& r : results) {
+    // what each receiving node hears, and each cell carries
+    for (std::size_t n = 0; n < r.listeners.size(); ++n) {
+      const ListenerLoad& heard = r.listeners[n];
+      receivers.field(static_cast<long long>(r.configuration.index));
+      receivers.field(s.exercise.aircraft[n].initial.id);
+      receivers.field_text(s.exercise.aircraft[n].marking);
+      receivers.field(static_cast<double>(heard.pdus) / duration_s);
+      receivers.field(static_cast<double>(heard.frame_bytes) / duration_s);
+      if (heard.others_pdus > 0) {
+        receivers.field(static_cast<double>(heard.pdus) / static_cast<double>(heard.others_pdus));
+      } else {
+        receivers.field("");
+      }
+      receivers.field(heard.periods > 0 ? static_cast<double>(heard.groups_sum) /
+                                              static_cast<double>(heard.periods)
+                                        : 0.0);
+      receivers.field(static_cast<long long>(heard.groups_max));
+      receivers.end_row();
+    }
+    for (const auto& [cell, traffic] : r.cells) {
+      cells.field(static_cast<long long>(r.configuration.index));
+      cells.field(static_cast<long long>(cell.first));
+      cells.field(static_cast<long long>(cell.second));
+      cells.field(group_text(r.cell_groups->group_of({cell.first, cell.second})));
+      cells.field(static_cast<double>(traffic.pdus) / duration_s);
+      cells.field(static_cast<double>(traffic.frame_bytes) / duration_s);
+      cells.end_row();
+    }
+
     // one row per aircraft
     const auto frames = static_cast<double>(r.frames);
     RowLoad all;
@@ -340,6 +394,8 @@ void write_results(PartialFiles& files, const Scenario& s,
   }
   csv.flush();
   timeline.flush();
+  receivers.flush();
+  cells.flush();
 }
 
 // sweep.json: what the directory holds, for the report and for --merge
@@ -360,6 +416,8 @@ nlohmann::ordered_json manifest(const SweepOptions& options, const Scenario& s, 
   axes["jitter_ms"] = a.jitter_ms;
   axes["duplicate"] = a.duplicate;
   axes["reorder"] = a.reorder;
+  axes["aoi_cell_m"] = a.aoi_cell_m;
+  axes["aoi_radius_m"] = a.aoi_radius_m;
 
   nlohmann::ordered_json m;
   m["scenario"] = options.scenario.string();
@@ -370,6 +428,11 @@ nlohmann::ordered_json manifest(const SweepOptions& options, const Scenario& s, 
   m["seed"] = a.seed;
   m["heartbeat_stagger"] = a.heartbeat_stagger;
   m["aircraft"] = s.exercise.aircraft.size();
+  m["listeners"] = s.listeners;
+  m["crowd"] = a.crowd ? nlohmann::ordered_json{{"count", a.crowd->count},
+                                                {"area_km", a.crowd->area_km},
+                                                {"seed", a.crowd->seed}}
+                       : nlohmann::ordered_json(nullptr);
   m["configurations"] = s.grid;
   m["axes"] = axes;
   m["first"] = range.begin;

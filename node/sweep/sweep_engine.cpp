@@ -33,6 +33,7 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
   block.time_s.resize(frames);
   block.pose.resize(frames * fleet.size());
   block.motion.resize(frames * fleet.size());
+  block.position_ned_m.resize(frames * fleet.size());
   for (std::size_t k = 0; k < frames; ++k, ++next_frame_) {
     // as `disnode fly`: frame 0 is the initial state; controls, then the state, then a step
     const double t_s = static_cast<double>(next_frame_) * frame_step_s_;
@@ -48,6 +49,7 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
       block.pose[j] = {truth.location_ecef_m, truth.orientation};
       block.motion[j] = {truth.velocity_ecef_mps, truth.acceleration_ecef_mps2,
                          truth.body_rates_rps};
+      block.position_ned_m[j] = fleet.snapshot(i).position_ned_m;
     }
   }
 }
@@ -64,14 +66,16 @@ dyn::EntityTruth TruthBlock::at(std::size_t frame, std::size_t i) const {
 
 ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::NetworkSettings& network,
                                    const Configuration& configuration, std::uint64_t seed,
-                                   bool heartbeat_stagger)
+                                   bool heartbeat_stagger, std::size_t listeners)
     : configuration_(configuration),
+      network_(network),
       frame_step_s_(truth.frame_step_s()),
       window_frames_(static_cast<long>(std::ceil(1.0 / truth.frame_step_s() - 1e-9))),
       announcer_(make_announcer(truth.flight(), with_policy(network, configuration.policy),
                                 pdu::TimeReference::absolute, configuration.algorithm)),
       receiver_(dis::EntityTableSettings{.entity_limit = truth.flight().fleet().size(),
-                                         .frame_step_s = truth.frame_step_s()}) {
+                                         .frame_step_s = truth.frame_step_s()}),
+      listeners_(listeners, area_of_interest(configuration, network)) {
   const LocalFlight& flight = truth.flight();
   for (std::size_t i = 0; i < flight.fleet().size(); ++i) {
     const auto entity = static_cast<std::uint32_t>(flight.setup(i).initial.id);
@@ -86,6 +90,7 @@ ConfigurationRun::ConfigurationRun(const TruthFlight& truth, const config::Netwo
           i, configuration.policy.heartbeat_s * static_cast<double>(i) / n);
     }
   }
+  if (listeners_.cells()) sent_cell_.assign(links_.size(), std::nullopt);
   link_busy_.assign(links_.size(), 0);
   sending_.reserve(links_.size());
   terms_.reserve(links_.size());
@@ -105,22 +110,42 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   // reads, is fetched while the others are judged
   const std::size_t first = k * block.aircraft;
   const std::span<const TruthPose> poses(&block.pose[first], block.aircraft);
+  const std::span<const Eigen::Vector3d> positions(&block.position_ned_m[first], block.aircraft);
+  listeners_.frame(t_s, positions);
+  const std::optional<CellGroups>& cells = listeners_.cells();
+  // area of interest: whether aircraft i's group is another than its last send's, and its cell
+  const auto crossing = [&](std::size_t i, Cell& cell) {
+    cell = cells->cell_of(positions[i]);
+    return !sent_cell_[i] || cells->group_of(*sent_cell_[i]) != cells->group_of(cell);
+  };
+  Cell cell;
   sending_.clear();
   for (std::size_t i = 0; i < block.aircraft; ++i) {
     const TruthPose& pose = poses[i];
     const TruthMotion& motion = block.motion[first + i];
     if (announcer_.scheduler(i).due(t_s, pose.location_ecef_m, pose.orientation,
-                                    motion.body_rates_rps) != dyn::SendReason::none) {
+                                    motion.body_rates_rps) != dyn::SendReason::none ||
+        (cells && crossing(i, cell))) {
       __builtin_prefetch(&motion);  // both cache lines it may span
       __builtin_prefetch(reinterpret_cast<const char*>(&motion) + sizeof motion - 1);
       sending_.push_back(static_cast<std::uint32_t>(i));
     }
   }
   for (const std::uint32_t i : sending_) {
+    const bool crossed = cells && crossing(i, cell);
     dyn::SendReason reason{};
-    const std::span<const std::byte> pdu = announcer_.update(i, block.at(k, i), reason);
+    const std::span<const std::byte> pdu = announcer_.update(i, block.at(k, i), reason, crossed);
     AircraftLoad& load = loads_[i];
     const auto bytes = static_cast<std::uint16_t>(pdu.size() + kFrameOverheadBytes);
+    if (cells) {
+      // to its cell's group, and after a crossing to the group it left too
+      const std::optional<Cell> left =
+          crossed && sent_cell_[i] ? sent_cell_[i] : std::optional<Cell>{};
+      listeners_.sent(i, bytes, cell, left);
+      sent_cell_[i] = cell;
+    } else {
+      listeners_.sent(i, bytes, {});
+    }
     ++load.pdus;
     load.frame_bytes += bytes;
     timeline_.push_back({t_s, i, reason, bytes});
@@ -146,7 +171,7 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   term_aircraft_.clear();
   receiver_.visit_and_advance(
       [&](const dis::RemoteEntity& e) {
-        const std::uint32_t i = aircraft_of_entity_[e.id.entity];
+        const std::uint32_t i = aircraft_of_entity_[aircraft_id(network_, e.id)];
         const TruthPose& truth = poses[i];
         const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
         terms_.push_back({(e.track.location_ecef_m() - truth.location_ecef_m).squaredNorm(),

@@ -3,7 +3,8 @@
 // send policy, so it is flown once (TruthFlight) into blocks of frames that every configuration
 // then reads (ConfigurationRun): the node's send policy and encoder (Announcer), a simulated
 // network per aircraft (SimulatedLink), the decoder and the receiver's dead reckoning
-// (EntityTable), with the error measured every frame against the truth.
+// (EntityTable), with the error measured every frame against the truth, and what each receiving
+// node would hear (ListenerLoads).
 
 #include <cstddef>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include "dynamics/dr_error_pair.hpp"
 #include "dynamics/send_policy.hpp"
 #include "node/live/local_flight.hpp"
+#include "node/sweep/listener_loads.hpp"
 #include "node/sweep/simulated_network.hpp"
 #include "node/sweep/sweep_grid.hpp"
 #include "pdu/entity_state.hpp"
@@ -43,7 +45,8 @@ struct TruthMotion {
 // arrays indexed [frame * aircraft + i]: the poses, apart from the rest.
 struct TruthBlock {
   // bytes one aircraft-frame takes
-  static constexpr std::size_t kBytesPerAircraftFrame = sizeof(TruthPose) + sizeof(TruthMotion);
+  static constexpr std::size_t kBytesPerAircraftFrame =
+      sizeof(TruthPose) + sizeof(TruthMotion) + sizeof(Eigen::Vector3d);
 
   long first_frame = 0;
   std::size_t frames = 0;
@@ -51,6 +54,7 @@ struct TruthBlock {
   std::vector<double> time_s;  // [frame]
   std::vector<TruthPose> pose;
   std::vector<TruthMotion> motion;
+  std::vector<Eigen::Vector3d> position_ned_m;  // on the exercise's tangent plane (the cells')
 
   // Aircraft i's whole truth at a frame of the block.
   dyn::EntityTruth at(std::size_t frame, std::size_t i) const;
@@ -103,13 +107,17 @@ class ConfigurationRun {
  public:
   // The flight's aircraft under this configuration (the exercise's [network] identity and DIS
   // version); the link of each aircraft is seeded from (seed, configuration, entity). With
-  // heartbeat_stagger, aircraft i of n sends its first heartbeat heartbeat_s i / n early.
+  // heartbeat_stagger, aircraft i of n sends its first heartbeat heartbeat_s i / n early. The
+  // first `listeners` aircraft are receiving nodes (ListenerLoads); with an area of interest
+  // an aircraft that crosses into another cell's group sends at once, as a node's does.
   ConfigurationRun(const TruthFlight& truth, const config::NetworkSettings& network,
                    const Configuration& configuration, std::uint64_t seed,
-                   bool heartbeat_stagger = false);
+                   bool heartbeat_stagger = false, std::size_t listeners = 0);
 
   // Every frame of the block, in order.
   void run(const TruthBlock& block);
+  // After the last block: the listeners' loads are whole.
+  void finish() { listeners_.finish(); }
 
   std::span<const AircraftLoad> loads() const { return loads_; }
   // The busiest second of each aircraft's sends and, last, of all of them together, from the
@@ -120,6 +128,7 @@ class ConfigurationRun {
   const std::vector<SendEvent>& timeline() const { return timeline_; }
   const SimulatedLink& link(std::size_t i) const { return links_[i]; }
   const Configuration& configuration() const { return configuration_; }
+  const ListenerLoads& listeners() const { return listeners_; }
 
  private:
   void frame(const TruthBlock& block, std::size_t k);
@@ -128,13 +137,16 @@ class ConfigurationRun {
   void add_errors();
 
   Configuration configuration_;
+  config::NetworkSettings network_;
   double frame_step_s_;
   long window_frames_;  // frames in one second
   dis::Announcer announcer_;
   std::vector<SimulatedLink> links_;
   std::vector<std::uint8_t> link_busy_;  // links_[i] may hold datagrams in flight
   dis::EntityTable receiver_;
-  std::vector<std::uint32_t> aircraft_of_entity_;  // DIS entity number -> aircraft index
+  std::vector<std::uint32_t> aircraft_of_entity_;  // aircraft id (aircraft_id) -> index
+  ListenerLoads listeners_;
+  std::vector<std::optional<Cell>> sent_cell_;  // area of interest: each aircraft's last send's
   std::vector<AircraftLoad> loads_;
   std::uint64_t frames_ = 0;
   std::vector<SendEvent> timeline_;

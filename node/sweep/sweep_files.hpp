@@ -12,12 +12,20 @@ namespace disnode::node {
 
 inline constexpr std::string_view kResultsHeader =
     "config,dr_algorithm,position_threshold_m,orientation_threshold_deg,rate_change_threshold_dps,"
-    "heartbeat_s,fixed_rate_hz,loss,latency_ms,jitter_ms,duplicate,reorder,entity,marking,pdus,"
-    "pdus_per_s,bytes_per_s,peak_pdus_per_s,peak_bytes_per_s,held_fraction,rms_position_error_m,"
-    "max_position_error_m,rms_orientation_error_deg,max_orientation_error_deg";
+    "heartbeat_s,fixed_rate_hz,loss,latency_ms,jitter_ms,duplicate,reorder,aoi_cell_m,"
+    "aoi_radius_m,entity,marking,pdus,pdus_per_s,bytes_per_s,peak_pdus_per_s,peak_bytes_per_s,"
+    "held_fraction,rms_position_error_m,max_position_error_m,rms_orientation_error_deg,"
+    "max_orientation_error_deg";
 // results.csv's column of the DIS entity number ("all" in a configuration's last row)
-inline constexpr std::size_t kResultsEntityColumn = 12;
+inline constexpr std::size_t kResultsEntityColumn = 14;
 inline constexpr std::string_view kTimelineHeader = "config,t,entity,reason";
+// receivers.csv: what each receiving node (each of the scenario's own aircraft) hears
+inline constexpr std::string_view kReceiversHeader =
+    "config,entity,marking,received_pdus_per_s,received_bytes_per_s,received_fraction,"
+    "groups_held_mean,groups_held_max";
+// cells.csv: each cell's traffic (area of interest)
+inline constexpr std::string_view kCellsHeader =
+    "config,cell_north,cell_east,group,pdus_per_s,bytes_per_s";
 
 // The largest sweep.json --merge reads, bytes.
 inline constexpr std::uintmax_t kMaxManifestBytes = 1u << 20;

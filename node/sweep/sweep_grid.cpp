@@ -25,7 +25,9 @@ std::vector<std::size_t> axis_sizes(const config::SweepAxes& a) {
           a.latency_ms.size(),
           a.jitter_ms.size(),
           a.duplicate.size(),
-          a.reorder.size()};
+          a.reorder.size(),
+          a.aoi_cell_m.size(),
+          a.aoi_radius_m.size()};
 }
 
 // the product of the sizes, saturating at SIZE_MAX
@@ -71,7 +73,18 @@ Configuration configuration_at(const config::SweepAxes& a, std::size_t index) {
   c.network.jitter_s = c.jitter_ms * kSecondsPerMs;
   c.network.duplicate = a.duplicate[digit[9]];
   c.network.reorder = a.reorder[digit[10]];
+  c.aoi_cell_m = a.aoi_cell_m[digit[11]];
+  c.aoi_radius_m = a.aoi_radius_m[digit[12]];
   return c;
+}
+
+std::optional<config::AreaOfInterest> area_of_interest(const Configuration& c,
+                                                       const config::NetworkSettings& network) {
+  if (c.aoi_cell_m <= 0) return std::nullopt;
+  config::AreaOfInterest area = network.area_of_interest.value_or(config::AreaOfInterest{});
+  area.cell_m = c.aoi_cell_m;
+  area.radius_m = c.aoi_radius_m;
+  return area;
 }
 
 Shard parse_shard(std::string_view text) {

@@ -57,6 +57,8 @@ constexpr ManifestKey kManifestKeys[] = {
     {"seed", [](const Json& v) { return v.is_number_unsigned(); }, "an integer >= 0"},
     {"heartbeat_stagger", [](const Json& v) { return v.is_boolean(); }, "true or false"},
     {"aircraft", [](const Json& v) { return v.is_number_unsigned() && v > 0; }, "an integer >= 1"},
+    {"listeners", [](const Json& v) { return v.is_number_unsigned() && v > 0; }, "an integer >= 1"},
+    {"crowd", [](const Json& v) { return v.is_null() || v.is_object(); }, "an object or null"},
     {"configurations", [](const Json& v) { return v.is_number_unsigned(); }, "an integer >= 0"},
     {"axes", [](const Json& v) { return v.is_object(); }, "an object"},
     {"first", [](const Json& v) { return v.is_number_unsigned(); }, "an integer >= 0"},
@@ -233,8 +235,9 @@ void join_results(const Part& part, std::size_t aircraft, JoinedFile& out) {
     csv.fail("expected nothing after configuration " + std::to_string(part.end - 1) + "'s rows");
 }
 
-// timeline.csv and live.csv: rows of the part's configurations in order; live.csv one per
-// configuration and aircraft
+// timeline.csv, receivers.csv, cells.csv and live.csv: rows of the part's configurations in
+// order; receivers.csv one per configuration and receiving node, live.csv one per configuration
+// and aircraft
 void join_rows(const Part& part, const std::string& name, std::string_view header,
                std::size_t rows_per_configuration, JoinedFile& out) {
   PartCsv csv(part.dir / name);
@@ -270,6 +273,19 @@ void write_merged(const std::vector<Part>& parts, const fs::path& out) {
     JoinedFile timeline(files.path("timeline.csv"), kTimelineHeader);
     for (const Part& p : parts) join_rows(p, "timeline.csv", kTimelineHeader, 0, timeline);
     timeline.close();
+  }
+  {
+    JoinedFile receivers(files.path("receivers.csv"), kReceiversHeader);
+    const auto listeners = first["listeners"].get<std::size_t>();
+    for (const Part& p : parts) {
+      join_rows(p, "receivers.csv", kReceiversHeader, listeners, receivers);
+    }
+    receivers.close();
+  }
+  {
+    JoinedFile cells(files.path("cells.csv"), kCellsHeader);
+    for (const Part& p : parts) join_rows(p, "cells.csv", kCellsHeader, 0, cells);
+    cells.close();
   }
   if (!first["live_s"].is_null()) {
     JoinedFile live(files.path("live.csv"), kLiveHeader);

@@ -26,7 +26,7 @@ except ImportError:
 
 AXES = ["dr_algorithm", "position_threshold_m", "orientation_threshold_deg",
         "rate_change_threshold_dps", "heartbeat_s", "fixed_rate_hz", "loss", "latency_ms",
-        "jitter_ms", "duplicate", "reorder"]
+        "jitter_ms", "duplicate", "reorder", "aoi_cell_m", "aoi_radius_m"]
 NUMERIC_AXES = AXES[1:]
 # send rules, where 0 switches the rule off
 RULE_AXES = ["position_threshold_m", "orientation_threshold_deg", "rate_change_threshold_dps",
@@ -64,7 +64,7 @@ def setting(axis, value):
     """How a label names one setting: `loss 0.2`, `position_threshold_m off`, `FPW`."""
     if axis == "dr_algorithm":
         return value
-    if axis in RULE_AXES and value == 0:
+    if (axis in RULE_AXES or axis == "aoi_cell_m") and value == 0:
         return f"{axis} off"
     return f"{axis} {fmt(value)}"
 
@@ -250,6 +250,66 @@ def non_dominated(rows, x, y):
         if not any((o[x] <= r[x] and o[y] <= r[y]) and (o[x] < r[x] or o[y] < r[y]) for o in rows):
             front.append(r)
     return front
+
+
+def receivers_section(md, rep, out, totals, shown):
+    """What each receiving node hears (receivers.csv), with a plot of every node's rate, and the
+    busiest cells of each configuration with an area of interest (cells.csv)."""
+    heard = defaultdict(list)
+    for r in read_csv(out / "receivers.csv"):
+        heard[int(r["config"])].append(r)
+    md.append("## What each receiving node hears")
+    md.append("")
+    md.append("Each of the scenario's own aircraft is one receiving node (a crowd's aircraft only "
+              "send). With an area of interest a node hears the PDUs sent to the groups it holds; "
+              "without, every PDU; never its own. `fraction`: of every other aircraft's PDUs. "
+              "Files: `receivers.csv`, `cells.csv`.")
+    md.append("")
+    md.append("| config | " + " | ".join(shown) + " | nodes | PDUs/s heard (mean) | max "
+              "| bytes/s heard (mean) | max | fraction (mean) | groups held (mean) | max |")
+    md.append("|" + "---|" * (len(shown) + 9))
+    fig, ax = figure()
+    for r in totals[:MAX_TABLE_ROWS]:
+        nodes = heard[r["config"]]
+        if not nodes:
+            continue
+        pdus = [float(n["received_pdus_per_s"]) for n in nodes]
+        frames = [float(n["received_bytes_per_s"]) for n in nodes]
+        fractions = [float(n["received_fraction"]) for n in nodes if n["received_fraction"]]
+        groups = [float(n["groups_held_mean"]) for n in nodes]
+        md.append(f"| {r['config']} | "
+                  + " | ".join(fmt(r[a]) if a != "dr_algorithm" else r[a] for a in shown)
+                  + f" | {len(nodes)} | {sum(pdus) / len(pdus):.4g} | {max(pdus):.4g} "
+                  f"| {sum(frames) / len(frames):.4g} | {max(frames):.4g} "
+                  f"| {sum(fractions) / len(fractions) if fractions else 0:.4g} "
+                  f"| {sum(groups) / len(groups):.3g} "
+                  f"| {max(int(n['groups_held_max']) for n in nodes)} |")
+        ax.scatter([r["config"]] * len(pdus), pdus, s=12, alpha=0.4, color="C0")
+        ax.plot([r["config"] - 0.3, r["config"] + 0.3], [sum(pdus) / len(pdus)] * 2, color="k")
+    md.append("")
+    ax.set_xlabel("configuration (see the table)")
+    ax.set_ylabel("PDUs/s a node hears")
+    ax.grid(True, alpha=0.3)
+    ax.set_ylim(bottom=0)
+    path = rep.save(fig, ax, "received", rep.title("PDUs per second each receiving node hears "
+                                                   "(a dot a node, the line their mean)"))
+    md += ["![PDUs per second each node hears](" + path + ")", ""]
+
+    cells = defaultdict(list)
+    for c in read_csv(out / "cells.csv"):
+        cells[int(c["config"])].append(c)
+    for r in [t for t in totals if cells[t["config"]]][:CHOSEN_TIMELINES]:
+        busiest = sorted(cells[r["config"]], key=lambda c: -float(c["pdus_per_s"]))
+        md.append(f"### Busiest cells of configuration {r['config']} "
+                  f"({describe(r, rep.varying) or 'the only one'}; {len(busiest)} cells carried "
+                  "traffic)")
+        md.append("")
+        md.append("| cell (north, east) | group | PDUs/s | bytes/s |")
+        md.append("|---|---|---|---|")
+        for c in busiest[:10]:
+            md.append(f"| {c['cell_north']}, {c['cell_east']} | {c['group']} "
+                      f"| {float(c['pdus_per_s']):.4g} | {float(c['bytes_per_s']):.4g} |")
+        md.append("")
 
 
 def main():
@@ -462,15 +522,18 @@ def main():
     md.append("| config | " + " | ".join(shown) + " | entity | marking | algorithm | PDUs | PDUs/s "
               "| held | RMS position error (m) | RMS orientation error (deg) |")
     md.append("|" + "---|" * (len(shown) + 9))
-    for r in per_aircraft:
-        if r["config"] in (ranked[0]["config"], ranked[-1]["config"]):
-            md.append(f"| {r['config']} | "
-                      + " | ".join(fmt(r[a]) if a != "dr_algorithm" else r[a] for a in shown)
-                      + f" | {r['entity']} | {r['marking']} | {r['dr_algorithm']} "
-                      f"| {r['pdus']} | {r['pdus_per_s']:.4g} | {r['held_fraction']:.4g} "
-                      f"| {cell(r['rms_position_error_m'], '.4g')} "
-                      f"| {cell(r['rms_orientation_error_deg'], '.4g')} |")
+    extremes = [r for r in per_aircraft if r["config"] in (ranked[0]["config"], ranked[-1]["config"])]
+    for r in extremes[:MAX_TABLE_ROWS]:
+        md.append(f"| {r['config']} | "
+                  + " | ".join(fmt(r[a]) if a != "dr_algorithm" else r[a] for a in shown)
+                  + f" | {r['entity']} | {r['marking']} | {r['dr_algorithm']} "
+                  f"| {r['pdus']} | {r['pdus_per_s']:.4g} | {r['held_fraction']:.4g} "
+                  f"| {cell(r['rms_position_error_m'], '.4g')} "
+                  f"| {cell(r['rms_orientation_error_deg'], '.4g')} |")
+    if len(extremes) > MAX_TABLE_ROWS:
+        md.append(f"\n({len(extremes) - MAX_TABLE_ROWS} more aircraft in results.csv)")
     md.append("")
+    receivers_section(md, rep, out, totals, shown)
 
     # live runs beside the simulation
     if manifest.get("live_s") is not None:

@@ -1,5 +1,6 @@
 #include "node/tools/crowd.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -9,24 +10,27 @@
 
 namespace disnode::node {
 
-void make_crowd(config::Exercise& exercise, const CrowdOptions& options) {
+void append_crowd(config::Exercise& exercise, const config::Crowd& crowd) {
   if (exercise.specifications.empty()) {
-    throw UsageError("disnode crowd: " + exercise.path.string() +
+    throw UsageError("crowd: " + exercise.path.string() +
                      " loads no aircraft specification to fly the crowd with");
   }
   const config::Specification& spec = exercise.specifications.front();
-  std::mt19937_64 random(options.seed);
+  std::mt19937_64 random(crowd.seed);
   const auto uniform = [&](double low, double high) {
     return std::uniform_real_distribution<double>(low, high)(random);
   };
   constexpr double kDeg = std::numbers::pi / 180;
-  const double half_m = 500 * options.area_km;
+  const double half_m = 500 * crowd.area_km;
 
-  exercise.aircraft.clear();
-  for (std::size_t k = 1; k <= options.count; ++k) {
+  int last_id = 0;
+  for (const config::AircraftSetup& a : exercise.aircraft)
+    last_id = std::max(last_id, a.initial.id);
+  exercise.aircraft.reserve(exercise.aircraft.size() + crowd.count);
+  for (std::size_t k = 1; k <= crowd.count; ++k) {
     config::AircraftSetup a;
     dyn::InitialState& s = a.initial;
-    s.id = static_cast<int>(k);
+    s.id = last_id + static_cast<int>(k);
     s.type = spec.spec.type;
     s.status = k % 2 == 1 ? dyn::FlightStatus::level_turn : dyn::FlightStatus::g_turn;
     s.position_ned_m = {uniform(-half_m, half_m), uniform(-half_m, half_m), -uniform(1000, 6000)};
@@ -44,6 +48,11 @@ void make_crowd(config::Exercise& exercise, const CrowdOptions& options) {
     a.dr_algorithm = exercise.network.send_policy.algorithm;
     exercise.aircraft.push_back(std::move(a));
   }
+}
+
+void make_crowd(config::Exercise& exercise, const config::Crowd& crowd) {
+  exercise.aircraft.clear();
+  append_crowd(exercise, crowd);
 }
 
 }  // namespace disnode::node

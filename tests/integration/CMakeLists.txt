@@ -5,13 +5,13 @@
 # tshark capture is not run as root. Run one by hand with --keep to keep its logs:
 #   python3 tests/integration/loopback_test.py --disnode build/bin/disnode --keep
 set(integration_tests loopback loopback_identity tshark exercises flood bad_config restart stall
-  log_failure sweep_live hostile_input web web_browser web_load engagement)
+  log_failure sweep_live sweep_crowd hostile_input web web_browser web_load engagement)
 # Under the sanitizers (scripts/sanitize) the tests that feed the node hostile or bad input, its
 # failure paths and the seat's server run; the others (label release_only) drive the same code
 # with well-formed input, as the unit tests under the sanitizers do, and would only add minutes:
 # a browser, 10,000 entities, a sweep, tshark
-set(release_only_tests loopback_identity tshark exercises stall sweep_live web_browser web_load
-  engagement)
+set(release_only_tests loopback_identity tshark exercises stall sweep_live sweep_crowd web_browser
+  web_load engagement)
 # a sanitized program is two to three times slower
 set(integration_timeout 120)
 if(DISNODE_SANITIZE)

@@ -276,16 +276,17 @@ def write_exercise(source, target, network=None, aircraft=None):
 
 
 class Node:
-    """One `disnode run` process, its log folder and its output (stdout and stderr, one file).
+    """One `disnode run` process (or `command`: `crowd`, say), its log folder and its output
+    (stdout and stderr, one file).
     `wrap`, when given, turns the command into the one to run (on a host of netns.Lan, say);
     `preexec` runs in the child before the exec (limits for the test)."""
 
     def __init__(self, disnode, exercise, folder, duration_s=None, site=None, extra=(),
-                 wrap=None, preexec=None):
+                 wrap=None, preexec=None, command="run"):
         self.folder = Path(folder)
         self.log = self.folder / "log"
         self.folder.mkdir(parents=True, exist_ok=True)
-        command = [disnode, "run", str(exercise), "--log", str(self.log)]
+        command = [disnode, command, str(exercise), "--log", str(self.log)]
         if duration_s is not None:
             command += ["--duration", str(duration_s)]
         if site is not None:

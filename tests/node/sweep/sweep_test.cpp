@@ -28,6 +28,7 @@
 
 #include "config/exercise.hpp"
 #include "dynamics/atmosphere.hpp"
+#include "node/sweep/listener_loads.hpp"
 #include "node/sweep/simulated_network.hpp"
 #include "node/sweep/sweep_engine.hpp"
 #include "node/sweep/sweep_grid.hpp"
@@ -104,6 +105,87 @@ TEST_F(Sweep, StraightFlightSendsOnlyHeartbeats) {
       EXPECT_EQ(r.timeline[k].reason, SendReason::heartbeat) << algorithm << " send " << k;
     }
     EXPECT_LT(r.load.error.max_position_m, 0.01) << algorithm;
+  }
+}
+
+// Straight and level A-4s flying north at 200 m/s, 3000 m up, one at each (north, east) start
+// (ids 1, 2, ...), and the given [sweep] lines: every one a receiving node.
+fs::path northbound(const fs::path& dir, const std::vector<std::pair<double, double>>& starts,
+                    const std::string& sweep) {
+  std::ostringstream s;
+  s << "[exercise]\naircraft_files = [\"" DISNODE_SOURCE_DIR "/config/aircraft/a4.dat\"]\n";
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    s << "[[aircraft]]\nid = " << i + 1 << "\ntype = 4\nstatus = 1\nposition_ned_m = ["
+      << starts[i].first << ", " << starts[i].second << ", -3000.0]\nairspeed_mps = " << kSpeedMps
+      << "\nbank_deg = 0.0\n";
+  }
+  s << "[sweep]\n" << sweep;
+  std::ofstream(dir / "north.toml") << s.str();
+  return dir / "north.toml";
+}
+
+TEST_F(Sweep, EachNodeHearsTheCellsAroundItAndACrossingIsSentAtOnce) {
+  // 1 and 3 are 4 km apart, 2 and 4 6 km apart, the pairs 94 km and more apart; 5 crosses from
+  // cell 0 into cell 1 (north) 2.5 s after the start. Straight flight sends only heartbeats: the
+  // first PDU and one every 5 s after the last, 5 in 20 s (for 5 with cells: at 0 and at the
+  // crossing, then at 7.5, 12.5 and 17.5 s).
+  const fs::path path =
+      northbound(dir_,
+                 {{1000.0, 1000.0},
+                  {1000.0, 101000.0},
+                  {1000.0, 5000.0},
+                  {1000.0, 95000.0},
+                  {9500.0, 300000.0}},
+                 "duration_s = 20\nrate_hz = 10\nheartbeat_s = 5.0\naoi_cell_m = [0.0, 10000.0]\n"
+                 "aoi_radius_m = 15000.0\n");
+  const disnode::config::Exercise exercise = disnode::config::load_exercise(path);
+  const disnode::config::SweepAxes& axes = *exercise.sweep;
+  ASSERT_EQ(grid_size(axes), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    TruthFlight truth(exercise, axes.rate_hz);
+    ConfigurationRun run(truth, exercise.network, configuration_at(axes, c), axes.seed, false, 5);
+    TruthBlock block;
+    truth.fly(201, block);
+    run.run(block);
+    run.finish();
+    const std::span<const ListenerLoad> heard = run.listeners().loads();
+    ASSERT_EQ(heard.size(), 5u);
+    std::vector<std::uint64_t> sent;
+    for (const AircraftLoad& load : run.loads()) sent.push_back(load.pdus);
+    EXPECT_EQ(sent, (std::vector<std::uint64_t>{5, 5, 5, 5, 5})) << c;
+    const std::uint64_t all = 25;
+    for (std::size_t n = 0; n < 5; ++n) {
+      // a node never hears its own PDUs; the denominator is every other aircraft's
+      EXPECT_EQ(heard[n].others_pdus, all - sent[n]) << c << " node " << n;
+    }
+    if (c == 0) {
+      // one group: every node hears every PDU but its own
+      for (std::size_t n = 0; n < 5; ++n) EXPECT_EQ(heard[n].pdus, all - sent[n]) << n;
+      EXPECT_TRUE(run.listeners().cells_traffic().empty());
+      continue;
+    }
+    // cells of 10 km, 15 km of interest: 1 and 3 hear each other only, 2 and 4 each other only,
+    // 5 nobody; its crossing PDU goes to its new cell and its old one
+    EXPECT_EQ(heard[0].pdus, 5u);
+    EXPECT_EQ(heard[2].pdus, 5u);
+    EXPECT_EQ(heard[1].pdus, 5u);
+    EXPECT_EQ(heard[3].pdus, 5u);
+    EXPECT_EQ(heard[4].pdus, 0u);
+    EXPECT_EQ(heard[0].frame_bytes, 5u * 186u);
+    const auto crossing =
+        std::find_if(run.timeline().begin(), run.timeline().end(),
+                     [](const SendEvent& e) { return e.reason == SendReason::cell_change; });
+    ASSERT_NE(crossing, run.timeline().end());
+    EXPECT_EQ(crossing->aircraft, 4u);
+    EXPECT_NEAR(crossing->t_s, 2.5, 0.1 + 1e-9);
+    // cell traffic: 5's PDUs in its cells (0, 30) and (1, 30), the crossing in both
+    const auto& cells = run.listeners().cells_traffic();
+    ASSERT_TRUE(cells.contains({0, 30}) && cells.contains({1, 30}));
+    EXPECT_EQ(cells.at({0, 30}).pdus, 2u);  // the first PDU, the crossing's copy
+    EXPECT_EQ(cells.at({1, 30}).pdus, 4u);  // the crossing, three heartbeats
+    std::uint64_t carried = 0;
+    for (const auto& [cell, traffic] : cells) carried += traffic.pdus;
+    EXPECT_EQ(carried, 26u);  // every PDU once, the crossing twice
   }
 }
 
@@ -241,13 +323,15 @@ TEST_F(Sweep, ResultsFollowTheContractAndDoNotDependOnJobs) {
   EXPECT_EQ(results.substr(0, results.find('\n')),
             "config,dr_algorithm,position_threshold_m,orientation_threshold_deg,"
             "rate_change_threshold_dps,heartbeat_s,fixed_rate_hz,loss,latency_ms,jitter_ms,"
-            "duplicate,reorder,entity,marking,pdus,pdus_per_s,bytes_per_s,peak_pdus_per_s,"
+            "duplicate,reorder,aoi_cell_m,aoi_radius_m,entity,marking,pdus,pdus_per_s,bytes_per_s,"
+            "peak_pdus_per_s,"
             "peak_bytes_per_s,held_fraction,rms_position_error_m,max_position_error_m,"
             "rms_orientation_error_deg,max_orientation_error_deg");
   // 8 configurations, each two aircraft and `all`; the marking with a comma is quoted
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 1 + 8 * 3);
   EXPECT_NE(results.find("\"A, 1\""), std::string::npos);
-  EXPECT_NE(results.find("7,RVB,2,3,1,5,0,0.3,9,4.5,0.1,0.1,all,,"), std::string::npos) << results;
+  EXPECT_NE(results.find("7,RVB,2,3,1,5,0,0.3,9,4.5,0.1,0.1,0,20000,all,,"), std::string::npos)
+      << results;
   // each `all` row sums its aircraft's PDUs; bytes are 186 a PDU (144 + UDP, IPv4, Ethernet)
   std::istringstream lines(results);
   std::string line;
@@ -268,15 +352,15 @@ TEST_F(Sweep, ResultsFollowTheContractAndDoNotDependOnJobs) {
       }
     }
     cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 24u) << line;
-    const long long pdus = std::stoll(cells[14]);
-    EXPECT_DOUBLE_EQ(std::stod(cells[15]), static_cast<double>(pdus) / 20.0) << line;
-    EXPECT_DOUBLE_EQ(std::stod(cells[16]), static_cast<double>(pdus) * 186.0 / 20.0) << line;
+    ASSERT_EQ(cells.size(), 26u) << line;
+    const long long pdus = std::stoll(cells[16]);
+    EXPECT_DOUBLE_EQ(std::stod(cells[17]), static_cast<double>(pdus) / 20.0) << line;
+    EXPECT_DOUBLE_EQ(std::stod(cells[18]), static_cast<double>(pdus) * 186.0 / 20.0) << line;
     // 21 windows of 1 s cover the 20 s run's frames: the busiest holds at least a 21st of the
     // PDUs, 186 bytes each
-    EXPECT_GE(std::stod(cells[17]) * 21.0, static_cast<double>(pdus)) << line;
-    EXPECT_DOUBLE_EQ(std::stod(cells[18]), std::stod(cells[17]) * 186.0) << line;
-    if (cells[12] != "all") {
+    EXPECT_GE(std::stod(cells[19]) * 21.0, static_cast<double>(pdus)) << line;
+    EXPECT_DOUBLE_EQ(std::stod(cells[20]), std::stod(cells[19]) * 186.0) << line;
+    if (cells[14] != "all") {
       aircraft_pdus += pdus;
       continue;
     }
@@ -333,6 +417,9 @@ TEST_F(Sweep, BadSweepTablesExitTwoNamingFileLineAndKey) {
       {"position_threshold_m = -1\n", "sweep.position_threshold_m: expected a number >= 0"},
       {"dr_algorithm = [\"FPW\", \"XYZ\"]\n", "sweep.dr_algorithm[1]: expected STATIC, FPW"},
       {"rate_hz = 0\n", "sweep.rate_hz: expected a number in [1, 1000], got 0"},
+      {"aoi_cell_m = [0.0, -5.0]\n", "s.toml:11: sweep.aoi_cell_m[1]: expected a number >= 0"},
+      {"[sweep.crowd]\ncount = 0\n", "s.toml:12: sweep.crowd.count: expected an integer in"},
+      {"[sweep.crowd]\ncount = 10\nside_km = 5\n", "sweep.crowd.side_km: unknown key"},
       // longer than `disnode fly` flies, or a grid of too many aircraft-frames
       {"duration_s = 1e300\n", "s.toml:11: sweep.duration_s: expected a number in (0, 1e+07]"},
       {"duration_s = 1e12\n", "s.toml:11: sweep.duration_s: expected a number in (0, 1e+07]"},

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <set>
+#include <tuple>
 
 #include "node/io/usage_error.hpp"
 #include "node/live/local_flight.hpp"
@@ -62,6 +63,38 @@ TEST(Crowd, TheSameSeedGivesTheSameCrowdAndAnotherAnother) {
     EXPECT_EQ(a.aircraft[k].initial.heading_rad, b.aircraft[k].initial.heading_rad);
   }
   EXPECT_NE(a.aircraft[0].initial.position_ned_m, c.aircraft[0].initial.position_ned_m);
+}
+
+TEST(Crowd, AppendedItIsNumberedOnAndPastTheEntityNumbersInTheNextApplications) {
+  config::Exercise e = config::load_exercise(DISNODE_SOURCE_DIR "/config/exercises/node_a.toml");
+  const std::size_t own = e.aircraft.size();
+  int last = 0;
+  for (const config::AircraftSetup& a : e.aircraft) last = std::max(last, a.initial.id);
+  append_crowd(e, {.count = 70000, .area_km = 100, .seed = 2});
+  ASSERT_EQ(e.aircraft.size(), own + 70000);
+  EXPECT_EQ(e.aircraft[own].initial.id, last + 1);
+  EXPECT_EQ(e.aircraft.back().initial.id, last + 70000);
+  EXPECT_EQ(e.aircraft[own].marking, "CROWD 1");
+  // the same crowd as `disnode crowd`'s, after the exercise's own aircraft
+  const config::Exercise alone = crowd_of(70000, 100, 2);
+  EXPECT_EQ(e.aircraft.back().initial.position_ned_m, alone.aircraft.back().initial.position_ned_m);
+
+  // every id a DIS entity id of its own, and back: 65533 entity numbers an application
+  config::NetworkSettings network;
+  network.site = 3;
+  network.application = 7;
+  std::set<std::tuple<int, int, int>> seen;
+  for (const int id : {1, 2, 65533, 65534, 65535, 131066, 131067, 1000000}) {
+    const pdu::EntityId d = aircraft_entity_id(network, id);
+    EXPECT_EQ(d.site, 3);
+    EXPECT_GE(d.entity, pdu::kMinIdNumber) << id;
+    EXPECT_LE(d.entity, pdu::kMaxIdNumber) << id;
+    EXPECT_EQ(aircraft_id(network, d), id);
+    EXPECT_TRUE(seen.insert({d.site, d.application, d.entity}).second) << id;
+  }
+  EXPECT_EQ(aircraft_entity_id(network, 65533).application, 7);
+  EXPECT_EQ(aircraft_entity_id(network, 65534).application, 8);
+  EXPECT_EQ(aircraft_entity_id(network, 65534).entity, 1);
 }
 
 TEST(Crowd, AnExerciseWithoutASpecificationIsRefused) {
