@@ -39,7 +39,8 @@ set_tests_properties(integration.web_firefox PROPERTIES
 # The node on a LAN: workstations as network namespaces of the test's own on one bridge, with
 # addresses in 198.18.0.0/24 (netns.py), removed when the test ends. Label `lan`; skipped (77)
 # when not root or when namespaces cannot be made.
-set(lan_cases four partition slow_link late_joiner shared_host identity manage interest)
+set(lan_cases four partition slow_link late_joiner shared_host identity manage interest
+  crossing)
 foreach(case IN LISTS lan_cases)
   add_test(NAME integration.lan_${case}
     COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lan_test.py --disnode $<TARGET_FILE:disnode>

@@ -27,6 +27,11 @@ Cases (one ctest test each; each its own namespaces, so they may run in parallel
                everything, every host sees every other; 20 km of it, two hosts 5 km apart see
                each other and nothing of a third 100 km away, and the switch carries no
                datagram between them and it (tshark on the switch's ports)
+  crossing     the same switch, 1 km cells: a host's aircraft flies 4 km east at 250 m/s from
+               over one circling aircraft towards another; it joins the cells ahead and leaves
+               those behind when its own track says, hears the first from the start and not
+               after its cell is beyond radius + margin, the second only once its cell is
+               within the radius, and the switch carries it the second's datagrams only then
 Skipped (77) when not root or when namespaces cannot be made here.
 """
 
@@ -506,6 +511,306 @@ def case_interest(checks, lan):
                  str(area))
 
 
+# the crossing: a small grid, so that 16 s at 250 m/s crosses four cells
+CROSS_CELL_M, CROSS_RADIUS_M, CROSS_MARGIN_M = 1000.0, 1000.0, 500.0
+CROSS_GROUPS = "239.2.0.0/16"  # 256 x 256 cells: no group comes round again within this flight
+CROSS_SPEED_MPS, CROSS_FLIGHT_S = 250.0, 16.0
+# everyone's: a circling aircraft is heard within 1.5 s of a join; and not a divisor of the 4 s
+# between host 1's crossings, so that its heartbeats do not fall on them
+CROSS_HEARTBEAT_S = 1.5
+INTEREST_PERIOD_S = 0.5  # the node's update of what it holds (docs/area-of-interest.md)
+LATE_S = 0.25  # a frame or a few late on a busy machine
+LAST_MEMBER_S = 2.0  # the bridge's last-member queries (2 x mcast_last_member_interval 1 s)
+
+
+def cross_group(cell):
+    """The group of cell (i, j) in CROSS_GROUPS, as docs/area-of-interest.md lays it out."""
+    first, bits = CROSS_GROUPS.split("/")
+    b = 32 - int(bits)
+    rows, columns = 2 ** ((b + 1) // 2), 2 ** (b // 2)
+    a = [int(x) for x in first.split(".")]
+    n = (a[0] << 24 | a[1] << 16 | a[2] << 8 | a[3]) + (cell[0] % rows) * columns \
+        + cell[1] % columns
+    return ".".join(str(n >> s & 255) for s in (24, 16, 8, 0))
+
+
+def cross_cell(row):
+    return (math.floor(row["x_n"] / CROSS_CELL_M), math.floor(row["y_e"] / CROSS_CELL_M))
+
+
+def cell_distance(cell, row):
+    """Horizontal distance from a local.csv row's position to the nearest point of the cell."""
+    lo_n, lo_e = cell[0] * CROSS_CELL_M, cell[1] * CROSS_CELL_M
+    dn = max(lo_n - row["x_n"], 0.0, row["x_n"] - lo_n - CROSS_CELL_M)
+    de = max(lo_e - row["y_e"], 0.0, row["y_e"] - lo_e - CROSS_CELL_M)
+    return math.hypot(dn, de)
+
+
+def first_time(rows, condition, after=-math.inf):
+    """t of the first row after `after` for which condition(row) holds, or None."""
+    return next((r["t"] for r in rows if r["t"] > after and condition(r)), None)
+
+
+def case_crossing(checks, lan):
+    """Area of interest on an IGMP-snooping switch, flying across it: host 1's aircraft flies
+    due east at 250 m/s over 1 km cells (1 km of interest, 0.5 km of margin) from above host 3's
+    aircraft, circling, towards host 2's, circling 4 km east. Host 1 joins each column of cells
+    ahead and leaves each behind, at the times its own track (local.csv) gives; it hears host 3
+    from the start and not once it is beyond radius + margin of its cell, host 2 only once its
+    cell comes within the radius, and the switch carries host 2's datagrams to host 1's port only
+    then (tshark on the port)."""
+    # circles of 60 m/s banked 45 deg: 367 m of radius round a cell's middle, inside the cell
+    turn_m = 60.0 ** 2 / (9.80665 * math.tan(math.radians(45.0)))
+    places = {1: (500.0, 300.0), 3: (500.0, 500.0 - turn_m), 2: (500.0, 4500.0 - turn_m)}
+    marking = {1: "CROSSER", 2: "AHEAD", 3: "BEHIND"}
+
+    def exercise(k):
+        if k == 1:  # straight and level, due east
+            a = {"id": 1, "status": 1, "airspeed_mps": CROSS_SPEED_MPS, "bank_deg": 0.0,
+                 "attitude_deg": [90.0, 0.0, 0.0], "position_ned_m": [*places[k], -3000.0]}
+        else:  # a level turn to the right, heading north at the west of its circle
+            a = {"id": 1, "status": 1, "airspeed_mps": 60.0, "bank_deg": 45.0,
+                 "position_ned_m": [*places[k], -1000.0]}
+        a["marking"] = marking[k]
+        network = {"group": GROUP, "port": PORT, "interface": lan.address(k), "ttl": 1,
+                   "heartbeat_s": CROSS_HEARTBEAT_S,
+                   "area_of_interest": {"cell_m": CROSS_CELL_M, "radius_m": CROSS_RADIUS_M,
+                                        "margin_m": CROSS_MARGIN_M, "groups": CROSS_GROUPS}}
+        return harness.write_exercise(EXERCISES / "node_a.toml", checks.work / f"ws{k}.toml",
+                                      network, [a])
+
+    tshark, pcap = harness.start_capture(checks, "ws1", PORT, wrap=lan.on_switch)
+    try:
+        # the circling ones first, so that they are on the air when host 1 starts; they stop
+        # when it has flown (SIGINT), their duration only a bound
+        circling = {k: start(checks, lan, k, duration_s=CROSS_FLIGHT_S + 10,
+                             exercise=exercise(k)) for k in (2, 3)}
+        for n in circling.values():
+            checks.check(n.wait_started(), f"{n.folder.name} started")
+        crosser = start(checks, lan, 1, duration_s=CROSS_FLIGHT_S, exercise=exercise(1))
+        status = harness.wait_all([crosser], timeout_s=CROSS_FLIGHT_S + 15)
+        for n in circling.values():
+            n.signal(signal.SIGINT)
+        status += harness.wait_all(list(circling.values()), timeout_s=10)
+    finally:
+        time.sleep(0.5)
+        harness.stop_capture(tshark)
+    nodes = [crosser, circling[2], circling[3]]
+    no_errors(checks, nodes, status)
+
+    # the oracle: each aircraft's own positions, and the cells' squares
+    track = [r for r in crosser.local() if r["id"] == 1]
+    if not checks.check(len(track) > 100, "host 1's track in its local.csv", f"{len(track)} rows"):
+        return
+    start_s, end_s = track[0]["t"], track[-1]["t"]
+    at = {}  # host -> the cell its circling aircraft stays in
+    for k in (2, 3):
+        cells = {cross_cell(r) for r in circling[k].local()}
+        checks.check(len(cells) == 1, f"host {k}'s aircraft circles inside one cell",
+                     str(sorted(cells)))
+        at[k] = min(cells)
+    east = track[-1]["y_e"] - track[0]["y_e"]
+    checks.check(abs(east - CROSS_SPEED_MPS * (end_s - start_s)) < 50.0 and
+                 abs(track[-1]["x_n"] - track[0]["x_n"]) < 1.0,
+                 "host 1's aircraft flies due east at 250 m/s",
+                 f"{east:.0f} m east in {end_s - start_s:.2f} s")
+
+    # when each cell near the track came within the radius, and went beyond radius + margin
+    near = [(i, j) for i in range(-3, 4) for j in range(-3, 10)]
+    reach, beyond = {}, {}
+    for cell in near:
+        t = first_time(track, lambda r: cell_distance(cell, r) <= CROSS_RADIUS_M)
+        if t is None:
+            continue
+        reach[cell] = t
+        out = first_time(track, lambda r: cell_distance(cell, r) > CROSS_RADIUS_M +
+                         CROSS_MARGIN_M, after=t)
+        if out is not None:
+            beyond[cell] = out
+    cell_of_group = {cross_group(c): c for c in near}
+    checks.check(len(cell_of_group) == len(near), "no two cells near the track share a group")
+
+    events = crosser.events()
+    joined = [(e["t"], e["group"]) for e in events if e["kind"] == "group_joined"]
+    left = [(e["t"], e["group"]) for e in events if e["kind"] == "group_left"]
+    first_update_s = joined[0][0] if joined else math.inf
+    later = [(t, g) for t, g in joined if t > first_update_s]
+    initial = len(joined) - len(later)
+    # the cells reached by the last update the node surely made, and those it may have
+    sure = end_s - INTEREST_PERIOD_S - LATE_S
+    must_join = {cross_group(c) for c, t in reach.items() if t <= sure}
+    may_join = {cross_group(c) for c in reach}
+    must_leave = {cross_group(c) for c, t in beyond.items() if t <= sure}
+    may_leave = {cross_group(c) for c in beyond}
+    groups_joined = [g for _, g in joined]
+    groups_left = [g for _, g in left]
+    checks.check(len(later) >= 8 and len(left) >= 6,
+                 "host 1 joins and leaves groups as it flies, more than at the start",
+                 f"{initial} joined at the start, {len(later)} joined and {len(left)} left later")
+    checks.check(len(set(groups_joined)) == len(groups_joined) and
+                 must_join <= set(groups_joined) <= may_join,
+                 "host 1 joins each cell's group that came within the radius of its track, once",
+                 f"{len(groups_joined)} joins; missing "
+                 f"{sorted(cell_of_group.get(g) for g in must_join - set(groups_joined))}, "
+                 f"beyond reach {sorted(set(groups_joined) - may_join)}")
+    checks.check(len(set(groups_left)) == len(groups_left) and
+                 must_leave <= set(groups_left) <= may_leave,
+                 "host 1 leaves each cell's group that went beyond radius + margin, once",
+                 f"{len(groups_left)} leaves; missing "
+                 f"{sorted(cell_of_group.get(g) for g in must_leave - set(groups_left))}, "
+                 f"still near {sorted(cell_of_group.get(g) for g in set(groups_left) - may_leave)}")
+
+    def late_by(events_at, oracle):
+        """Each event's time after the oracle's (a cell's reach or its going beyond)."""
+        return [t - oracle[cell_of_group[g]] for t, g in events_at
+                if cell_of_group.get(g) in oracle]
+
+    join_lag, leave_lag = late_by(joined, reach), late_by(left, beyond)
+    checks.check(join_lag and all(-FRAME_S <= d <= INTEREST_PERIOD_S + LATE_S
+                                  for d in join_lag),
+                 "each join within an interest update (0.5 s) of its cell coming within the radius",
+                 f"{min(join_lag, default=math.nan):.3f}..{max(join_lag, default=math.nan):.3f} s")
+    checks.check(leave_lag and all(-FRAME_S <= d <= INTEREST_PERIOD_S + LATE_S
+                                   for d in leave_lag),
+                 "each leave within an interest update of its cell going beyond radius + margin",
+                 f"{min(leave_lag, default=math.nan):.3f}..{max(leave_lag, default=math.nan):.3f}"
+                 " s")
+
+    # in the direction of flight: the cells joined later lie ahead of the aircraft (east), in
+    # order of their column, those left behind it (west), in order too
+    def y_at(t):
+        return min(track, key=lambda r: abs(r["t"] - t))["y_e"]
+
+    ahead = [(cell_of_group[g][1], cell_of_group[g][1] * CROSS_CELL_M - y_at(t))
+             for t, g in later if g in cell_of_group]
+    behind = [(cell_of_group[g][1], y_at(t) - (cell_of_group[g][1] + 1) * CROSS_CELL_M)
+              for t, g in left if g in cell_of_group]
+    checks.check(ahead and all(d > 0 for _, d in ahead) and
+                 all(a[0] <= b[0] for a, b in zip(ahead, ahead[1:])),
+                 "each group joined in flight is a cell ahead, column after column",
+                 f"columns {[c for c, _ in ahead]}, ahead by {min(d for _, d in ahead):.0f} m "
+                 "or more" if ahead else "none")
+    checks.check(behind and all(d > 0 for _, d in behind) and
+                 all(a[0] <= b[0] for a, b in zip(behind, behind[1:])),
+                 "each group left is a cell behind, column after column",
+                 f"columns {[c for c, _ in behind]}, behind by {min(d for _, d in behind):.0f} m "
+                 "or more" if behind else "none")
+
+    # summary.json against the events
+    area = crosser.summary()["area_of_interest"]
+    held, held_max = 0, 0
+    for e in events:
+        if e["kind"] in ("group_joined", "group_left"):
+            held += 1 if e["kind"] == "group_joined" else -1
+            held_max = max(held_max, held)
+    expected = {"joins": len(joined), "leaves": len(left), "groups_joined": held,
+                "groups_joined_max": held_max, "join_failures": 0}
+    checks.check(all(area.get(k) == v for k, v in expected.items()),
+                 "summary.json's area_of_interest agrees with events.csv",
+                 f"summary {area}; events {expected}")
+
+    # whom it heard, when: host 3 (behind) from the start until it is beyond radius + margin of
+    # its cell, host 2 (ahead) from when its cell came within the radius
+    heard = {k: [e["t"] for e in events_of(crosser, "received", k)] for k in (2, 3)}
+    truth = harness.Truth()
+    for k in (2, 3):
+        truth.add(k, circling[k].local())
+
+    def apart(k, r):
+        """Horizontal distance from host 1's aircraft at a row of its track to host k's."""
+        state = truth.at((k, 1), r["t"])
+        return math.inf if state is None else math.hypot(state[0][0] - r["x_n"],
+                                                         state[0][1] - r["y_e"])
+
+    if not checks.check(heard[3] and heard[2], "host 1 hears both circling aircraft",
+                        f"{len(heard[3])} PDUs of host 3, {len(heard[2])} of host 2"):
+        return
+    bound_s = INTEREST_PERIOD_S + CROSS_HEARTBEAT_S + LATE_S
+    first3, last3, first2 = heard[3][0], heard[3][-1], heard[2][0]
+    checks.check(first3 - start_s <= bound_s,
+                 "host 1 hears host 3's aircraft, within its radius at the start, within an "
+                 "update and a heartbeat", f"{first3 - start_s:.2f} s after its start")
+    gone3 = beyond.get(at[3])
+    checks.check(gone3 is not None and
+                 gone3 - CROSS_HEARTBEAT_S - LATE_S <= last3 <= gone3 + INTEREST_PERIOD_S + LATE_S,
+                 "host 1 hears host 3 until its cell is beyond radius + margin, and no PDU after",
+                 f"last PDU {last3 - gone3:+.2f} s from the cell going beyond, "
+                 f"{last3 - start_s:.2f} s into the flight" if gone3 else "the cell never went")
+    dropped = [e["t"] for e in events_of(crosser, "left", 3)]
+    timeout_s = 2.4 * CROSS_HEARTBEAT_S
+    checks.check(len(dropped) == 1 and abs(dropped[0] - last3 - timeout_s) <= LATE_S,
+                 "host 1's table drops host 3's aircraft 2.4 heartbeats after its last PDU",
+                 f"{[round(t - last3, 2) for t in dropped]} s after it")
+    reach2 = reach.get(at[2])
+    checks.check(reach2 is not None and reach2 - FRAME_S <= first2 <= reach2 + bound_s,
+                 "host 1 hears host 2's aircraft once its cell is within the radius, within an "
+                 "update and a heartbeat", f"{first2 - reach2:+.2f} s after, "
+                 f"{first2 - start_s:.2f} s into the flight" if reach2 else "never within")
+    checks.check(last3 < first2, "host 1 never hears both at once: host 3 last before host 2 "
+                 "first", f"{last3 - start_s:.2f} s, {first2 - start_s:.2f} s")
+    near2 = first_time(track, lambda r: apart(2, r) <= CROSS_RADIUS_M)
+    checks.check(near2 is None or first2 <= near2 + bound_s,
+                 "host 1 hears host 2 within an update and a heartbeat of the aircraft itself "
+                 "coming within the radius", f"{first2 - near2:+.2f} s" if near2 else
+                 "the aircraft did not come within it")
+    # the others see host 1 cross, without waiting for its heartbeat: its PDU at each crossing
+    # goes to the old cell's group and the new one's, so host 2 first hears it at the crossing
+    # into a cell it holds, host 3 last at the crossing out of the last it holds (a PDU taken
+    # between frames is logged at the last frame's time: up to a frame before it was sent)
+    crossings = [b["t"] for a, b in zip(track, track[1:]) if cross_cell(a) != cross_cell(b)]
+    for k, which, pick in ((2, "first", min), (3, "last", max)):
+        t = pick([e["t"] for e in events_of(circling[k], "received", 1)], default=None)
+        off = min((t - c for c in crossings), key=abs, default=math.inf) \
+            if t is not None else math.inf
+        checks.check(-1.1 * FRAME_S <= off <= FRAME_S + LATE_S / 2,
+                     f"host {k} {which} hears host 1 at one of its cell crossings",
+                     f"{off:+.3f} s from the nearest crossing ({len(crossings)} crossings)")
+    far3 = first_time(track, lambda r: CROSS_RADIUS_M + CROSS_MARGIN_M < apart(3, r) < math.inf)
+
+    # the switch: what it sent out of host 1's port, by source and time
+    rows = subprocess.run(["tshark", "-r", str(pcap), "-T", "fields", "-E", "separator=,",
+                           "-e", "frame.time_epoch", "-e", "ip.src", "-e", "ip.dst"],
+                          capture_output=True, text=True, check=True).stdout.splitlines()
+    port = [(float(t), src, dst) for t, src, dst in (r.split(",") for r in rows if r)]
+    from2 = [t for t, src, _ in port if src == lan.address(2)]
+    from3 = [t for t, src, _ in port if src == lan.address(3)]
+    join2 = next((t for t, g in joined if g == cross_group(at[2])), math.inf)
+    leave3 = next((t for t, g in left if g == cross_group(at[3])), -math.inf)
+    checks.check(from2 and min(from2) >= join2 - FRAME_S,
+                 "the switch sends host 1 host 2's datagrams only after host 1 joined its cell",
+                 f"{len(from2)} datagrams, the first "
+                 f"{min(from2, default=math.nan) - start_s:.2f} s into the flight, the join "
+                 f"{join2 - start_s:.2f} s")
+    checks.check(from3 and max(from3) <= leave3 + LAST_MEMBER_S + LATE_S,
+                 "the switch stops sending host 1 host 3's datagrams once it left its cell "
+                 "(within the bridge's last-member queries)",
+                 f"{len(from3)} datagrams, the last "
+                 f"{max(from3, default=math.nan) - leave3:+.2f} s from the leave")
+    drop3 = min(dropped, default=None)
+
+    def since(t):
+        """Seconds from host 1's start, nan for none."""
+        return math.nan if t is None or math.isinf(t) else t - start_s
+
+    def span(values):
+        return f"{min(values, default=math.nan):.2f}..{max(values, default=math.nan):.2f} s"
+
+    print(f"figure: crossing {east:.0f} m east in {end_s - start_s:.1f} s: {initial} groups "
+          f"joined at the start, {len(later)} joined and {len(left)} left in flight, at most "
+          f"{held_max} held; joins {span(join_lag)} after their cell came within "
+          f"{CROSS_RADIUS_M:.0f} m, leaves {span(leave_lag)} after it went beyond "
+          f"{CROSS_RADIUS_M + CROSS_MARGIN_M:.0f} m", flush=True)
+    print(f"figure: host 3 (behind) heard from {since(first3):.2f} s to {since(last3):.2f} s; its "
+          f"cell beyond {CROSS_RADIUS_M + CROSS_MARGIN_M:.0f} m at {since(gone3):.2f} s, the "
+          f"aircraft itself at {since(far3):.2f} s; dropped at {since(drop3):.2f} s", flush=True)
+    print(f"figure: host 2 (ahead) first heard at {since(first2):.2f} s; its cell within "
+          f"{CROSS_RADIUS_M:.0f} m at {since(reach2):.2f} s, the aircraft itself at "
+          f"{since(near2):.2f} s", flush=True)
+    print(f"figure: out of host 1's port: {len(from2)} of host 2's datagrams from "
+          f"{since(min(from2, default=None)):.2f} s (joined {since(join2):.2f} s), {len(from3)} of "
+          f"host 3's until {since(max(from3, default=None)):.2f} s (left {since(leave3):.2f} s)",
+          flush=True)
+
 CASES = {
     "four": (case_four, 5),
     "partition": (case_partition, 3),
@@ -515,8 +820,9 @@ CASES = {
     "identity": (case_identity, 2),
     "manage": (case_manage, 5),
     "interest": (case_interest, 3),
+    "crossing": (case_crossing, 3),
 }
-SNOOPING_CASES = {"interest"}  # on an IGMP-snooping switch with its querier
+SNOOPING_CASES = {"interest", "crossing"}  # on an IGMP-snooping switch with its querier
 
 
 def main():
