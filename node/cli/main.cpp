@@ -538,11 +538,14 @@ void add_sweep(CLI::App& app, SweepOptions& o) {
            "Flies a scenario's aircraft (an exercise file with a [sweep] table) under every "
            "configuration of the [sweep] grid in simulated time, through the node's send "
            "policy, encoder, a simulated network (loss, latency, jitter, duplication, "
-           "reordering), the decoder and the receiver's dead reckoning. Writes results.csv, "
-           "timeline.csv, sweep.json and report.md with PNG plots in plots/ "
-           "(docs/network-load.md). With --merge, joins the directories of --shard runs into "
-           "one.",
+           "reordering), the decoder and the receiver's dead reckoning; with an area of "
+           "interest (aoi_cell_m, aoi_radius_m) and a [sweep.crowd], what each of the "
+           "scenario's own aircraft, a receiving node each, would hear. Writes results.csv, "
+           "timeline.csv, receivers.csv, cells.csv, sweep.json and report.md with PNG plots in "
+           "plots/ (docs/network-load.md). With --merge, joins the directories of --shard runs "
+           "into one.",
            {"disnode sweep config/scenarios/circles.toml",
+            "disnode sweep config/scenarios/battlefield_100k.toml",
             "disnode sweep config/scenarios/circles.toml --shard 1/2 --out out/part1"});
   sweep->add_option("scenario", o.scenario, "Scenario file (.toml) with a [sweep] table")
       ->check(file_argument());
