@@ -538,9 +538,10 @@ void add_sweep(CLI::App& app, SweepOptions& o) {
            "Flies a scenario's aircraft (an exercise file with a [sweep] table) under every "
            "configuration of the [sweep] grid in simulated time, through the node's send "
            "policy, encoder, a simulated network (loss, latency, jitter, duplication, "
-           "reordering), the decoder and the receiver's dead reckoning; with an area of "
-           "interest (aoi_cell_m, aoi_radius_m) and a [sweep.crowd], what each of the "
-           "scenario's own aircraft, a receiving node each, would hear. Writes results.csv, "
+           "reordering), the decoder and the receiver's dead reckoning; and what each of the "
+           "scenario's own aircraft, a receiving node each, would hear, with an area of "
+           "interest (aoi_cell_m, aoi_radius_m) or without, among a [sweep.crowd] if there is "
+           "one. Writes results.csv, "
            "timeline.csv, receivers.csv, cells.csv, sweep.json and report.md with PNG plots in "
            "plots/ (docs/network-load.md). With --merge, joins the directories of --shard runs "
            "into one.",
