@@ -58,7 +58,7 @@ if(NOT DISNODE_CORE_ONLY)
   # and test every room of node/, the command line's included
   target_link_libraries(node_test PRIVATE disnode::cli spdlog::spdlog PkgConfig::PCAP)
   if(DISNODE_BENCHMARKS)
-    target_link_libraries(bench_node PRIVATE disnode::sweep spdlog::spdlog)
+    target_link_libraries(bench_node PRIVATE disnode::sweep disnode::web spdlog::spdlog)
   endif()
 endif()
 

@@ -979,9 +979,9 @@ void Node::fire(std::size_t i, config::Weapon weapon) {
   battle_.fire(i, weapon);
 }
 
-void Node::snapshot(double unix_s, SeatSnapshot& world) {
+void Node::snapshot(double unix_s, const SeatDetail& detail, SeatSnapshot& world) {
   seat_view_.take(flight_.fleet().time_s(), unix_s, flight_, announcer_, table_, plane_, battle_,
-                  world);
+                  detail, world);
 }
 
 }  // namespace disnode::node

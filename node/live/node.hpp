@@ -133,7 +133,7 @@ class Node : public SeatLink {
   void release(std::size_t i) override;
   void fire(std::size_t i, config::Weapon weapon) override;
   std::uint64_t frames() const override { return counters_.frames; }
-  void snapshot(double unix_s, SeatSnapshot& world) override;
+  void snapshot(double unix_s, const SeatDetail& detail, SeatSnapshot& world) override;
 
   const NodeCounters& counters() const { return counters_; }
   const dis::EntityTable& entities() const { return table_; }

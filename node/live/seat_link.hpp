@@ -54,8 +54,8 @@ class SeatLink {
   virtual std::uint64_t frames() const = 0;
   // The world now, stamped unix_s, into `world` (its storage reused, so that a snapshot handed
   // back allocates nothing): every local aircraft (the first piloted one the camera's) and
-  // every remote entity where dead reckoning puts it.
-  virtual void snapshot(double unix_s, SeatSnapshot& world) = 0;
+  // every remote entity where dead reckoning puts it, in full those `detail` asks for.
+  virtual void snapshot(double unix_s, const SeatDetail& detail, SeatSnapshot& world) = 0;
   // The exercise's tangent plane: the snapshot's NED frame.
   virtual const dyn::TangentPlane& plane() const = 0;
 

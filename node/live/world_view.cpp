@@ -1,6 +1,9 @@
 #include "node/live/world_view.hpp"
 
+#include <algorithm>
 #include <cassert>
+#include <limits>
+#include <optional>
 #include <utility>
 
 #include "dynamics/atmosphere.hpp"
@@ -68,9 +71,25 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
                                                const dis::EntityTable* remote,
                                                const dyn::TangentPlane& plane,
                                                const battle::Battle* battle, double unix_s) {
+  begin(time_s, flight.fleet().size() + (remote != nullptr ? remote->size() : 0));
+  for (std::size_t i = 0; i < flight.fleet().size(); ++i) add_local(i, flight, battle, time_s);
+  if (remote != nullptr) {
+    for (const dis::RemoteEntity& e : remote->entities()) {
+      add_remote(e, plane.ned_from_ecef(e.track.location_ecef_m()), plane, time_s);
+    }
+  }
+  if (battle != nullptr) show(*battle, unix_s, time_s);
+  return world_;
+}
+
+void WorldView::begin(double time_s, std::size_t entities) {
   world_.time_s = time_s;
   world_.entities.clear();
+  world_.explosions.clear();
+  world_.tracers.clear();
   world_.camera.piloted_id.reset();
+  // (after take(), the storage of the snapshot it swapped in)
+  world_.entities.reserve(entities);
   sample_trails_ = trail_s_ > 0 && time_s - last_trail_time_s_ >= trail_step_s_;
   if (sample_trails_) {
     last_trail_time_s_ = time_s;
@@ -78,58 +97,51 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
     std::erase_if(trails_,
                   [&](const auto& kv) { return time_s - kv.second.last_seen_s > trail_s_; });
   }
+}
 
+bool WorldView::add_local(std::size_t i, const LocalFlight& flight, const battle::Battle* battle,
+                          double time_s) {
   // local aircraft at truth; local ids are below 2^16, remote ones carry site and application
   const dyn::Fleet& fleet = flight.fleet();
-  // (after take(), the storage of the snapshot it swapped in)
-  world_.entities.reserve(fleet.size() + (remote != nullptr ? remote->size() : 0));
-  for (std::size_t i = 0; i < fleet.size(); ++i) {
-    if (fleet.held(i)) continue;  // not in the exercise
-    const dyn::Snapshot s = fleet.snapshot(i);
-    const config::AircraftSetup& setup = flight.setup(i);
-    const auto id = static_cast<std::uint64_t>(setup.initial.id);
-    const bool camera =
-        !world_.camera.piloted_id && setup.initial.status == dyn::FlightStatus::piloted;
+  if (fleet.held(i)) return false;  // not in the exercise
+  const dyn::Snapshot s = fleet.snapshot(i);
+  const config::AircraftSetup& setup = flight.setup(i);
+  const auto id = static_cast<std::uint64_t>(setup.initial.id);
+  const bool camera =
+      !world_.camera.piloted_id && setup.initial.status == dyn::FlightStatus::piloted;
+  if (camera) {
+    world_.camera.piloted_id = id;
+    world_.hud = hud_of(s);
+  }
+  render::EntitySnapshot entity{.label = setup.marking,
+                                .shape = shape_of(setup.entity_type),
+                                .force_id = setup.force_id,
+                                .position_ned_m = s.position_ned_m,
+                                .attitude_body_to_ned = dyn::eigen_quaternion(s.attitude),
+                                .trail_ned_m = {}};
+  if (battle != nullptr) {
+    show_appearance(battle::appearance_bits(battle->damage(i)), entity);
     if (camera) {
-      world_.camera.piloted_id = id;
-      world_.hud = hud_of(s);
-    }
-    render::EntitySnapshot entity{.label = setup.marking,
-                                  .shape = shape_of(setup.entity_type),
-                                  .force_id = setup.force_id,
-                                  .position_ned_m = s.position_ned_m,
-                                  .attitude_body_to_ned = dyn::eigen_quaternion(s.attitude),
-                                  .trail_ned_m = {}};
-    if (battle != nullptr) {
-      show_appearance(battle::appearance_bits(battle->damage(i)), entity);
-      if (camera) {
-        world_.hud.gun_rounds = battle->rounds_left(i);
-        world_.hud.missiles = battle->missiles_left(i);
-        world_.hud.damage = static_cast<std::uint8_t>(battle->damage(i));
-      }
-    }
-    add(id, std::move(entity), time_s);
-  }
-
-  // remote entities where dead reckoning puts them
-  if (remote != nullptr) {
-    for (const dis::RemoteEntity& e : remote->entities()) {
-      render::EntitySnapshot entity{
-          .label = std::string(e.marking.text()),
-          .shape = shape_of(e.entity_type),
-          .force_id = e.force_id,
-          .position_ned_m = plane.ned_from_ecef(e.track.location_ecef_m()),
-          .attitude_body_to_ned = plane.attitude_from_orientation(e.track.orientation()),
-          .trail_ned_m = {}};
-      show_appearance(e.appearance, entity);
-      add(pdu::entity_key(e.id), std::move(entity), time_s);
+      world_.hud.gun_rounds = battle->rounds_left(i);
+      world_.hud.missiles = battle->missiles_left(i);
+      world_.hud.damage = static_cast<std::uint8_t>(battle->damage(i));
     }
   }
+  add(id, std::move(entity), time_s);
+  return true;
+}
 
-  world_.explosions.clear();
-  world_.tracers.clear();
-  if (battle != nullptr) show(*battle, unix_s, time_s);
-  return world_;
+void WorldView::add_remote(const dis::RemoteEntity& e, const Eigen::Vector3d& position_ned_m,
+                           const dyn::TangentPlane& plane, double time_s) {
+  render::EntitySnapshot entity{
+      .label = std::string(e.marking.text()),
+      .shape = shape_of(e.entity_type),
+      .force_id = e.force_id,
+      .position_ned_m = position_ned_m,
+      .attitude_body_to_ned = plane.attitude_from_orientation(e.track.orientation()),
+      .trail_ned_m = {}};
+  show_appearance(e.appearance, entity);
+  add(pdu::entity_key(e.id), std::move(entity), time_s);
 }
 
 void WorldView::show(const battle::Battle& battle, double unix_s, double time_s) {
@@ -165,26 +177,45 @@ void WorldView::show(const battle::Battle& battle, double unix_s, double time_s)
   }
 }
 
+namespace {
+
+EntityPlace place_of(const pdu::EntityId& id, std::uint8_t force_id, bool local,
+                     const pdu::EntityType& type, const Eigen::Vector3d& ned_m) {
+  return {.id = id,
+          .force_id = force_id,
+          .local = local,
+          .missile = type.kind == pdu::kMunitionKind,
+          .north_m = static_cast<float>(ned_m.x()),
+          .east_m = static_cast<float>(ned_m.y()),
+          .down_m = static_cast<float>(ned_m.z())};
+}
+
+}  // namespace
+
 void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
                      const dis::Announcer& announcer, const dis::EntityTable& remote,
                      const dyn::TangentPlane& plane, const battle::Battle& battle,
-                     SeatSnapshot& w) {
-  update(time_s, flight, &remote, plane, &battle, unix_s);
-  w.unix_s = unix_s;
-  std::swap(w.scene, world_);
-  world_.camera = w.scene.camera;  // the view chosen at the start stays for the next ones
-  w.facts.clear();
-  w.facts.reserve(w.scene.entities.size());
-
-  // the same entities in the same order as update(): local aircraft, then remote ones
+                     const SeatDetail& detail, SeatSnapshot& w) {
+  // one pass over the table, which at 100,000 entities is tens of megabytes: every entity's
+  // place, and update()'s entity and the facts of those asked for in full
   const dyn::Fleet& fleet = flight.fleet();
+  begin(time_s, fleet.size() + battle.missiles().size());
+  w.unix_s = unix_s;
+  w.facts.clear();
+  w.places.clear();
+  w.places.reserve(fleet.size() + remote.size() + battle.missiles().size());
+  std::optional<Eigen::Vector3d> centre_ned_m;  // the first aircraft's
   for (std::size_t i = 0; i < fleet.size(); ++i) {
-    if (fleet.held(i)) continue;
+    if (!add_local(i, flight, &battle, time_s)) continue;
+    const render::EntitySnapshot& entity = world_.entities.back();
+    if (!centre_ned_m) centre_ned_m = entity.position_ned_m;
     const pdu::EntityState& pdu = announcer.pdu(i);
+    w.places.push_back(
+        place_of(pdu.entity_id, pdu.force_id, true, pdu.entity_type, entity.position_ned_m));
     const bool piloted = flight.setup(i).initial.status == dyn::FlightStatus::piloted;
     EntityFacts& f =
         w.facts.emplace_back(EntityFacts{.id = pdu.entity_id,
-                                         .marking = std::string(pdu.marking.text()),
+                                         .marking = pdu.marking,
                                          .entity_type = pdu.entity_type,
                                          .dr_algorithm = pdu.dead_reckoning.algorithm,
                                          .local = true,
@@ -201,9 +232,22 @@ void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
       f.trim = flight.trim_controls(i);
     }
   }
+
+  // remote entities: in full those near the first aircraft (all when there is none) or asked for
+  const double radius2_m2 =
+      centre_ned_m ? detail.radius_m * detail.radius_m : std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d centre = centre_ned_m.value_or(Eigen::Vector3d::Zero());
+  const auto in_full = [&](const Eigen::Vector3d& ned_m, const pdu::EntityId& id) {
+    return (ned_m - centre).squaredNorm() <= radius2_m2 ||
+           std::find(detail.ids.begin(), detail.ids.end(), pdu::entity_key(id)) != detail.ids.end();
+  };
   for (const dis::RemoteEntity& r : remote.entities()) {
+    const Eigen::Vector3d ned_m = plane.ned_from_ecef(r.track.location_ecef_m());
+    w.places.push_back(place_of(r.id, r.force_id, false, r.entity_type, ned_m));
+    if (!in_full(ned_m, r.id)) continue;
+    add_remote(r, ned_m, plane, time_s);
     w.facts.push_back({.id = r.id,
-                       .marking = std::string(r.marking.text()),
+                       .marking = r.marking,
                        .entity_type = r.entity_type,
                        .dr_algorithm = static_cast<std::uint8_t>(r.report.algorithm),
                        .local = false,
@@ -216,9 +260,15 @@ void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
                        .trim = std::nullopt,
                        .live = false});
   }
+
+  // the node's missiles
+  show(battle, unix_s, time_s);
+  pdu::Marking missile_marking;
+  missile_marking.assign(battle::kMissileMarking);
   for (const battle::MissileView& m : battle.missiles()) {
+    w.places.push_back(place_of(m.id, m.force_id, true, m.entity_type, m.position_ned_m));
     w.facts.push_back({.id = m.id,
-                       .marking = std::string(battle::kMissileMarking),
+                       .marking = missile_marking,
                        .entity_type = m.entity_type,
                        .dr_algorithm = static_cast<std::uint8_t>(dyn::DrAlgorithm::fpw),
                        .local = true,
@@ -231,7 +281,12 @@ void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
                        .trim = std::nullopt,
                        .live = false});
   }
-  assert(w.facts.size() == w.scene.entities.size());
+  assert(w.facts.size() == world_.entities.size());
+  w.whole = w.facts.size() == w.places.size();
+
+  // swapped in rather than copied: this view keeps w's old storage for its next snapshot
+  std::swap(w.scene, world_);
+  world_.camera = w.scene.camera;  // the view chosen at the start stays for the next ones
 }
 
 void WorldView::add(std::uint64_t id, render::EntitySnapshot entity, double time_s) {

@@ -46,15 +46,27 @@ class WorldView {
   // Whether the views say the exercise is frozen, from the next update() on.
   void set_frozen(bool frozen) { world_.frozen = frozen; }
 
-  // The world now as one snapshot stamped unix_s, into `world`: update()'s scene, swapped in
-  // rather than copied (this view keeps world's old storage for its next update), and each
-  // entity's facts, the local aircraft's from the PDUs and counts of `announcer`: the web seat's
-  // snapshot. A snapshot handed back again allocates nothing.
+  // The world now as one snapshot stamped unix_s, into `world`: every entity's place, and of
+  // those `detail` asks for update()'s scene, swapped in rather than copied (this view keeps
+  // world's old storage for its next update), and their facts, the local aircraft's from the
+  // PDUs and counts of `announcer`: the web seat's snapshot. A snapshot handed back again
+  // allocates nothing.
   void take(double time_s, double unix_s, const LocalFlight& flight,
             const dis::Announcer& announcer, const dis::EntityTable& remote,
-            const dyn::TangentPlane& plane, const battle::Battle& battle, SeatSnapshot& world);
+            const dyn::TangentPlane& plane, const battle::Battle& battle, const SeatDetail& detail,
+            SeatSnapshot& world);
 
  private:
+  // empties the world for a frame at time_s with room for `entities`, and decides whether its
+  // trails are sampled
+  void begin(double time_s, std::size_t entities);
+  // local aircraft i at truth, with its damage (and the HUD's weapons) from `battle` if given;
+  // false when it is held out of the exercise
+  bool add_local(std::size_t i, const LocalFlight& flight, const battle::Battle* battle,
+                 double time_s);
+  // a remote entity where dead reckoning puts it
+  void add_remote(const dis::RemoteEntity& e, const Eigen::Vector3d& position_ned_m,
+                  const dyn::TangentPlane& plane, double time_s);
   void add(std::uint64_t id, render::EntitySnapshot entity, double time_s);
   // the battle's missiles, explosions and gun rounds at unix_s
   void show(const battle::Battle& battle, double unix_s, double time_s);

@@ -45,6 +45,29 @@ std::optional<std::string_view> field_value(std::string_view text, std::string_v
   return std::nullopt;
 }
 
+std::optional<std::string> percent_decoded(std::string_view text) {
+  const auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  std::string out;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (text[k] == '+') {
+      out += ' ';
+    } else if (text[k] != '%') {
+      out += text[k];
+    } else if (k + 2 < text.size() && hex(text[k + 1]) >= 0 && hex(text[k + 2]) >= 0) {
+      out += static_cast<char>(16 * hex(text[k + 1]) + hex(text[k + 2]));
+      k += 2;
+    } else {
+      return std::nullopt;
+    }
+  }
+  return out;
+}
+
 std::string_view path_of(std::string_view target) {
   return target.substr(0, target.find('?'));
 }

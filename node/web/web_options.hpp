@@ -72,6 +72,10 @@ inline constexpr std::string_view kTokenCookie = "disnode_token";
 std::optional<std::string_view> field_value(std::string_view text, std::string_view name,
                                             char separator);
 
+// A query's value as it was before the browser encoded it: "%XX" the byte of hex XX, '+' a space;
+// nothing when a '%' is not followed by two hex digits.
+std::optional<std::string> percent_decoded(std::string_view text);
+
 // A request target's path (before '?') and query (after it, empty when none).
 std::string_view path_of(std::string_view target);
 std::string_view query_of(std::string_view target);

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <variant>
 
 #include "config/text.hpp"
 #include "dynamics/geodesy.hpp"
@@ -82,6 +83,53 @@ std::optional<std::size_t> count_in(std::string_view query, std::string_view nam
   const auto [end, ec] = std::from_chars(text->data(), text->data() + text->size(), value);
   if (ec != std::errc{} || end != text->data() + text->size() || value > high) return std::nullopt;
   return value;
+}
+
+// Bytes a search may hold: markings are 11, entity IDs at most 17 ("65535:65535:65535").
+constexpr std::size_t kMaxSearchBytes = 64;
+
+// a point "north,east,down" of three finite numbers (m), or nothing
+std::optional<Eigen::Vector3d> point_in(std::string_view text) {
+  Eigen::Vector3d point;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? text.find(',') : text.size();
+    if (end == std::string_view::npos) return std::nullopt;
+    double value = 0;
+    const auto [stop, ec] = std::from_chars(text.data(), text.data() + end, value);
+    if (ec != std::errc{} || stop != text.data() + end || !std::isfinite(value))
+      return std::nullopt;
+    point[k] = value;
+    text.remove_prefix(std::min(end + 1, text.size()));
+  }
+  return point;
+}
+
+// what /api/entities?... asks for, or what is wrong with it
+std::variant<EntityQuery, std::string> entity_query(std::string_view query) {
+  constexpr std::size_t kAll = std::numeric_limits<std::size_t>::max();
+  const std::optional<std::size_t> offset = count_in(query, "offset", 0, kAll);
+  const std::optional<std::size_t> limit = count_in(query, "limit", kAll, kAll);
+  if (!offset || !limit) return "offset, limit: counts";
+  EntityQuery q;
+  q.offset = *offset;
+  q.limit = *limit;
+  if (field_value(query, "near", '&')) {
+    q.near = count_in(query, "near", 0, kAll);
+    if (!q.near) return "near: a count of entities";
+  }
+  if (const std::optional<std::string_view> at = field_value(query, "at", '&')) {
+    if (!q.near) return "at: only with near=N";
+    const std::optional<std::string> text = percent_decoded(*at);
+    q.at = text ? point_in(*text) : std::nullopt;
+    if (!q.at) return "at: north,east,down in metres, three finite numbers";
+  }
+  if (const std::optional<std::string_view> search = field_value(query, "search", '&')) {
+    q.search = percent_decoded(*search);
+    if (!q.search || q.search->empty() || q.search->size() > kMaxSearchBytes) {
+      return "search: 1 to " + std::to_string(kMaxSearchBytes) + " characters, percent-encoded";
+    }
+  }
+  return q;
 }
 
 }  // namespace
@@ -504,25 +552,29 @@ void WebServer::get(std::string_view target, std::function<void(WebAnswer)> done
     }
   }
   if (path == "/api/entities") {
-    // one page of the world: `limit` entities from the `offset`-th, every one by default
-    constexpr std::size_t kAll = std::numeric_limits<std::size_t>::max();
-    const std::optional<std::size_t> offset = count_in(query_of(target), "offset", 0, kAll);
-    const std::optional<std::size_t> limit = count_in(query_of(target), "limit", kAll, kAll);
-    if (!offset || !limit) {
+    // what is asked for, or why it cannot be
+    std::variant<EntityQuery, std::string> query = entity_query(query_of(target));
+    if (const std::string* bad = std::get_if<std::string>(&query)) {
       ++counters_.bad_requests;
-      done({.status = 400, .body = "offset, limit: counts\n"});
+      done({.status = 400, .body = *bad + "\n"});
       return;
     }
-    // the world's snapshot here; its JSON on the serialising thread
+    // the whole world's snapshot here; the choice and its JSON on the serialising thread
     prepare(
-        [w = world(), &plane = node_.plane(), first = *offset, count = *limit] {
-          std::vector<std::size_t> page = all_entities(*w);
-          page.erase(page.begin(),
-                     page.begin() + static_cast<std::ptrdiff_t>(std::min(first, page.size())));
-          page.resize(std::min(count, page.size()));
+        [w = world(true), &plane = node_.plane(), q = std::get<EntityQuery>(std::move(query))] {
           return WebAnswer{.status = 200,
-                           .body = json_text(entities_json(*w, plane, page)),
+                           .body = json_text(entities_json(*w, plane, entities_listed(*w, q))),
                            .type = "application/json"};
+        },
+        std::move(done));
+    return;
+  }
+  if (path == "/api/map") {
+    // every entity's place, which every snapshot holds
+    prepare(
+        [w = world(false)] {
+          return WebAnswer{
+              .status = 200, .body = map_bytes(*w), .type = "application/octet-stream"};
         },
         std::move(done));
     return;
@@ -596,17 +648,29 @@ void WebServer::prepare(std::function<WebAnswer()> make, std::function<void(WebA
   });
 }
 
-std::shared_ptr<const SeatSnapshot> WebServer::world() {
-  // once a frame at most, however many ask, and the last one while it is young
+SeatDetail WebServer::update_detail() const {
+  SeatDetail detail{.radius_m = detail_radius_m_, .ids = {}};
+  for (const auto& [session, view] : protocol_.views()) {
+    if (view.tower_target_id) detail.ids.push_back(*view.tower_target_id);
+  }
+  return detail;
+}
+
+std::shared_ptr<const SeatSnapshot> WebServer::world(bool whole) {
+  // once a frame at most, however many ask, and the last one while it is young and holds what
+  // is asked for in full
   const std::uint64_t frame = node_.frames();
-  if (world_ && (frame == world_frame_ || unix_now_s() - world_->unix_s < kFreshWorldS)) {
+  const SeatDetail detail = whole ? SeatDetail{} : update_detail();
+  if (world_ && (frame == world_frame_ || unix_now_s() - world_->unix_s < kFreshWorldS) &&
+      (world_->whole || world_detail_ == detail)) {
     return world_;
   }
   // into a snapshot handed back (by whichever thread let it go last), so that the frame loop
   // neither allocates nor frees 10,000 entities' worth: on a busy machine that made it wait on
   // the memory locks other threads held
   std::unique_ptr<SeatSnapshot> w = spare_worlds_->take();
-  node_.snapshot(unix_now_s(), *w);
+  node_.snapshot(unix_now_s(), detail, *w);
+  world_detail_ = detail;
   for (EntityFacts& f : w->facts) {
     if (f.aircraft) f.live = protocol_.flown(*f.aircraft);
   }
@@ -673,27 +737,25 @@ void WebServer::push_update() {
   if (!sessions_.empty() && update_in_preparation_) {
     ++counters_.updates_skipped;
   } else if (!sessions_.empty()) {
-    // the snapshot here; the choice of entities and their JSON on the serialising thread
-    std::vector<std::uint64_t> selected;
-    for (const auto& [session, view] : protocol_.views()) {
-      if (view.tower_target_id) selected.push_back(*view.tower_target_id);
-    }
+    // the snapshot here; the choice of entities and their JSON on the serialising thread, and
+    // from that choice how much the next snapshot holds in full
     update_in_preparation_ = true;
-    asio::post(
-        serialiser_, [this, w = world(), selected = std::move(selected), &plane = node_.plane()] {
-          const Json update = {
-              {"type", "entities"},
-              {"unix_s", w->unix_s},
-              {"entities_total", w->facts.size()},
-              {"entities",
-               entities_json(*w, plane, entities_shown(*w, selected, kMaxEntitiesPerUpdate))},
-              {"explosions", explosions_json(*w)}};
-          auto text = std::make_shared<const std::string>(json_text(update));
-          asio::post(io_, [this, text = std::move(text)] {
-            update_in_preparation_ = false;
-            broadcast(text);
-          });
-        });
+    asio::post(serialiser_, [this, w = world(false), selected = update_detail().ids,
+                             &plane = node_.plane()] {
+      const std::vector<std::size_t> shown = entities_shown(*w, selected, kMaxEntitiesPerUpdate);
+      const Json update = {{"type", "entities"},
+                           {"unix_s", w->unix_s},
+                           {"entities_total", w->places.size()},
+                           {"entities", entities_json(*w, plane, shown)},
+                           {"explosions", explosions_json(*w)}};
+      auto text = std::make_shared<const std::string>(json_text(update));
+      asio::post(io_, [this, text = std::move(text),
+                       radius_m = detail_radius_m(*w, shown, kMaxEntitiesPerUpdate)] {
+        update_in_preparation_ = false;
+        detail_radius_m_ = radius_m;
+        broadcast(text);
+      });
+    });
   }
   // 10 a second on average: the next one a period after the last one was due
   update_timer_.expires_at(
@@ -720,7 +782,9 @@ void WebServer::offer_frame() {
              std::pair(static_cast<int>(b.view), b.tower_target_id);
     };
     std::sort(distinct.begin(), distinct.end(), order);
-    const std::shared_ptr<const SeatSnapshot> seat_world = world();
+    // the entities the updates show: at 100,000 the others would cost the frame loop their
+    // snapshot and the drawing thread seconds a frame
+    const std::shared_ptr<const SeatSnapshot> seat_world = world(false);
     const render::WorldSnapshot& world = seat_world->scene;
     std::vector<render::CameraSpec> cameras;
     const std::size_t count = std::min(distinct.size(), kMaxViewsPerFrame);

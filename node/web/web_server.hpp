@@ -11,6 +11,7 @@
 #include <deque>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -130,8 +131,12 @@ class WebServer {
   void send_frame(const std::shared_ptr<const std::string>& jpeg, const PageView& view);
   // each message to its page
   void send(const std::vector<PageMessage>& messages);
-  // the world now, taken once a frame
-  std::shared_ptr<const SeatSnapshot> world();
+  // the world now, taken once a frame: in full the entities the updates show (and their
+  // frames draw), or every one when `whole`
+  std::shared_ptr<const SeatSnapshot> world(bool whole);
+  // what the next update's snapshot holds in full: the entities near enough to be shown, and
+  // the pages' selections
+  SeatDetail update_detail() const;
   // runs make() on the serialising thread and hands its answer to done on the event loop; 503
   // when too many are being prepared
   void prepare(std::function<WebAnswer()> make, std::function<void(WebAnswer)> done);
@@ -153,6 +158,9 @@ class WebServer {
   class SpareWorlds;
   std::shared_ptr<SpareWorlds> spare_worlds_;
   std::uint64_t world_frame_ = 0;  // the node's frame count when world_ was taken
+  SeatDetail world_detail_;        // what world_ holds in full
+  // the radius of update_detail(), from the last update made (detail_radius_m)
+  double detail_radius_m_ = std::numeric_limits<double>::infinity();
   bool update_in_preparation_ = false;
   std::size_t answers_in_preparation_ = 0;
   double accept_backoff_s_ = 0;

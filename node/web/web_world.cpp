@@ -1,9 +1,12 @@
 #include "node/web/web_world.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <string_view>
 
 #include "dynamics/dead_reckoning.hpp"
 #include "dynamics/orientation.hpp"
@@ -56,6 +59,27 @@ std::vector<std::size_t> all_entities(const SeatSnapshot& world) {
   return all;
 }
 
+Eigen::Vector3d first_aircraft_ned_m(const SeatSnapshot& world) {
+  for (std::size_t k = 0; k < world.facts.size(); ++k) {
+    if (world.facts[k].aircraft) return world.scene.entities[k].position_ned_m;
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+std::vector<std::size_t> nearest(const SeatSnapshot& world, std::vector<std::size_t> indices,
+                                 const Eigen::Vector3d& point_ned_m, std::size_t count) {
+  const std::vector<render::EntitySnapshot>& entities = world.scene.entities;
+  const auto nearer = [&](std::size_t a, std::size_t b) {
+    const double da = (entities[a].position_ned_m - point_ned_m).squaredNorm();
+    const double db = (entities[b].position_ned_m - point_ned_m).squaredNorm();
+    return da != db ? da < db : a < b;
+  };
+  const auto room = static_cast<std::ptrdiff_t>(std::min(count, indices.size()));
+  std::partial_sort(indices.begin(), indices.begin() + room, indices.end(), nearer);
+  indices.resize(static_cast<std::size_t>(room));
+  return indices;
+}
+
 std::vector<std::size_t> entities_shown(const SeatSnapshot& world,
                                         const std::vector<std::uint64_t>& selected,
                                         std::size_t limit) {
@@ -76,23 +100,91 @@ std::vector<std::size_t> entities_shown(const SeatSnapshot& world,
   }
 
   // then the nearest of the others, as many as there is room for
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < entities.size(); ++k) {
-    if (world.facts[k].local) {
-      centre = entities[k].position_ned_m;
-      break;
-    }
-  }
-  const auto nearer = [&](std::size_t a, std::size_t b) {
-    const double da = (entities[a].position_ned_m - centre).squaredNorm();
-    const double db = (entities[b].position_ned_m - centre).squaredNorm();
-    return da != db ? da < db : a < b;
-  };
-  const std::size_t room = std::min(limit - shown.size(), rest.size());
-  std::partial_sort(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(room), rest.end(),
-                    nearer);
-  shown.insert(shown.end(), rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(room));
+  const std::vector<std::size_t> near =
+      nearest(world, std::move(rest), first_aircraft_ned_m(world), limit - shown.size());
+  shown.insert(shown.end(), near.begin(), near.end());
   return shown;
+}
+
+double detail_radius_m(const SeatSnapshot& world, const std::vector<std::size_t>& shown,
+                       std::size_t limit) {
+  // nearest first after the chosen ones: the last is the farthest needed
+  constexpr double kMargin = 1.25;
+  if (shown.size() < limit || shown.empty()) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d& last = world.scene.entities[shown.back()].position_ned_m;
+  return kMargin * (last - first_aircraft_ned_m(world)).norm();
+}
+
+namespace {
+
+// ASCII letters in lower case, other bytes as they are
+char lower(char c) {
+  return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
+}
+
+// whether `text` holds `part`, ASCII case ignored
+bool holds(std::string_view text, std::string_view part) {
+  const auto same = [](char a, char b) { return lower(a) == lower(b); };
+  return std::search(text.begin(), text.end(), part.begin(), part.end(), same) != text.end();
+}
+
+std::string id_text(const pdu::EntityId& id) {
+  return std::to_string(id.site) + ":" + std::to_string(id.application) + ":" +
+         std::to_string(id.entity);
+}
+
+}  // namespace
+
+std::vector<std::size_t> entities_listed(const SeatSnapshot& world, const EntityQuery& query) {
+  assert(world.whole);
+  std::vector<std::size_t> list = all_entities(world);
+  if (query.search) {
+    std::erase_if(list, [&](std::size_t k) {
+      const EntityFacts& f = world.facts[k];
+      return !holds(f.marking.text(), *query.search) && !holds(id_text(f.id), *query.search);
+    });
+  }
+  if (query.near) {
+    list = nearest(world, std::move(list), query.at.value_or(first_aircraft_ned_m(world)),
+                   *query.near);
+  }
+  list.erase(list.begin(),
+             list.begin() + static_cast<std::ptrdiff_t>(std::min(query.offset, list.size())));
+  list.resize(std::min(query.limit, list.size()));
+  return list;
+}
+
+namespace {
+
+// little-endian bytes of an unsigned integer of `bytes` bytes at out
+void put(std::string& out, std::uint64_t value, std::size_t bytes) {
+  for (std::size_t b = 0; b < bytes; ++b)
+    out.push_back(static_cast<char>((value >> (8 * b)) & 0xff));
+}
+
+}  // namespace
+
+std::string map_bytes(const SeatSnapshot& world) {
+  const std::vector<EntityPlace>& places = world.places;
+  std::string out;
+  out.reserve(kMapHeaderBytes + kMapBytesPerEntity * places.size());
+  out += "DMAP";
+  put(out, places.size(), 4);
+  put(out, std::bit_cast<std::uint64_t>(world.unix_s), 8);
+  // columns: the widest first, so that each starts aligned to its width
+  for (float EntityPlace::*axis :
+       {&EntityPlace::north_m, &EntityPlace::east_m, &EntityPlace::down_m}) {
+    for (const EntityPlace& p : places) put(out, std::bit_cast<std::uint32_t>(p.*axis), 4);
+  }
+  for (std::uint16_t pdu::EntityId::*part :
+       {&pdu::EntityId::site, &pdu::EntityId::application, &pdu::EntityId::entity}) {
+    for (const EntityPlace& p : places) put(out, p.id.*part, 2);
+  }
+  for (const EntityPlace& p : places) put(out, p.force_id, 1);
+  for (const EntityPlace& p : places) {
+    put(out, (p.local ? kMapLocal : 0) | (p.missile ? kMapMissile : 0), 1);
+  }
+  return out;
 }
 
 Json entities_json(const SeatSnapshot& world, const dyn::TangentPlane& plane,
@@ -104,7 +196,7 @@ Json entities_json(const SeatSnapshot& world, const dyn::TangentPlane& plane,
     const dyn::Geodetic g = dyn::ecef_to_geodetic(plane.ecef_from_ned(s.position_ned_m));
     const dyn::EulerAngles a = dyn::euler_from_quaternion(s.attitude_body_to_ned);
     Json e = {{"id", id_json(f.id)},
-              {"marking", json_bytes(f.marking)},
+              {"marking", json_bytes(f.marking.text())},
               {"entity_type", pdu::to_string(f.entity_type)},
               {"force", s.force_id},
               {"local", f.local},

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,8 @@
 #include "dis/dis_mapping.hpp"
 #include "dynamics/geodesy.hpp"
 #include "node/live/node.hpp"
+#include "node/web/web_server.hpp"
+#include "node/web/web_world.hpp"
 #include "pdu/entity_state.hpp"
 #include "pdu/timestamp.hpp"
 
@@ -59,8 +62,9 @@ config::Exercise bench_exercise(int aircraft, const char* group, std::uint16_t p
 }
 
 // ESPDUs of `entities` remote aircraft (sites 2, 3, ...: 60,000 a site) near the origin, all at
-// one time.
-std::vector<std::vector<std::byte>> remote_pdus(int entities, double unix_s) {
+// one time; with spacing_m, on a square grid of that spacing (in ECEF x and y) instead of at one
+// point.
+std::vector<std::vector<std::byte>> remote_pdus(int entities, double unix_s, double spacing_m = 0) {
   std::vector<std::vector<std::byte>> out;
   pdu::EntityState pdu;
   pdu.entity_id.application = 1;
@@ -69,7 +73,11 @@ std::vector<std::vector<std::byte>> remote_pdus(int entities, double unix_s) {
   pdu.dead_reckoning.algorithm = 8;
   pdu.dead_reckoning.angular_velocity_body_rps = {0.0F, 0.0F, 0.05F};
   pdu.header.timestamp = pdu::encode_timestamp(unix_s, pdu::TimeReference::absolute);
+  const pdu::Vec3d centre = pdu.location_ecef_m;
+  const int side = static_cast<int>(std::ceil(std::sqrt(entities)));
   for (int e = 0; e < entities; ++e) {
+    pdu.location_ecef_m = {centre[0] + spacing_m * (e % side - side / 2),
+                           centre[1] + spacing_m * (e / side - side / 2), centre[2]};
     pdu.entity_id.site = static_cast<std::uint16_t>(2 + e / 60000);
     pdu.entity_id.entity = static_cast<std::uint16_t>(1 + e % 60000);
     std::vector<std::byte> bytes(pdu::kEntityStateSize);
@@ -136,7 +144,9 @@ BENCHMARK(BM_ReceiveLoopback)->Arg(1000)->UseManualTime()->Unit(benchmark::kMicr
 // One frame of a node flying range(0) piloted A-4s while dead-reckoning range(1) remote
 // aircraft: model steps, send policy, sends, dead reckoning; with `log_dir`, also every log of
 // --log, written to files there by the log writer's thread. Items are frames.
-enum class Measure { frames, seat_snapshots };
+enum class Measure { frames, seat_snapshots, whole_seat_snapshots };
+// the grid the seat's snapshots are measured on: 100,000 over 316 km square
+constexpr double kSeatSpacingM = 1000;
 
 void run_frames(benchmark::State& state, const char* group, std::uint16_t port,
                 const std::optional<std::filesystem::path>& log_dir,
@@ -156,7 +166,8 @@ void run_frames(benchmark::State& state, const char* group, std::uint16_t port,
 
   // the remote aircraft join in a few frames before timing starts
   double unix_s = kStartUnixS;
-  const auto reports = remote_pdus(remote, unix_s);
+  const auto reports =
+      remote_pdus(remote, unix_s, measure == Measure::frames ? 0.0 : kSeatSpacingM);
   for (std::size_t first = 0; first < reports.size(); first += 2000) {
     const std::size_t last = std::min(reports.size(), first + 2000);
     send_all(sender, {reports.begin() + static_cast<std::ptrdiff_t>(first),
@@ -169,13 +180,22 @@ void run_frames(benchmark::State& state, const char* group, std::uint16_t port,
     return;
   }
 
-  if (measure == Measure::seat_snapshots) {
+  if (measure != Measure::frames) {
+    // what the seat holds in full: everything, or what an update needs, as the server works it
+    // out from the update before (web_server.cpp)
     SeatSnapshot world;
+    SeatDetail detail;
+    node.snapshot(unix_s, detail, world);
+    if (measure == Measure::seat_snapshots) {
+      detail.radius_m = detail_radius_m(world, entities_shown(world, {}, kMaxEntitiesPerUpdate),
+                                        kMaxEntitiesPerUpdate);
+    }
     for (auto _ : state) {
-      node.snapshot(unix_s, world);
+      node.snapshot(unix_s, detail, world);
       benchmark::DoNotOptimize(world);
     }
     state.SetItemsProcessed(state.iterations());
+    state.counters["in_full"] = static_cast<double>(world.facts.size());
     return;
   }
   for (auto _ : state) {
@@ -205,9 +225,11 @@ void BM_Frame(benchmark::State& state) {
 }
 BENCHMARK(BM_Frame)->Args({1000, 10000})->Unit(benchmark::kMillisecond);
 
-// The web seat's world snapshot (Node::snapshot) of range(0) local and range(1) remote aircraft,
-// into the storage of the one before: taken on the frame loop when a page asks for a frame or an
-// update. Items are snapshots.
+// The web seat's world snapshot (Node::snapshot) of range(0) local and range(1) remote aircraft
+// 1 km apart, into the storage of the one before, as the frame loop takes it for each update and
+// frame a page asks for: every entity's place, and in full the entities the update needs (the
+// local aircraft and the remote ones a quarter beyond the 200th nearest; `in_full` counts them).
+// Items are snapshots.
 void BM_SeatSnapshot(benchmark::State& state) {
   run_frames(state, "239.77.2.4", 23213, std::nullopt, Measure::seat_snapshots);
 }
@@ -216,6 +238,12 @@ BENCHMARK(BM_SeatSnapshot)
     ->Args({1000, 10000})
     ->Args({1, 100000})
     ->Unit(benchmark::kMillisecond);
+
+// BM_SeatSnapshot holding every entity in full, as the frame loop takes it for /api/entities.
+void BM_SeatSnapshotWhole(benchmark::State& state) {
+  run_frames(state, "239.77.2.6", 23215, std::nullopt, Measure::whole_seat_snapshots);
+}
+BENCHMARK(BM_SeatSnapshotWhole)->Args({1, 100000})->Unit(benchmark::kMillisecond);
 
 // BM_Frame with --log: the rows of 1,000 local and 10,000 remote aircraft each frame go to
 // local.csv, remote.csv and events.csv in a temporary folder (about 1.5 MB a frame; at the

@@ -345,7 +345,7 @@ TEST(NodeManagement, RemoveEntityTakesAnAircraftOutAndCreateEntityBringsItBackAs
   EXPECT_EQ(summary["management"]["entities_removed"], 1);
   // the seat's world has it no more; the aircraft left is known by its fleet index
   SeatSnapshot seat;
-  node.snapshot(t, seat);
+  node.snapshot(t, {}, seat);
   ASSERT_EQ(seat.facts.size(), seat.scene.entities.size());
   std::size_t local = 0;
   for (const EntityFacts& f : seat.facts) {

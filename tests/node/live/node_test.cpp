@@ -167,7 +167,7 @@ TEST(NodeSnapshot, IntoTheStorageOfAnOlderOneIsTheSameAsAFreshOne) {
   const double later = kFirstFrameUnixS + 0.5;
   node.frame(later);
   SeatSnapshot reused;
-  node.snapshot(later, reused);
+  node.snapshot(later, {}, reused);
   ASSERT_EQ(reused.facts.size(), 5u);
 
   ASSERT_FALSE(peer.send(espdu({2, 1, 4}, later, true)));
@@ -176,9 +176,9 @@ TEST(NodeSnapshot, IntoTheStorageOfAnOlderOneIsTheSameAsAFreshOne) {
   take_until(node, 8);
   const double last = later + 0.5;
   node.frame(last);
-  node.snapshot(last, reused);
+  node.snapshot(last, {}, reused);
   SeatSnapshot fresh;
-  node.snapshot(last, fresh);
+  node.snapshot(last, {}, fresh);
 
   ASSERT_EQ(fresh.facts.size(), 3u);
   EXPECT_EQ(reused.unix_s, fresh.unix_s);

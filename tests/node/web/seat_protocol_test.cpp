@@ -31,7 +31,7 @@ class RecordingNode : public SeatLink {
   void release(std::size_t i) override { released.push_back(i); }
   void fire(std::size_t i, config::Weapon weapon) override { fired.emplace_back(i, weapon); }
   std::uint64_t frames() const override { return 0; }
-  void snapshot(double, SeatSnapshot&) override {}
+  void snapshot(double, const SeatDetail&, SeatSnapshot&) override {}
   const dyn::TangentPlane& plane() const override { return plane_; }
   Json summary(double, HistoryRange) const override { return Json::object(); }
   std::size_t history_size() const override { return 0; }
