@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -19,6 +20,10 @@
 #include <string>
 #include <vector>
 
+#include "config/exercise.hpp"
+#include "dynamics/geodesy.hpp"
+#include "node/web/web_server.hpp"
+#include "node/web/web_world.hpp"
 #include "pdu/timestamp.hpp"
 #include "tests/node/own_network.hpp"
 
@@ -197,6 +202,95 @@ TEST(NodeSnapshot, IntoTheStorageOfAnOlderOneIsTheSameAsAFreshOne) {
     EXPECT_EQ(p.label, q.label);
   }
   EXPECT_EQ(fresh.facts[0].pdus, 2u);  // entity 2:1:1, moved
+}
+
+TEST(NodeSnapshot, EveryEntitysPlaceAndInFullTheOwnTheNearAndTheSelected) {
+  // a4_solo's aircraft and 300 remote ones on a grid north and east of it
+  config::Exercise exercise =
+      config::load_exercise(DISNODE_SOURCE_DIR "/config/exercises/a4_solo.toml");
+  exercise.network.transport = listener_on(6).network.transport;
+  boost::asio::io_context io;
+  Node node(io, exercise, NodeOptions{});
+  Transport peer(peer_of(exercise));
+  const dyn::TangentPlane plane(dyn::geodetic_from_deg(
+      exercise.origin.latitude_deg, exercise.origin.longitude_deg, exercise.origin.altitude_m));
+  constexpr std::uint16_t kRemote = 300;
+  node.frame(kFirstFrameUnixS);
+  for (std::uint16_t k = 1; k <= kRemote; ++k) {
+    pdu::EntityState pdu;
+    pdu.entity_id = {2, 1, k};
+    pdu.force_id = static_cast<std::uint8_t>(k % 4);
+    pdu.entity_type.kind = k == kRemote ? pdu::kMunitionKind : pdu::kPlatformKind;
+    const Eigen::Vector3d ecef = plane.ecef_from_ned({300.0 * (k / 20), 300.0 * (k % 20), -1000});
+    pdu.location_ecef_m = {ecef.x(), ecef.y(), ecef.z()};
+    pdu.header.timestamp = pdu::encode_timestamp(kFirstFrameUnixS, pdu::TimeReference::absolute);
+    std::vector<std::byte> bytes(pdu::kEntityStateSize);
+    pdu::encode_entity_state(pdu, bytes);
+    ASSERT_FALSE(peer.send(bytes));
+  }
+  while (node.entities().size() < kRemote && node.transport().wait_readable(kReadableWait)) {
+    node.take_waiting();
+  }
+  ASSERT_EQ(node.entities().size(), kRemote);
+  const double t = kFirstFrameUnixS + 0.1;
+  node.frame(t);
+
+  // whole: each place is its entity's
+  SeatSnapshot whole;
+  node.snapshot(t, {}, whole);
+  ASSERT_TRUE(whole.whole);
+  ASSERT_EQ(whole.places.size(), kRemote + 1u);
+  ASSERT_EQ(whole.facts.size(), whole.places.size());
+  for (std::size_t k = 0; k < whole.places.size(); ++k) {
+    const EntityPlace& p = whole.places[k];
+    const render::EntitySnapshot& e = whole.scene.entities[k];
+    EXPECT_EQ(p.id, whole.facts[k].id);
+    EXPECT_EQ(p.force_id, e.force_id);
+    EXPECT_EQ(p.local, whole.facts[k].local);
+    EXPECT_EQ(p.missile, e.shape == render::Shape::missile);
+    EXPECT_EQ(p.north_m, static_cast<float>(e.position_ned_m.x()));
+    EXPECT_EQ(p.east_m, static_cast<float>(e.position_ned_m.y()));
+    EXPECT_EQ(p.down_m, static_cast<float>(e.position_ned_m.z()));
+  }
+  EXPECT_TRUE(whole.places[0].local);
+  EXPECT_TRUE(whole.places.back().missile);
+
+  // brief: the same places; in full the aircraft, those within the radius of it and the selected
+  const SeatDetail detail{.radius_m = 1000, .ids = {pdu::entity_key({2, 1, 250})}};
+  SeatSnapshot brief;
+  node.snapshot(t, detail, brief);
+  EXPECT_FALSE(brief.whole);
+  ASSERT_EQ(brief.places.size(), whole.places.size());
+  std::vector<pdu::EntityId> expected;
+  const Eigen::Vector3d& aircraft = whole.scene.entities[0].position_ned_m;
+  for (std::size_t k = 0; k < whole.places.size(); ++k) {
+    EXPECT_EQ(brief.places[k].id, whole.places[k].id);
+    EXPECT_EQ(brief.places[k].north_m, whole.places[k].north_m);
+    const bool near = (whole.scene.entities[k].position_ned_m - aircraft).norm() <= detail.radius_m;
+    if (k == 0 || near || whole.facts[k].id == pdu::EntityId{2, 1, 250}) {
+      expected.push_back(whole.facts[k].id);
+    }
+  }
+  std::vector<pdu::EntityId> in_full;
+  for (const EntityFacts& f : brief.facts) in_full.push_back(f.id);
+  EXPECT_EQ(in_full, expected);
+  EXPECT_GT(in_full.size(), 3u);
+  EXPECT_LT(in_full.size(), 30u);
+  ASSERT_EQ(brief.scene.entities.size(), brief.facts.size());
+
+  // the radius an update leaves for the next: that one shows the same 200 as the whole world
+  const std::vector<std::size_t> shown = entities_shown(whole, {}, kMaxEntitiesPerUpdate);
+  ASSERT_EQ(shown.size(), kMaxEntitiesPerUpdate);
+  const double radius_m = detail_radius_m(whole, shown, kMaxEntitiesPerUpdate);
+  ASSERT_TRUE(std::isfinite(radius_m));
+  node.snapshot(t, {.radius_m = radius_m, .ids = {}}, brief);
+  EXPECT_FALSE(brief.whole);
+  std::vector<pdu::EntityId> from_whole, from_brief;
+  for (const std::size_t k : shown) from_whole.push_back(whole.facts[k].id);
+  for (const std::size_t k : entities_shown(brief, {}, kMaxEntitiesPerUpdate)) {
+    from_brief.push_back(brief.facts[k].id);
+  }
+  EXPECT_EQ(from_brief, from_whole);
 }
 
 TEST(NodeReceive, RefusesAndCountsIdsThatAreNoSingleEntityAndEscapesMarkingsInItsLog) {

@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
+#include <random>
 #include <string>
 
 #include "config/exercise.hpp"
@@ -183,6 +186,161 @@ TEST(WebWorld, ExplosionsWithWhereAndHowLongAgo) {
   EXPECT_EQ(list[0]["position_ned_m"], (Json{100.0, -50.0, -900.0}));
   EXPECT_EQ(list[0]["age_s"], 0.5);
   EXPECT_EQ(list[0]["radius_m"], 12.0);
+}
+
+// A whole world of `count` entities scattered over 100 km square (seeded): the first a local
+// aircraft, every seventh a missile, site 3 application 1 entity k + 1 marked "CROWD k + 1"; each
+// place as WorldView makes it.
+SeatSnapshot scattered_world(std::size_t count, unsigned seed) {
+  std::mt19937 draw(seed);
+  std::uniform_real_distribution<double> across(-50e3, 50e3), height(-6000, -500);
+  SeatSnapshot w;
+  w.unix_s = 1.8e9 + 0.25;
+  for (std::size_t k = 0; k < count; ++k) {
+    render::EntitySnapshot e;
+    e.id = k + 1;
+    e.position_ned_m = Eigen::Vector3d(across(draw), across(draw), height(draw));
+    e.force_id = static_cast<std::uint8_t>(k % 4);
+    e.shape = k % 7 == 6 ? render::Shape::missile : render::Shape::small_jet;
+    EntityFacts f;
+    f.id = {3, 1, static_cast<std::uint16_t>(k + 1)};
+    f.marking.assign("CROWD " + std::to_string(k + 1));
+    f.local = k == 0;
+    if (k == 0) f.aircraft = 0;
+    w.places.push_back({.id = f.id,
+                        .force_id = e.force_id,
+                        .local = f.local,
+                        .missile = e.shape == render::Shape::missile,
+                        .north_m = static_cast<float>(e.position_ned_m.x()),
+                        .east_m = static_cast<float>(e.position_ned_m.y()),
+                        .down_m = static_cast<float>(e.position_ned_m.z())});
+    w.scene.entities.push_back(e);
+    w.facts.push_back(f);
+  }
+  return w;
+}
+
+// unsigned little-endian integer of `bytes` bytes at `at`, read byte by byte
+std::uint64_t little_endian(const std::string& data, std::size_t at, std::size_t bytes) {
+  std::uint64_t value = 0;
+  for (std::size_t b = 0; b < bytes; ++b) {
+    value |= std::uint64_t{static_cast<unsigned char>(data.at(at + b))} << (8 * b);
+  }
+  return value;
+}
+
+TEST(WebMap, TheBytesReadBackAreEveryEntitysPlace) {
+  for (const std::size_t n : {0u, 1u, 13u, 1000u}) {
+    const SeatSnapshot w = scattered_world(n, 7);
+    const std::string bytes = map_bytes(w);
+    ASSERT_EQ(bytes.size(), 16 + 20 * n);
+    EXPECT_EQ(bytes.substr(0, 4), "DMAP");
+    EXPECT_EQ(little_endian(bytes, 4, 4), n);
+    EXPECT_EQ(std::bit_cast<double>(little_endian(bytes, 8, 8)), w.unix_s);
+    // columns of n: three float32, three uint16, two uint8
+    const auto f32 = [&](std::size_t column, std::size_t k) {
+      return std::bit_cast<float>(
+          static_cast<std::uint32_t>(little_endian(bytes, 16 + 4 * (column * n + k), 4)));
+    };
+    const auto u16 = [&](std::size_t column, std::size_t k) {
+      return little_endian(bytes, 16 + 12 * n + 2 * (column * n + k), 2);
+    };
+    const auto u8 = [&](std::size_t column, std::size_t k) {
+      return little_endian(bytes, 16 + 18 * n + column * n + k, 1);
+    };
+    for (std::size_t k = 0; k < n; ++k) {
+      const render::EntitySnapshot& e = w.scene.entities[k];
+      const EntityFacts& f = w.facts[k];
+      EXPECT_EQ(f32(0, k), static_cast<float>(e.position_ned_m.x()));
+      EXPECT_EQ(f32(1, k), static_cast<float>(e.position_ned_m.y()));
+      EXPECT_EQ(f32(2, k), static_cast<float>(e.position_ned_m.z()));
+      EXPECT_EQ(u16(0, k), f.id.site);
+      EXPECT_EQ(u16(1, k), f.id.application);
+      EXPECT_EQ(u16(2, k), f.id.entity);
+      EXPECT_EQ(u8(0, k), e.force_id);
+      EXPECT_EQ(u8(1, k), (f.local ? 1u : 0u) | (e.shape == render::Shape::missile ? 2u : 0u));
+    }
+  }
+}
+
+// the `count` of `indices` nearest `point`, by picking the nearest left again and again (of two as
+// near, the first)
+std::vector<std::size_t> nearest_by_picking(const SeatSnapshot& w, std::vector<std::size_t> left,
+                                            const Eigen::Vector3d& point, std::size_t count) {
+  std::vector<std::size_t> picked;
+  while (picked.size() < count && !left.empty()) {
+    auto best = left.begin();
+    for (auto it = left.begin(); it != left.end(); ++it) {
+      if ((w.scene.entities[*it].position_ned_m - point).norm() <
+          (w.scene.entities[*best].position_ned_m - point).norm()) {
+        best = it;
+      }
+    }
+    picked.push_back(*best);
+    left.erase(best);
+  }
+  return picked;
+}
+
+TEST(WebEntities, NearAreTheNearestFirstOfThemAll) {
+  const SeatSnapshot w = scattered_world(500, 11);
+  const Eigen::Vector3d aircraft = w.scene.entities[0].position_ned_m;
+  const Eigen::Vector3d point(-20e3, 35e3, -2000);
+  for (const std::size_t count : {0u, 1u, 7u, 200u, 500u, 600u}) {
+    EntityQuery q;
+    q.near = count;
+    EXPECT_EQ(entities_listed(w, q), nearest_by_picking(w, all_entities(w), aircraft, count))
+        << count;
+    q.at = point;
+    EXPECT_EQ(entities_listed(w, q), nearest_by_picking(w, all_entities(w), point, count)) << count;
+  }
+  // then a page of them
+  EntityQuery q;
+  q.near = 50;
+  q.offset = 10;
+  q.limit = 5;
+  const std::vector<std::size_t> all = nearest_by_picking(w, all_entities(w), aircraft, 50);
+  EXPECT_EQ(entities_listed(w, q), std::vector<std::size_t>(all.begin() + 10, all.begin() + 15));
+  EXPECT_EQ(first_aircraft_ned_m(w), aircraft);
+  EXPECT_EQ(first_aircraft_ned_m(scattered_world(0, 1)), Eigen::Vector3d::Zero());
+}
+
+TEST(WebEntities, SearchFindsMarkingsAndIdsInAnyCase) {
+  SeatSnapshot w = scattered_world(130, 3);
+  w.facts[5].marking.assign("Bandit 2");
+  const auto listed = [&](const std::string& text, std::optional<std::size_t> near = {}) {
+    EntityQuery q;
+    q.search = text;
+    q.near = near;
+    return entities_listed(w, q);
+  };
+  // `list` and then first..last
+  const auto from = [](std::size_t first, std::size_t last, std::vector<std::size_t> list) {
+    for (std::size_t k = first; k <= last; ++k) list.push_back(k);
+    return list;
+  };
+  // "CROWD 12" and "CROWD 120" to "CROWD 129", in the world's order
+  const std::vector<std::size_t> twelves = from(119, 128, {11});
+  EXPECT_EQ(listed("crowd 12"), twelves);
+  EXPECT_EQ(listed("CrOwD 12"), twelves);
+  EXPECT_EQ(listed("BANDIT"), std::vector<std::size_t>{5});
+  // "CROWD 6" is "Bandit 2" now: "CROWD 60" to "CROWD 69"; IDs 3:1:7 and 3:1:70 to 3:1:79
+  EXPECT_EQ(listed("crowd 6"), from(59, 68, {}));
+  EXPECT_EQ(listed("3:1:7"), from(69, 78, {6}));
+  EXPECT_TRUE(listed("nobody").empty());
+  // of those found, the nearest first
+  const std::vector<std::size_t> found = listed("crowd 1");
+  EXPECT_EQ(listed("crowd 1", 3),
+            nearest_by_picking(w, found, w.scene.entities[0].position_ned_m, 3));
+}
+
+TEST(WebQuery, PercentEncodingUndone) {
+  EXPECT_EQ(percent_decoded("CROWD%2012"), "CROWD 12");
+  EXPECT_EQ(percent_decoded("a+b"), "a b");
+  EXPECT_EQ(percent_decoded("%4a%4A%3a"), "JJ:");
+  EXPECT_EQ(percent_decoded("-20000%2C35000%2c-2000"), "-20000,35000,-2000");
+  EXPECT_EQ(percent_decoded(""), "");
+  for (const char* bad : {"%", "%4", "a%zz", "%g0"}) EXPECT_EQ(percent_decoded(bad), std::nullopt);
 }
 
 TEST(LiveControls, ReplaceTheScheduleUntilClearedThenTheScheduleIsBack) {
