@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """`disnode run --web` from a plain client: the page and its modules, GET /api/entities (every
-field, latitude/longitude/height checked against the NED position by the test's own geodesy)
-and /api/summary (the keys of summary.json, live); the WebSocket's updates and JPEG frames,
+field, latitude/longitude/height checked against the NED position by the test's own geodesy;
+near, at and search, and a 400 for each bad value), GET /api/map (its bytes read by the test's
+own struct formats against /api/entities) and /api/summary (the keys of summary.json, live); the WebSocket's updates and JPEG frames,
 each client's in the view it asked for (two clients, two views, told apart by djpeg's pixels); bad
 input (garbage, out-of-range values, an oversized and a half-open message), counted and
 survived; a thousand connections opened and dropped; a client that never reads; a flood of
@@ -23,10 +24,12 @@ import math
 import os
 import resource
 import socket
+import struct
 import subprocess
 import threading
 import time
 import tomllib
+import urllib.parse
 
 import harness
 import web_client
@@ -235,7 +238,10 @@ def check_token(checks, exercise):
             ("/api/entities", {"Authorization": "Bearer s3cret"}, 200),
             ("/api/entities", {"Authorization": "bearer s3cret"}, 200),
             ("/api/entities", {"Authorization": "BEARER s3cret"}, 200),
-            ("/api/entities", {"Cookie": "disnode_token=s3cret"}, 200)):
+            ("/api/entities", {"Cookie": "disnode_token=s3cret"}, 200),
+            ("/api/map", {}, 401), ("/api/map?token=wrong", {}, 401),
+            ("/api/map?token=s3cret", {}, 200), ("/api/map", {"Authorization": "bearer s3cret"}, 200),
+            ("/api/entities?search=seat&near=1", {}, 401)):
         status, _, _ = http_get(TOKEN_PORT, path, headers)
         checks.check(status == expected, f"with a token: GET {path} {headers or ''} -> {expected}",
                      f"{status}")
@@ -264,9 +270,10 @@ def check_host_and_origin(checks):
             ({"Host": f"localhost:{WEB_PORT}"}, 200), ({"Host": f"{WEB_HOST}:{WEB_PORT}"}, 200),
             ({"Origin": "http://evil.example"}, 403), ({"Origin": "null"}, 403),
             ({"Origin": f"http://{own}"}, 200), ({"Origin": WEB_ORIGIN}, 200)):
-        status = http_get(WEB_PORT, "/api/entities", headers)[0]
-        checks.check(status == expected, f"GET /api/entities with {headers} -> {expected}",
-                     f"{status}")
+        for path in ("/api/entities", "/api/map"):
+            status = http_get(WEB_PORT, path, headers)[0]
+            checks.check(status == expected, f"GET {path} with {headers} -> {expected}",
+                         f"{status}")
     for headers, host, expected in (({"Origin": "http://evil.example"}, None, 403),
                                     ({"Origin": "null"}, None, 403),
                                     ({}, f"attacker.example:{WEB_PORT}", 421),
@@ -279,11 +286,75 @@ def check_host_and_origin(checks):
             ws.next_update()
         ws.close()
     after = web_counters(WEB_PORT)
-    checks.check(after["wrong_host"] - before["wrong_host"] == 3
-                 and after["wrong_origin"] - before["wrong_origin"] == 4,
+    checks.check(after["wrong_host"] - before["wrong_host"] == 5
+                 and after["wrong_origin"] - before["wrong_origin"] == 6,
                  "refused names and origins are counted",
                  f"wrong_host +{after['wrong_host'] - before['wrong_host']}, wrong_origin "
                  f"+{after['wrong_origin'] - before['wrong_origin']}")
+
+
+def read_map(data):
+    """Every entity of GET /api/map's bytes: {"id", "position_ned_m", "force", "local",
+    "missile"}, and the snapshot's UNIX time (docs/web.md)."""
+    magic, n, unix_s = struct.unpack_from("<4sId", data)
+    if magic != b"DMAP" or len(data) != 16 + 20 * n:
+        raise AssertionError(f"/api/map: {magic}, {n} entities in {len(data)} bytes")
+    north, east, down = (struct.unpack_from(f"<{n}f", data, 16 + 4 * n * c) for c in range(3))
+    site, application, entity = (struct.unpack_from(f"<{n}H", data, 16 + 12 * n + 2 * n * c)
+                                 for c in range(3))
+    force, flags = (data[16 + 18 * n + n * c:16 + 18 * n + n * (c + 1)] for c in range(2))
+    return [{"id": {"site": site[k], "application": application[k], "entity": entity[k]},
+             "position_ned_m": [north[k], east[k], down[k]], "force": force[k],
+             "local": bool(flags[k] & 1), "missile": bool(flags[k] & 2)} for k in range(n)], unix_s
+
+
+def check_map_and_queries(checks):
+    """/api/map against /api/entities (taken a moment apart: the aircraft moved a little), and
+    /api/entities' near, at and search, and their 400s."""
+    status, headers, data = http_get(WEB_PORT, "/api/map")
+    everyone = get_json(WEB_PORT, "/api/entities")
+    places, unix_s = read_map(data)
+    key = lambda e: (e["id"]["site"], e["id"]["application"], e["id"]["entity"])
+    full = {key(e): e for e in everyone}
+    far = [max(abs(a - b) for a, b in zip(p["position_ned_m"], full[key(p)]["position_ned_m"]))
+           for p in places if key(p) in full]
+    same = all(key(p) in full and all(p[f] == full[key(p)][f] for f in ("force", "local", "missile"))
+               for p in places)
+    checks.check(status == 200 and headers.get("Content-Type") == "application/octet-stream"
+                 and len(places) == len(everyone) and same and max(far) < 200
+                 and abs(unix_s - time.time()) < 5,
+                 "GET /api/map: every entity's ID, force, flags and place (within 200 m of "
+                 "/api/entities')", f"{len(places)} of {len(everyone)}, {max(far):.1f} m at most")
+
+    # the nearest, from the first local aircraft or a point; the markings found in any case
+    distance = lambda e, p: math.dist(e["position_ned_m"], p)
+    near = get_json(WEB_PORT, f"/api/entities?near={len(everyone)}")
+    local = next(e for e in near if e["local"])["position_ned_m"]
+    order = [distance(e, local) for e in near]
+    remote = next(e for e in everyone if not e["local"])
+    point = ",".join(f"{v:.1f}" for v in remote["position_ned_m"])
+    at = get_json(WEB_PORT, f"/api/entities?near=1&at={urllib.parse.quote(point)}")
+    checks.check(sorted(map(key, near)) == sorted(map(key, everyone)) and order == sorted(order)
+                 and near[0]["local"] and [key(e) for e in at] == [key(remote)],
+                 "/api/entities?near=N lists the nearest first, &at=N,E,D from that point",
+                 f"{[round(d) for d in order]}, at {point}: {[e['marking'] for e in at]}")
+    text = remote["marking"][1:].lower()
+    found = get_json(WEB_PORT, f"/api/entities?search={urllib.parse.quote(text)}")
+    ids = get_json(WEB_PORT, "/api/entities?search=2%3A&near=1")
+    checks.check([e["marking"] for e in found] == [e["marking"] for e in everyone
+                                                   if text in e["marking"].lower()]
+                 and len(found) >= 1 and len(ids) == 1 and ids[0]["id"]["site"] == 2,
+                 f"/api/entities?search= finds markings in any case ({text!r}) and IDs",
+                 f"{[e['marking'] for e in found]}, {[e['marking'] for e in ids]}")
+    bad = ("near=x", "near=-1", "at=1,2,3", "near=1&at=1,2", "near=1&at=1,2,x", "near=1&at=1,2,3,4",
+           "search=", "search=%zz", "search=" + "x" * 65)
+    before = web_counters(WEB_PORT)["bad_requests"]
+    answers = [http_get(WEB_PORT, f"/api/entities?{q}") for q in bad]
+    checks.check(all(a[0] == 400 and a[2].split(b":")[0] in (b"near", b"at", b"search")
+                     for a in answers)
+                 and web_counters(WEB_PORT)["bad_requests"] - before == len(bad),
+                 "a bad near, at or search is 400 naming it, counted",
+                 str([(a[0], a[2][:30]) for a in answers]))
 
 
 def check_entities(checks, plane, entities, b_markings):
@@ -527,6 +598,7 @@ def body(checks):
                  and http_get(WEB_PORT, "/api/entities?limit=x")[0] == 400,
                  "/api/entities?offset=&limit= gives that page of the list; a bad count is 400",
                  f"{pages} of {names}")
+    check_map_and_queries(checks)
     live = get_json(WEB_PORT, "/api/summary")
 
     ws = WebSocket(WEB_PORT)

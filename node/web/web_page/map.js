@@ -1,6 +1,8 @@
-// The live map: every entity shown at its NED position (north up), with its call sign, height
-// and heading, force colour and a trail, missiles as small darts and detonations as circles; a
-// scale bar, a north arrow and the time of the update. A click selects the nearest entity.
+// The live map: the entities of the last update at their NED position (north up), with call
+// sign, height and heading, force colour and a trail, missiles as small darts and detonations as
+// circles; every other entity of the world (GET /api/map, read by readPlaces) a dot of its force's
+// colour beneath them; a scale bar, a north arrow and the time of the update. A click selects the
+// nearest entity.
 
 export const FORCE_COLOURS = { 0: "#c0c0c0", 1: "#3b82f6", 2: "#ef4444", 3: "#22c55e" };
 const TRAIL_POINTS = 120; // at 10 Hz: 12 s
@@ -24,6 +26,31 @@ export function scaleStep(metres) {
   return [5, 2, 1].map((m) => m * decade).find((step) => step <= metres) ?? decade;
 }
 
+const DOT_PX = 2; // an entity of /api/map that the update does not show: a square this wide
+
+// the numbers of an entity's ID as one number: site, application, entity (each 16 bits)
+export const idNumber = (site, application, entity) => (site * 65536 + application) * 65536 + entity;
+
+// every entity's place from the bytes of /api/map (docs/web.md): little-endian, a 16-byte header
+// ("DMAP", the count, the UNIX time), then columns; the typed arrays view the bytes in place
+export function readPlaces(buffer) {
+  const view = new DataView(buffer);
+  const magic = String.fromCharCode(...new Uint8Array(buffer, 0, 4));
+  if (buffer.byteLength < 16 || magic !== "DMAP") throw new Error("/api/map: not a map");
+  const n = view.getUint32(4, true);
+  if (buffer.byteLength !== 16 + 20 * n) throw new Error("/api/map: the wrong length");
+  return {
+    n,
+    unixS: view.getFloat64(8, true),
+    north: new Float32Array(buffer, 16, n),
+    east: new Float32Array(buffer, 16 + 4 * n, n),
+    site: new Uint16Array(buffer, 16 + 12 * n, n),
+    application: new Uint16Array(buffer, 16 + 14 * n, n),
+    entity: new Uint16Array(buffer, 16 + 16 * n, n),
+    force: new Uint8Array(buffer, 16 + 18 * n, n),
+  };
+}
+
 const overlaps = (a, b) => a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
 
 export class LiveMap {
@@ -37,6 +64,9 @@ export class LiveMap {
     this.scale = 0.05; // pixels per metre, fitted to what is there
     this.centre = [0, 0];
     this.layout = null; // what the last draw placed where (boxes in canvas pixels)
+    this.places = null; // readPlaces' of the entities the updates do not show, and their extent
+    this.dots = document.createElement("canvas"); // those drawn, for the draws until they change
+    this.dotsDrawn = "";
     canvas.addEventListener("click", (event) => {
       const r = canvas.getBoundingClientRect();
       const x = (event.clientX - r.left) * (canvas.width / r.width);
@@ -47,9 +77,39 @@ export class LiveMap {
         const d = (px - x) ** 2 + (py - y) ** 2;
         if (d < bestD) { best = e; bestD = d; }
       }
-      this.selected = best ? entityKey(best) : null;
-      onSelect(this.selected);
+      // else the nearest dot
+      let id = best?.id ?? null;
+      const p = this.places;
+      for (let k = 0; !best && p && k < p.n; ++k) {
+        if (p.hidden.has(k)) continue;
+        const [px, py] = this.toPixels([p.north[k], p.east[k]]);
+        const d = (px - x) ** 2 + (py - y) ** 2;
+        if (d < bestD) {
+          bestD = d;
+          id = { site: p.site[k], application: p.application[k], entity: p.entity[k] };
+        }
+      }
+      this.selected = id ? entityKey({ id }) : null;
+      onSelect(this.selected, id);
     });
+  }
+
+  // every entity's place (readPlaces'): those the last update did not show are drawn as dots
+  setPlaces(places) {
+    const shown = new Set(this.entities.map((e) => idNumber(e.id.site, e.id.application, e.id.entity)));
+    const hidden = new Set();
+    let n0 = Infinity, n1 = -Infinity, e0 = Infinity, e1 = -Infinity;
+    for (let k = 0; k < places.n; ++k) {
+      if (shown.has(idNumber(places.site[k], places.application[k], places.entity[k]))) {
+        hidden.add(k);
+        continue;
+      }
+      const n = places.north[k], east = places.east[k];
+      n0 = Math.min(n0, n); n1 = Math.max(n1, n); e0 = Math.min(e0, east); e1 = Math.max(e1, east);
+    }
+    this.places = { ...places, hidden, extent: [n0, n1, e0, e1], version: (this.places?.version ?? 0) + 1 };
+    this.fit();
+    this.draw();
   }
 
   toPixels(ned) {
@@ -75,10 +135,11 @@ export class LiveMap {
     this.draw();
   }
 
-  // centre on the entities and zoom to hold them all (with a margin), at least 2 km across
+  // centre on the entities and the dots and zoom to hold them all (with a margin), at least 2 km
+  // across
   fit() {
-    if (this.entities.length === 0) return;
-    let n0 = Infinity, n1 = -Infinity, e0 = Infinity, e1 = -Infinity;
+    let [n0, n1, e0, e1] = this.places?.extent ?? [Infinity, -Infinity, Infinity, -Infinity];
+    if (this.entities.length === 0 && !(n0 <= n1)) return;
     for (const e of this.entities) {
       const [n, east] = e.position_ned_m;
       n0 = Math.min(n0, n); n1 = Math.max(n1, n); e0 = Math.min(e0, east); e1 = Math.max(e1, east);
@@ -129,6 +190,35 @@ export class LiveMap {
     return { x: x0 - 2, y: y - 18, w: Math.max(pixels, textWidth) + 4, h: 20 };
   }
 
+  // the entities the update does not show: one path of squares per force, drawn again only when
+  // the places or the map's scale and centre change
+  drawDots(g) {
+    const p = this.places;
+    if (!p) return;
+    const { width, height } = this.canvas;
+    const drawn = `${p.version} ${this.scale} ${this.centre} ${width}x${height}`;
+    if (drawn !== this.dotsDrawn) {
+      this.dots.width = width;
+      this.dots.height = height;
+      const d = this.dots.getContext("2d");
+      const paths = new Map();
+      const x0 = width / 2 - this.centre[1] * this.scale - DOT_PX / 2;
+      const y0 = height / 2 + this.centre[0] * this.scale - DOT_PX / 2;
+      for (let k = 0; k < p.n; ++k) {
+        if (p.hidden.has(k)) continue;
+        const colour = FORCE_COLOURS[p.force[k]] ?? FORCE_COLOURS[0];
+        if (!paths.has(colour)) paths.set(colour, new Path2D());
+        paths.get(colour).rect(x0 + p.east[k] * this.scale, y0 - p.north[k] * this.scale, DOT_PX, DOT_PX);
+      }
+      for (const [colour, path] of paths) {
+        d.fillStyle = colour;
+        d.fill(path);
+      }
+      this.dotsDrawn = drawn;
+    }
+    g.drawImage(this.dots, 0, 0);
+  }
+
   draw() {
     const g = this.canvas.getContext("2d");
     g.fillStyle = "#102030";
@@ -141,6 +231,7 @@ export class LiveMap {
     g.lineTo(...this.toPixels([1000, 0]));
     g.stroke();
     g.font = "11px sans-serif";
+    this.drawDots(g);
 
     // trails and markers
     for (const e of this.entities) {
@@ -227,6 +318,7 @@ export class LiveMap {
     }
     this.layout = { furniture, labels, scaleBar: this.scaleBar, width: this.canvas.width,
                     height: this.canvas.height, explosions,
-                    missiles: this.entities.filter((e) => e.missile).length };
+                    missiles: this.entities.filter((e) => e.missile).length,
+                    dots: this.places ? this.places.n - this.places.hidden.size : 0 };
   }
 }

@@ -1,19 +1,24 @@
 // The seat: one WebSocket to the node brings the entities and explosions (JSON, 10 Hz) and the
 // rendered frames (JPEG); the page sends the pilot's stick and shots back and the view it wants,
 // and is told who flies the aircraft (one page at a time). The counters come from GET
-// /api/summary once a second; the kill log from what changes between updates.
+// /api/summary once a second, every entity's place for the map from GET /api/map once a second,
+// and while a search is typed the table's rows from GET /api/entities?search=...&near=...; the
+// kill log from what changes between updates.
 
-import { LiveMap, entityKey, utcClock } from "./map.js";
+import { LiveMap, entityKey, readPlaces, utcClock } from "./map.js";
 import { Pilot } from "./pilot.js";
 
 const INPUT_PERIOD_MS = 50; // 20 messages a second while piloting
 const DAMAGE = ["none", "slight", "moderate", "destroyed"]; // DIS appearance damage 0..3
 const KILL_LOG_LENGTH = 12; // events kept, newest first
+const SEARCH_ROWS = 200; // the nearest entities a search lists
+const POLL_MS = 1000; // the map's places and a search's rows, again each second
 const $ = (id) => document.getElementById(id);
 
 let entities = [];
 let entitiesTotal = 0;
 let selected = null;
+let found = null; // the rows of the search typed (nearest first), or null: the update's
 let socket = null;
 const flownBy = new Map(); // aircraft entity number: "you", "another page" or null
 const lastSeen = new Map(); // entity key: its damage and weapons left in the last update with it
@@ -23,16 +28,16 @@ const map = new LiveMap($("map"), (key) => select(key));
 window.seat = { map }; // for the browser test
 
 // the selected entity: highlighted in the map and the table, followed by the tower view
-function select(key) {
+function select(key, id = [...entities, ...(found ?? [])].find((x) => entityKey(x) === key)?.id) {
   selected = key;
   map.selected = key;
-  const e = entities.find((x) => entityKey(x) === key);
-  if (socket?.readyState === WebSocket.OPEN) socket.send(JSON.stringify({ select: e ? e.id : null }));
+  if (socket?.readyState === WebSocket.OPEN) socket.send(JSON.stringify({ select: id ?? null }));
   renderTable();
 }
 
 const token = new URLSearchParams(location.search).get("token");
-const withToken = (path) => (token ? `${path}?token=${encodeURIComponent(token)}` : path);
+const withToken = (path) => (token
+  ? `${path}${path.includes("?") ? "&" : "?"}token=${encodeURIComponent(token)}` : path);
 
 function cell(text) {
   const td = document.createElement("td");
@@ -42,9 +47,15 @@ function cell(text) {
 
 const fixed = (v, digits) => (typeof v === "number" ? v.toFixed(digits) : "");
 
+// the update's entities, or the search's
 function renderTable() {
+  const rows = found ?? entities;
+  const more = found ? found.length > SEARCH_ROWS : entitiesTotal > entities.length;
+  $("shown").textContent = found
+    ? `(${more ? `the ${SEARCH_ROWS} nearest of more` : found.length} found)`
+    : more ? `(the ${entities.length} nearest of ${entitiesTotal})` : "";
   const body = $("entities").querySelector("tbody");
-  body.replaceChildren(...entities.map((e) => {
+  body.replaceChildren(...rows.slice(0, SEARCH_ROWS).map((e) => {
     const tr = document.createElement("tr");
     const k = entityKey(e);
     tr.dataset.key = k;
@@ -147,6 +158,35 @@ async function pollSummary() {
   }
 }
 
+// every entity's place, for the map
+async function pollMap() {
+  try {
+    const response = await fetch(withToken("/api/map"));
+    if (response.ok) map.setPlaces(readPlaces(await response.arrayBuffer()));
+  } catch (error) {
+    $("status").textContent = `map: ${error}`;
+  }
+  setTimeout(pollMap, POLL_MS);
+}
+
+// the entities whose marking or ID holds the search's text, the nearest first (one more than
+// shown: then there are more)
+async function pollSearch() {
+  const text = $("search").value.trim();
+  if (!text) {
+    found = null;
+  } else {
+    try {
+      const response = await fetch(withToken(
+        `/api/entities?search=${encodeURIComponent(text)}&near=${SEARCH_ROWS + 1}`));
+      if (text === $("search").value.trim()) found = response.ok ? await response.json() : [];
+    } catch (error) {
+      $("status").textContent = `search: ${error}`;
+    }
+  }
+  renderTable();
+}
+
 function piloted() {
   return entities.find((e) => e.local && e.piloted);
 }
@@ -190,8 +230,6 @@ function connect() {
     if (update.type !== "entities") return;
     entities = update.entities;
     entitiesTotal = update.entities_total ?? entities.length;
-    $("shown").textContent = entitiesTotal > entities.length
-      ? `(the ${entities.length} nearest of ${entitiesTotal})` : "";
     map.update(entities, update.unix_s, update.explosions);
     renderTable();
     renderWeapons();
@@ -227,6 +265,16 @@ setInterval(() => {
   }
 }, INPUT_PERIOD_MS);
 
+// a search as it is typed (the keys then are not the stick's), and again each second
+let searchTimer = null;
+$("search").addEventListener("input", () => {
+  clearTimeout(searchTimer);
+  searchTimer = setTimeout(pollSearch, 250);
+});
+$("search").addEventListener("keydown", (event) => event.stopPropagation());
+setInterval(() => { if (found) pollSearch(); }, POLL_MS);
+
 connect();
 pollSummary();
 setInterval(pollSummary, 1000);
+pollMap();
