@@ -289,7 +289,7 @@ void add_run(CLI::App& app, RunOptions& o, OutputFiles& outputs) {
              "--web", [&o](const std::string& where) { parse_web_address(where, o.web.emplace()); },
              "Serve the seat in a web browser on [ADDRESS:]PORT (address " + WebOptions{}.address +
                  " unless given; any other needs --web-token): the page, /api/entities, "
-                 "/api/summary, the WebSocket /ws")
+                 "/api/map, /api/summary, the WebSocket /ws")
           ->option_text("[ADDRESS:]PORT");
   run->add_option("--web-token", o.web_token,
                   "With --web, a token every request and WebSocket must carry (?token=TOKEN; "

@@ -12,6 +12,22 @@
 
 namespace disnode::node {
 
+namespace {
+
+// an entity in brief, its NED position in float32
+EntityPlace place_of(const pdu::EntityId& id, std::uint8_t force_id, bool local,
+                     const pdu::EntityType& type, const Eigen::Vector3d& ned_m) {
+  return {.id = id,
+          .force_id = force_id,
+          .local = local,
+          .missile = type.kind == pdu::kMunitionKind,
+          .north_m = static_cast<float>(ned_m.x()),
+          .east_m = static_cast<float>(ned_m.y()),
+          .down_m = static_cast<float>(ned_m.z())};
+}
+
+}  // namespace
+
 render::Shape shape_of(const pdu::EntityType& type) {
   if (type.kind == pdu::kMunitionKind) return render::Shape::missile;
   if (type.kind != pdu::kPlatformKind || type.domain != pdu::kAirDomain) {
@@ -176,21 +192,6 @@ void WorldView::show(const battle::Battle& battle, double unix_s, double time_s)
     }
   }
 }
-
-namespace {
-
-EntityPlace place_of(const pdu::EntityId& id, std::uint8_t force_id, bool local,
-                     const pdu::EntityType& type, const Eigen::Vector3d& ned_m) {
-  return {.id = id,
-          .force_id = force_id,
-          .local = local,
-          .missile = type.kind == pdu::kMunitionKind,
-          .north_m = static_cast<float>(ned_m.x()),
-          .east_m = static_cast<float>(ned_m.y()),
-          .down_m = static_cast<float>(ned_m.z())};
-}
-
-}  // namespace
 
 void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
                      const dis::Announcer& announcer, const dis::EntityTable& remote,

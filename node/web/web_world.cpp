@@ -8,6 +8,7 @@
 #include <numeric>
 #include <string_view>
 
+#include "config/text.hpp"
 #include "dynamics/dead_reckoning.hpp"
 #include "dynamics/orientation.hpp"
 #include "dynamics/units.hpp"
@@ -34,6 +35,20 @@ Json controls_json(const dyn::Controls& c) {
           {"aileron", c.aileron},
           {"rudder", c.rudder},
           {"throttle", c.throttle}};
+}
+
+// whether `text` holds `part`, ASCII case ignored
+bool holds(std::string_view text, std::string_view part) {
+  for (std::size_t at = 0; at + part.size() <= text.size(); ++at) {
+    if (config::equals_ignoring_case(text.substr(at, part.size()), part)) return true;
+  }
+  return false;
+}
+
+// little-endian bytes of an unsigned integer of `bytes` bytes at out
+void put(std::string& out, std::uint64_t value, std::size_t bytes) {
+  for (std::size_t b = 0; b < bytes; ++b)
+    out.push_back(static_cast<char>((value >> (8 * b)) & 0xff));
 }
 
 }  // namespace
@@ -115,33 +130,13 @@ double detail_radius_m(const SeatSnapshot& world, const std::vector<std::size_t>
   return kMargin * (last - first_aircraft_ned_m(world)).norm();
 }
 
-namespace {
-
-// ASCII letters in lower case, other bytes as they are
-char lower(char c) {
-  return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
-}
-
-// whether `text` holds `part`, ASCII case ignored
-bool holds(std::string_view text, std::string_view part) {
-  const auto same = [](char a, char b) { return lower(a) == lower(b); };
-  return std::search(text.begin(), text.end(), part.begin(), part.end(), same) != text.end();
-}
-
-std::string id_text(const pdu::EntityId& id) {
-  return std::to_string(id.site) + ":" + std::to_string(id.application) + ":" +
-         std::to_string(id.entity);
-}
-
-}  // namespace
-
 std::vector<std::size_t> entities_listed(const SeatSnapshot& world, const EntityQuery& query) {
   assert(world.whole);
   std::vector<std::size_t> list = all_entities(world);
   if (query.search) {
     std::erase_if(list, [&](std::size_t k) {
       const EntityFacts& f = world.facts[k];
-      return !holds(f.marking.text(), *query.search) && !holds(id_text(f.id), *query.search);
+      return !holds(f.marking.text(), *query.search) && !holds(pdu::to_string(f.id), *query.search);
     });
   }
   if (query.near) {
@@ -153,16 +148,6 @@ std::vector<std::size_t> entities_listed(const SeatSnapshot& world, const Entity
   list.resize(std::min(query.limit, list.size()));
   return list;
 }
-
-namespace {
-
-// little-endian bytes of an unsigned integer of `bytes` bytes at out
-void put(std::string& out, std::uint64_t value, std::size_t bytes) {
-  for (std::size_t b = 0; b < bytes; ++b)
-    out.push_back(static_cast<char>((value >> (8 * b)) & 0xff));
-}
-
-}  // namespace
 
 std::string map_bytes(const SeatSnapshot& world) {
   const std::vector<EntityPlace>& places = world.places;

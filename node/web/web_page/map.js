@@ -27,6 +27,7 @@ export function scaleStep(metres) {
 }
 
 const DOT_PX = 2; // an entity of /api/map that the update does not show: a square this wide
+const MAX_PLACE_M = 2e7; // half the Earth's circumference: a place further out is a report gone wild
 
 // the numbers of an entity's ID as one number: site, application, entity (each 16 bits)
 export const idNumber = (site, application, entity) => (site * 65536 + application) * 65536 + entity;
@@ -94,13 +95,15 @@ export class LiveMap {
     });
   }
 
-  // every entity's place (readPlaces'): those the last update did not show are drawn as dots
+  // every entity's place (readPlaces'): those the last update did not show are drawn as dots, but
+  // for any beyond MAX_PLACE_M (or float32's range), which are left out
   setPlaces(places) {
     const shown = new Set(this.entities.map((e) => idNumber(e.id.site, e.id.application, e.id.entity)));
     const hidden = new Set();
     let n0 = Infinity, n1 = -Infinity, e0 = Infinity, e1 = -Infinity;
     for (let k = 0; k < places.n; ++k) {
-      if (shown.has(idNumber(places.site[k], places.application[k], places.entity[k]))) {
+      if (shown.has(idNumber(places.site[k], places.application[k], places.entity[k])) ||
+          !(Math.abs(places.north[k]) <= MAX_PLACE_M && Math.abs(places.east[k]) <= MAX_PLACE_M)) {
         hidden.add(k);
         continue;
       }
@@ -190,8 +193,9 @@ export class LiveMap {
     return { x: x0 - 2, y: y - 18, w: Math.max(pixels, textWidth) + 4, h: 20 };
   }
 
-  // the entities the update does not show: one path of squares per force, drawn again only when
-  // the places or the map's scale and centre change
+  // the entities the update does not show: one path of squares per force, on whole pixels (at
+  // 100,000 four times faster than anywhere), drawn again only when the places or the map's scale
+  // and centre change
   drawDots(g) {
     const p = this.places;
     if (!p) return;
@@ -201,19 +205,19 @@ export class LiveMap {
       this.dots.width = width;
       this.dots.height = height;
       const d = this.dots.getContext("2d");
-      const paths = new Map();
+      const forces = Object.keys(FORCE_COLOURS).length; // 0 other .. 3 neutral
+      const paths = Array.from({ length: forces }, () => new Path2D());
       const x0 = width / 2 - this.centre[1] * this.scale - DOT_PX / 2;
       const y0 = height / 2 + this.centre[0] * this.scale - DOT_PX / 2;
       for (let k = 0; k < p.n; ++k) {
         if (p.hidden.has(k)) continue;
-        const colour = FORCE_COLOURS[p.force[k]] ?? FORCE_COLOURS[0];
-        if (!paths.has(colour)) paths.set(colour, new Path2D());
-        paths.get(colour).rect(x0 + p.east[k] * this.scale, y0 - p.north[k] * this.scale, DOT_PX, DOT_PX);
+        const x = Math.round(x0 + p.east[k] * this.scale), y = Math.round(y0 - p.north[k] * this.scale);
+        paths[p.force[k] < forces ? p.force[k] : 0].rect(x, y, DOT_PX, DOT_PX);
       }
-      for (const [colour, path] of paths) {
-        d.fillStyle = colour;
+      paths.forEach((path, force) => {
+        d.fillStyle = FORCE_COLOURS[force];
         d.fill(path);
-      }
+      });
       this.dotsDrawn = drawn;
     }
     g.drawImage(this.dots, 0, 0);
