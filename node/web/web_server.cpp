@@ -782,8 +782,9 @@ void WebServer::offer_frame() {
              std::pair(static_cast<int>(b.view), b.tower_target_id);
     };
     std::sort(distinct.begin(), distinct.end(), order);
-    // the entities the updates show: at 100,000 the others would cost the frame loop their
-    // snapshot and the drawing thread seconds a frame
+    // the entities the updates show (about 300 at 100,000): the others would cost the frame loop
+    // a whole snapshot for each frame, and the drawing thread, which shares its cores, 300 times
+    // the aircraft
     const std::shared_ptr<const SeatSnapshot> seat_world = world(false);
     const render::WorldSnapshot& world = seat_world->scene;
     std::vector<render::CameraSpec> cameras;
