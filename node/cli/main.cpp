@@ -546,7 +546,6 @@ void add_sweep(CLI::App& app, SweepOptions& o) {
            "plots/ (docs/network-load.md). With --merge, joins the directories of --shard runs "
            "into one.",
            {"disnode sweep config/scenarios/circles.toml",
-            "disnode sweep config/scenarios/battlefield_100k.toml",
             "disnode sweep config/scenarios/circles.toml --shard 1/2 --out out/part1"});
   sweep->add_option("scenario", o.scenario, "Scenario file (.toml) with a [sweep] table")
       ->check(file_argument());
