@@ -194,10 +194,14 @@ void Fleet::advance(double frame_dt_s) {
   fly_batch();
   time_s_ += frame_dt_s;
 
-  // the ground, once a frame: who reached it stops there
+  // once a frame: who runs away stops where it is, who reached the ground stops there
   for (Aircraft& a : aircraft_) {
-    if (a.state.position_ned_m.z() >= options_.ground_down_m &&
-        a.ground.touchdown == Touchdown::none && a.freeze_reason == nullptr && !a.held) {
+    if (a.held || a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
+    if (!(a.state.velocity_body_mps.squaredNorm() <= kRunawaySpeedMps * kRunawaySpeedMps)) {
+      a.freeze_reason = "its speed ran away past 1400 m/s; frozen where it was, at rest";
+      a.state.velocity_body_mps.setZero();
+      a.state.body_rates_rps.setZero();
+    } else if (a.state.position_ned_m.z() >= options_.ground_down_m) {
       touch_down(a);
     }
   }

@@ -11,9 +11,11 @@
 // Piloted aircraft (status 0) fly the aerodynamic model; autonomous ones (status 1, 2) their
 // script (dynamics/scripted_flight.hpp). advance() allocates nothing. An aircraft whose next
 // step would make its state non-finite is frozen at its last finite state and never advanced
-// again. The ground is flat: an aircraft that reaches it at the end of a frame stops there,
-// landed if it came down gently enough (kMaxLandingDescentMps, kLandingPitchRad,
-// kMaxLandingBankRad) and crashed otherwise, and is never advanced again either.
+// again; one whose speed runs away past kRunawaySpeedMps (an untrimmed wreck's fall at long
+// frames can) is frozen where it is at the end of the frame, at rest. The ground is flat: an
+// aircraft that reaches it at the end of a frame stops there, landed if it came down gently enough
+// (kMaxLandingDescentMps, kLandingPitchRad, kMaxLandingBankRad) and crashed otherwise, and is never
+// advanced again either.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -46,6 +48,10 @@ enum class Touchdown {
   landed,   // it came down gently and stopped on the ground
   crashed,  // it hit the ground too fast or at a wrong attitude: destroyed
 };
+
+// The fastest an aircraft of the model flies, m/s: far beyond every airframe's envelope (the
+// A-4's Mach 0.9), so that only a state running away reaches it.
+inline constexpr double kRunawaySpeedMps = 1400;
 
 // A touchdown is a landing when the descent rate is at most this (about 10 ft/s, the sink rate
 // landing gear is designed for), the pitch inside kLandingPitchRad and the bank at most

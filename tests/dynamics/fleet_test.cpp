@@ -302,16 +302,19 @@ TEST(Fleet, ClimbingTurnClimbsAtItsLoadFactor) {
 }
 
 TEST(Fleet, NonFiniteStateFreezesTheAircraftAtItsLastFiniteState) {
-  // one frame of an hour with one sub-step is far beyond the model's stability
+  // frames of 1,000 s in 1,000 sub-steps of 1 s are far beyond the model's stability: the state
+  // overflows within the first frame, before its end could find it running away
   AircraftSpec spec = test::a4_spec();
-  spec.timestep_factor = 0;
+  spec.timestep_factor = 100;
   Fleet fleet({.ground_down_m = kNoGround});  // it would reach the ground before
   fleet.add(spec, test::a4_cruise());
   Controls c = fleet.controls(0);
   c.elevator = -1;
   fleet.set_controls(0, c);
-  for (int k = 0; k < 20 && fleet.freeze_reason(0) == nullptr; ++k) fleet.advance(100.0);
+  fleet.advance(1000.0);
   ASSERT_NE(fleet.freeze_reason(0), nullptr);
+  EXPECT_NE(std::string(fleet.freeze_reason(0)).find("non-finite"), std::string::npos)
+      << fleet.freeze_reason(0);
   const std::vector<double> frozen = numbers_of(fleet.state(0));
   EXPECT_TRUE(is_finite(fleet.state(0)));
   fleet.advance(kFrameS);
@@ -321,6 +324,31 @@ TEST(Fleet, NonFiniteStateFreezesTheAircraftAtItsLastFiniteState) {
   EXPECT_TRUE(std::isfinite(s.alpha_rad + s.airspeed_mps + s.thrust_n + s.euler.theta_rad));
   // the others fly on
   EXPECT_FALSE(trimmed_a4().snapshot(0).frozen);
+}
+
+TEST(Fleet, ARunawayStateStopsWhereItIsAtRest) {
+  // an untrimmed aircraft at 1,500 m/s with nose-down stick: past kRunawaySpeedMps after its
+  // first frame, and frozen there, still and finite; a cruising one beside it flies on
+  Fleet fleet({.ground_down_m = kNoGround});
+  InitialState fast = test::a4_cruise();
+  fast.trim = false;
+  fast.velocity_body_mps = {1500.0, 0.0, 0.0};
+  fleet.add(test::a4_spec(), fast);
+  fleet.add(test::a4_spec(), test::a4_cruise());
+  const Eigen::Vector3d start = fleet.state(0).position_ned_m;
+  fleet.advance(kFrameS);
+  ASSERT_NE(fleet.freeze_reason(0), nullptr);
+  EXPECT_NE(std::string(fleet.freeze_reason(0)).find("1400 m/s"), std::string::npos);
+  EXPECT_TRUE(is_finite(fleet.state(0)));
+  EXPECT_EQ(fleet.state(0).velocity_body_mps, Eigen::Vector3d::Zero());
+  EXPECT_EQ(fleet.state(0).body_rates_rps, Eigen::Vector3d::Zero());
+  // where it was at the end of the frame: about a frame's flight from its start
+  EXPECT_NEAR((fleet.state(0).position_ned_m - start).norm(), 1500.0 * kFrameS, 5.0);
+  const std::vector<double> frozen = numbers_of(fleet.state(0));
+  fleet.advance(kFrameS);
+  EXPECT_TRUE(bit_identical(numbers_of(fleet.state(0)), frozen));
+  EXPECT_TRUE(fleet.snapshot(0).frozen);
+  EXPECT_EQ(fleet.freeze_reason(1), nullptr);
 }
 
 TEST(Fleet, SameRunTwiceIsBitIdentical) {
