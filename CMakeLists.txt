@@ -38,7 +38,13 @@ if(DISNODE_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
   add_link_options(-fsanitize=thread)
 elseif(DISNODE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # UBSan without its null, object-size, alignment and pointer-overflow checks, which cost a
+  # quarter of the build (docs/performance.md) and of which ASan catches the null and
+  # out-of-bounds accesses itself; the fuzzers (scripts/fuzz) keep all of them over the decoders
+  # and parsers, where untrusted bytes are read
+  add_compile_options(-fsanitize=address,undefined
+    -fno-sanitize=null,object-size,alignment,pointer-overflow -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
