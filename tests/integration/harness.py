@@ -544,7 +544,19 @@ SETTLE_S = 0.1  # remote rows this soon after an owner's truth starts are not co
 MIN_COMPARED_FRACTION = 0.8  # of the remote rows inside an owner's truth
 
 
-def check_dead_reckoning(checks, name, viewer, truth):
+def late_frames(nodes):
+    """Frames the nodes ran late or skipped, from their summary.json files."""
+    late = 0
+    for n in nodes:
+        summary = n.summary() or {}
+        late += summary.get("late_frames", 0) + summary.get("frames_skipped", 0)
+    return late
+
+
+MAX_LATE_SLACK_FRAMES = 4  # the most frames of slack late frames add to the bounds below
+
+
+def check_dead_reckoning(checks, name, viewer, truth, owners=()):
     """Every remote.csv row of viewer against the owner's truth at its time.
 
     Position: within the position threshold plus one frame of motion (the dead-reckoning error
@@ -552,8 +564,13 @@ def check_dead_reckoning(checks, name, viewer, truth):
     plus two frames of rotation, because an aircraft announced with a fixed-orientation
     algorithm (FPW) is drawn unrotated, so its error grows at the full rotation rate: for up to
     a frame before its owner's once-a-frame check sends a PDU, and up to one more before the
-    viewer's once-a-frame read takes it. Rows just after an owner's truth starts (a restart) are
-    left out: the viewer cannot know of it before the first PDU arrives."""
+    viewer's once-a-frame read takes it. A frame the viewer or an owner ran late (a busy
+    machine) delays that check or that read by as much: each adds a frame to both bounds, up to
+    MAX_LATE_SLACK_FRAMES, still far below what a wrong dead reckoning makes. Rows just after an
+    owner's truth starts (a restart) are left out: the viewer cannot know of it before the
+    first PDU arrives."""
+    slack = min(late_frames([viewer, *owners]), MAX_LATE_SLACK_FRAMES)
+    position_frames, orientation_frames = 1 + slack, 2 + slack
     rows = viewer.remote()
     inside = compared = 0
     worst_pos = worst_ori = -math.inf  # error minus bound, the worst
@@ -569,14 +586,14 @@ def check_dead_reckoning(checks, name, viewer, truth):
         compared += 1
         position, attitude, speed_mps, rate_rps = state
         error_m = math.dist(position, (r["x_n"], r["y_e"], r["z_d"]))
-        bound_m = POSITION_THRESHOLD_M + speed_mps * FRAME_S
+        bound_m = POSITION_THRESHOLD_M + speed_mps * position_frames * FRAME_S
         if error_m - bound_m > worst_pos:
             worst_pos = error_m - bound_m
             worst_pos_text = (f"worst {error_m:.3f} m of {bound_m:.3f} m allowed "
                               f"(entity {key}, t {r['t']:.3f})")
         drawn = quaternion_from_euler(r["psi"], r["theta"], r["phi"])
         error_rad = rotation_angle_rad(attitude, drawn)
-        bound_rad = ORIENTATION_THRESHOLD_RAD + 2 * rate_rps * FRAME_S
+        bound_rad = ORIENTATION_THRESHOLD_RAD + orientation_frames * rate_rps * FRAME_S
         if error_rad - bound_rad > worst_ori:
             worst_ori = error_rad - bound_rad
             worst_ori_text = (f"worst {math.degrees(error_rad):.3f} deg of "
@@ -585,11 +602,13 @@ def check_dead_reckoning(checks, name, viewer, truth):
     checks.check(inside > 0 and compared >= MIN_COMPARED_FRACTION * inside,
                  f"{name}: remote.csv rows compared with the owners' truth",
                  f"{compared} of {inside} rows inside the truth")
-    checks.check(worst_pos <= 0, f"{name}: dead-reckoned positions within threshold + one frame",
-                 worst_pos_text)
+    late = f" ({slack} frames late among them)" if slack else ""
+    checks.check(worst_pos <= 0,
+                 f"{name}: dead-reckoned positions within threshold + {position_frames} "
+                 f"frame(s){late}", worst_pos_text)
     checks.check(worst_ori <= 0,
-                 f"{name}: dead-reckoned orientations within threshold + two frames",
-                 worst_ori_text)
+                 f"{name}: dead-reckoned orientations within threshold + {orientation_frames} "
+                 f"frames{late}", worst_ori_text)
 
 
 # --- Entity State PDUs, packed by hand (docs/wire-format.md) ---------------------------------

@@ -135,7 +135,7 @@ def case_four(checks, lan):
     for n in nodes:
         truth.add(n.summary()["site"], n.local())
     for n in nodes:
-        harness.check_dead_reckoning(checks, n.folder.name, n, truth)
+        harness.check_dead_reckoning(checks, n.folder.name, n, truth, owners=nodes)
     checks.check(heard == 0, "host 5, not in the group, receives nothing on the port",
                  f"{heard} datagrams")
 

@@ -135,7 +135,7 @@ def body(checks):
 
     # the dead-reckoned picture against the truth
     for n, node in nodes.items():
-        harness.check_dead_reckoning(checks, n, node, truth)
+        harness.check_dead_reckoning(checks, n, node, truth, owners=nodes.values())
 
 
 if __name__ == "__main__":

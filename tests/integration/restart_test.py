@@ -127,7 +127,7 @@ def body(checks):
     truth = harness.Truth()
     for b in bs:
         truth.add(2, b.local())
-    harness.check_dead_reckoning(checks, "a", a, truth)
+    harness.check_dead_reckoning(checks, "a", a, truth, owners=bs)
     mine = {(1, 1, int(r["id"])) for r in a.local()}
     for name, b in (("b2", b2), ("b3", b3)):
         listed = {entity_key(r) for r in b.summary()["remote"]} - {HAND_MADE}
