@@ -49,7 +49,7 @@ void TruthFlight::fly(std::size_t frames, TruthBlock& block) {
       block.pose[j] = {truth.location_ecef_m, truth.orientation};
       block.motion[j] = {truth.velocity_ecef_mps, truth.acceleration_ecef_mps2,
                          truth.body_rates_rps};
-      block.position_ned_m[j] = fleet.snapshot(i).position_ned_m;
+      block.position_ned_m[j] = fleet.state(i).position_ned_m;
     }
   }
 }
