@@ -125,16 +125,15 @@ std::vector<MissileView> Battle::missiles() const {
 void Battle::frame(double unix_s, double dt_s, std::span<const Own> own,
                    const dis::EntityTable& table, std::vector<Outgoing>& out,
                    std::vector<Report>& reports) {
-  const std::span<const dis::RemoteEntity> remote = table.entities();
   // the shots asked for since the last frame; a destroyed aircraft fires nothing
   for (const Order& order : std::exchange(orders_, {})) {
     if (aircraft_[order.aircraft].damage == Damage::destroyed || !own[order.aircraft].flying) {
       continue;
     }
     if (order.weapon == config::Weapon::missile) {
-      fire_missile(order, unix_s, own, remote, out, reports);
+      fire_missile(order, unix_s, own, table, out, reports);
     } else {
-      fire_gun(order, unix_s, dt_s, own, remote, out, reports);
+      fire_gun(order, unix_s, dt_s, own, table, out, reports);
     }
   }
 
@@ -167,7 +166,7 @@ void Battle::frame(double unix_s, double dt_s, std::span<const Own> own,
     }
   }
 
-  check_collisions(unix_s, dt_s, own, remote, out, reports);
+  check_collisions(unix_s, dt_s, own, table, out, reports);
   for (std::size_t i = 0; i < own.size(); ++i) aircraft_[i].previous_ned_m = own[i].position_ned_m;
   forget(unix_s);
 }
@@ -185,7 +184,7 @@ bool Battle::armed(const Order& order, const Own& shooter, std::vector<Report>& 
 }
 
 void Battle::fire_missile(const Order& order, double unix_s, std::span<const Own> own,
-                          std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                          const dis::EntityTable& remote, std::vector<Outgoing>& out,
                           std::vector<Report>& reports) {
   Aircraft& a = aircraft_[order.aircraft];
   const Own& shooter = own[order.aircraft];
@@ -214,9 +213,9 @@ void Battle::fire_missile(const Order& order, double unix_s, std::span<const Own
     target = Target{id, own_index};
     target_ned_m = at;
   };
-  for (const dis::RemoteEntity& e : remote) {
+  for (const dis::RemoteEntity& e : remote.entities()) {
     consider(e.id, std::nullopt, e.force_id, e.entity_type, e.marking.text(),
-             plane_.ned_from_ecef(e.track.location_ecef_m()));
+             plane_.ned_from_ecef(remote.track_of(e).location_ecef_m()));
   }
   for (std::size_t j = 0; j < own.size(); ++j) {
     if (j == order.aircraft || !own[j].flying || aircraft_[j].damage == Damage::destroyed) continue;
@@ -284,7 +283,7 @@ void Battle::fire_missile(const Order& order, double unix_s, std::span<const Own
 }
 
 void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<const Own> own,
-                      std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                      const dis::EntityTable& remote, std::vector<Outgoing>& out,
                       std::vector<Report>& reports) {
   Aircraft& a = aircraft_[order.aircraft];
   const Own& shooter = own[order.aircraft];
@@ -316,10 +315,10 @@ void Battle::fire_gun(const Order& order, double unix_s, double dt_s, std::span<
   };
   std::vector<Candidate> candidates;
   const double reach_m = gun.range_m + (kFastestMps + shooter.velocity_ned_mps.norm()) * flight_s;
-  for (const dis::RemoteEntity& e : remote) {
-    const Eigen::Vector3d at = plane_.ned_from_ecef(e.track.location_ecef_m());
+  for (const dis::RemoteEntity& e : remote.entities()) {
+    const Eigen::Vector3d at = plane_.ned_from_ecef(remote.track_of(e).location_ecef_m());
     if ((at - shooter.position_ned_m).norm() > reach_m) continue;
-    if (const auto placed = place(e, dt_s)) {
+    if (const auto placed = place(remote, e, dt_s)) {
       candidates.push_back(
           {*placed, (placed->now_ned_m - placed->before_ned_m) / dt_s, std::nullopt});
     }
@@ -426,7 +425,7 @@ bool Battle::fly(Missile& m, double unix_s, double dt_s, std::span<const Own> ow
   if (m.target.own) {
     now = own[*m.target.own].position_ned_m;
   } else if (const dis::RemoteEntity* target = remote.find(m.target.id)) {
-    if (const auto placed = place(*target, dt_s)) {
+    if (const auto placed = place(remote, *target, dt_s)) {
       now = placed->now_ned_m;
       before = placed->before_ned_m;
     }
@@ -521,11 +520,12 @@ void Battle::detonate(Missile& m, const Eigen::Vector3d& at_ned_m, pdu::Detonati
 }
 
 void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> own,
-                              std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                              const dis::EntityTable& table, std::vector<Outgoing>& out,
                               std::vector<Report>& reports) {
   // a grid of cubes as wide as anything can close in one frame (and touch): two that could
   // touch during the frame are in neighbouring cubes at its end. Remote entities go in by
   // index, own aircraft after them.
+  const std::span<const dis::RemoteEntity> remote = table.entities();
   double fastest_own_mps = 0, widest_m = kDefaultRadiusM;
   for (const Own& o : own) {
     fastest_own_mps = std::max(fastest_own_mps, o.velocity_ned_mps.norm());
@@ -557,7 +557,7 @@ void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> o
   high.array() += cell_m;
   grid_.clear();
   for (std::size_t k = 0; k < remote.size(); ++k) {
-    const Eigen::Vector3d at = plane_.ned_from_ecef(remote[k].track.location_ecef_m());
+    const Eigen::Vector3d at = plane_.ned_from_ecef(table.track_of(remote[k]).location_ecef_m());
     // a munition touches by its detonation, which its shooter reports
     if (remote[k].entity_type.kind == pdu::kMunitionKind ||
         !((at.array() >= low.array()).all() && (at.array() <= high.array()).all())) {
@@ -605,7 +605,7 @@ void Battle::check_collisions(double unix_s, double dt_s, std::span<const Own> o
         for (; it != grid_.end() && it->first <= last; ++it) {
           const std::size_t k = it->second;
           if (k < remote.size()) {
-            if (const auto placed = place(remote[k], dt_s)) {
+            if (const auto placed = place(table, remote[k], dt_s)) {
               touch(remote[k].id, placed->before_ned_m, placed->now_ned_m, placed->radius_m);
             }
           } else if (const std::size_t j = k - remote.size(); j != i) {
@@ -770,17 +770,19 @@ void Battle::set_frozen(bool frozen) {
   for (Missile& m : missiles_) m.announcer.set_frozen(frozen);
 }
 
-std::optional<Battle::Placed> Battle::place(const dis::RemoteEntity& e, double dt_s) const {
+std::optional<Battle::Placed> Battle::place(const dis::EntityTable& remote,
+                                            const dis::RemoteEntity& e, double dt_s) const {
   // now where the node draws it; a frame ago by the same dead reckoning
-  const double age_s = e.track.elapsed_s();
+  const dyn::DrTrack& track = remote.track_of(e);
+  const double age_s = track.elapsed_s();
   const Eigen::Vector3d step_ecef = dyn::dead_reckon(e.report, age_s).location_ecef_m -
                                     dyn::dead_reckon(e.report, age_s - dt_s).location_ecef_m;
-  const Eigen::Vector3d now = plane_.ned_from_ecef(e.track.location_ecef_m());
+  const Eigen::Vector3d now = plane_.ned_from_ecef(track.location_ecef_m());
   if (!now.allFinite() || !step_ecef.allFinite()) return std::nullopt;
   return Placed{.id = e.id,
                 .now_ned_m = now,
                 .before_ned_m = now - plane_.ned_vector_from_ecef(step_ecef),
-                .attitude = plane_.attitude_from_orientation(e.track.orientation()),
+                .attitude = plane_.attitude_from_orientation(track.orientation()),
                 .radius_m = radius_of(e.entity_type)};
 }
 

@@ -243,10 +243,10 @@ class Battle {
   // whether the order's aircraft has any of its weapon left; reports `empty` if not
   bool armed(const Order& order, const Own& shooter, std::vector<Report>& reports) const;
   void fire_missile(const Order& order, double unix_s, std::span<const Own> own,
-                    std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                    const dis::EntityTable& remote, std::vector<Outgoing>& out,
                     std::vector<Report>& reports);
   void fire_gun(const Order& order, double unix_s, double dt_s, std::span<const Own> own,
-                std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                const dis::EntityTable& remote, std::vector<Outgoing>& out,
                 std::vector<Report>& reports);
   // flies missile m over the frame; true when it detonated (its PDUs sent)
   bool fly(Missile& m, double unix_s, double dt_s, std::span<const Own> own,
@@ -256,7 +256,7 @@ class Battle {
                 double miss_m, double unix_s, std::span<const Own> own, std::vector<Outgoing>& out,
                 std::vector<Report>& reports);
   void check_collisions(double unix_s, double dt_s, std::span<const Own> own,
-                        std::span<const dis::RemoteEntity> remote, std::vector<Outgoing>& out,
+                        const dis::EntityTable& table, std::vector<Outgoing>& out,
                         std::vector<Report>& reports);
   // own aircraft i touched `other` at this relative speed: its Collision PDU, its damage
   void collide(std::size_t i, const Own& self, const pdu::EntityId& other,
@@ -268,8 +268,9 @@ class Battle {
   // raises own aircraft i's damage to at least `damage` (never lowers it), reporting it
   void damage(std::size_t i, Damage damage, const pdu::EntityId& by, const pdu::EventId& event,
               double miss_m, std::vector<Report>& reports);
-  // a remote entity where it is now and was a frame ago; nothing when not finite
-  std::optional<Placed> place(const dis::RemoteEntity& e, double dt_s) const;
+  // a remote entity of `remote` where it is now and was a frame ago; nothing when not finite
+  std::optional<Placed> place(const dis::EntityTable& remote, const dis::RemoteEntity& e,
+                              double dt_s) const;
   std::optional<std::size_t> own_index(const pdu::EntityId& id, std::span<const Own> own) const;
   const config::MissileSpec* missile_of(const pdu::EntityType& munition) const;
   double radius_of(const pdu::EntityType& type) const;

@@ -18,7 +18,7 @@
 //   if (pdu::decode_entity_state(received, pdu).status == pdu::DecodeStatus::ok)
 //     table.apply(pdu, unix_s, [](const dis::RemoteEntity&) { /* it left */ });
 //   table.advance(unix_s, [](const dis::RemoteEntity&) { /* it timed out */ });  // each frame
-//   for (const dis::RemoteEntity& e : table.entities()) draw(e.track.location_ecef_m());
+//   for (const dis::RemoteEntity& e : table.entities()) draw(table.track_of(e).location_ecef_m());
 //
 // docs/library.md walks through it.
 

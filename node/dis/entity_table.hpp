@@ -4,6 +4,7 @@
 // when an entity joins.
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -50,12 +51,10 @@ struct DrErrorStats {
   }
 };
 
+// What the table holds of a remote entity: its last report. Where dead reckoning puts it now is
+// EntityTable::track_of.
 struct RemoteEntity {
-  // what the frame loop reads, together
   pdu::EntityId id;
-  double last_heard_unix_s = 0;  // frame time its last PDU was taken
-  dyn::DrTrack track;            // where dead reckoning puts it at the current frame
-
   pdu::EntityType entity_type;
   std::uint8_t force_id = 0;
   pdu::Marking marking;
@@ -91,11 +90,12 @@ class EntityTable {
   // handing each to on_timeout(const RemoteEntity&) first.
   template <typename OnTimeout>
   void advance(double frame_unix_s, OnTimeout&& on_timeout) {
-    visit_and_advance([](const RemoteEntity&) {}, frame_unix_s, on_timeout);
+    visit_and_advance([](const RemoteEntity&, const dyn::DrTrack&) {}, frame_unix_s, on_timeout);
   }
 
-  // visit(const RemoteEntity&) sees every entity as it is in this frame, then advance() moves
-  // it on to the next frame's time: the two loops over the table in one.
+  // visit(const RemoteEntity&, const dyn::DrTrack&) sees every entity and its track as they are
+  // in this frame, then advance() moves it on to the next frame's time: the two loops over the
+  // table in one.
   template <typename Visit, typename OnTimeout>
   void visit_and_advance(Visit&& visit, double next_frame_unix_s, OnTimeout&& on_timeout);
 
@@ -105,6 +105,13 @@ class EntityTable {
   void hold(double frozen_s);
 
   std::span<const RemoteEntity> entities() const { return entities_; }
+  // Where dead reckoning puts e, one of entities() (or one handed to a callback), at the current
+  // frame.
+  const dyn::DrTrack& track_of(const RemoteEntity& e) const { return motion_[index_of(e)].track; }
+  // The frame time e's last PDU was taken.
+  double last_heard_unix_s(const RemoteEntity& e) const {
+    return motion_[index_of(e)].last_heard_unix_s;
+  }
   // The entity of this ID, or nullptr.
   const RemoteEntity* find(const pdu::EntityId& id) const {
     const auto found = index_.find(pdu::entity_key(id));
@@ -114,14 +121,27 @@ class EntityTable {
   const EntityTableSettings& settings() const { return settings_; }
 
  private:
-  // restarts e's track from pdu (whose kinematics are `report`), placed at frame_unix_s
-  void take(RemoteEntity& e, const pdu::EntityState& pdu, const dyn::DrKinematics& report,
+  // restarts entity i's track from pdu (whose kinematics are `report`), placed at frame_unix_s
+  void take(std::size_t i, const pdu::EntityState& pdu, const dyn::DrKinematics& report,
             double frame_unix_s);
   // removes entities_[i], keeping the index right
   void remove(std::size_t i);
+  std::size_t index_of(const RemoteEntity& e) const {
+    assert(&e >= entities_.data() && &e < entities_.data() + entities_.size());
+    return static_cast<std::size_t>(&e - entities_.data());
+  }
+
+  // What the frame loop reads and moves of every entity each frame, in an array of its own: the
+  // loop streams through 240 bytes an entity instead of picking them out of the 480 of each
+  // report (BM_EntityTable: twice as fast at 100,000; docs/performance.md)
+  struct Motion {
+    double last_heard_unix_s = 0;  // frame time its last PDU was taken
+    dyn::DrTrack track;            // where dead reckoning puts it at the current frame
+  };
 
   EntityTableSettings settings_;
-  std::vector<RemoteEntity> entities_;                    // dense, for the per-frame loop
+  std::vector<RemoteEntity> entities_;                    // dense
+  std::vector<Motion> motion_;                            // motion_[i] is entities_[i]'s
   std::unordered_map<std::uint64_t, std::size_t> index_;  // key -> position in entities_
 };
 
@@ -140,20 +160,22 @@ Arrival EntityTable::apply(const pdu::EntityState& pdu, double frame_unix_s, OnL
     if (deactivated) return Arrival::stale;  // leaving before it was ever seen: nothing to do
     if (entities_.size() >= settings_.entity_limit) return Arrival::refused;
     index_.emplace(pdu::entity_key(pdu.entity_id), entities_.size());
-    RemoteEntity& e = entities_.emplace_back();
-    take(e, pdu, read_kinematics(pdu), frame_unix_s);
+    entities_.emplace_back();
+    motion_.emplace_back();
+    take(entities_.size() - 1, pdu, read_kinematics(pdu), frame_unix_s);
     return Arrival::joined;
   }
-  RemoteEntity& e = entities_[found->second];
+  const std::size_t i = found->second;
+  RemoteEntity& e = entities_[i];
   const double newer_by_s = timestamp_difference_s(e.timestamp, timestamp);
   if (!absolute) {
     // the sender's own clock: it runs at most as fast as this one since the report held
-    const double ahead_s = newer_by_s - (frame_unix_s - e.last_heard_unix_s);
+    const double ahead_s = newer_by_s - (frame_unix_s - motion_[i].last_heard_unix_s);
     if (ahead_s > settings_.max_ahead_s) return Arrival::future;
     // far behind it is no late copy but a clock that went back (a restarted sender, or a
     // report held from a lying one): the entity starts again from this report
     if (ahead_s < -settings_.max_ahead_s && !deactivated) {
-      take(e, pdu, read_kinematics(pdu), frame_unix_s);
+      take(i, pdu, read_kinematics(pdu), frame_unix_s);
       return Arrival::updated;
     }
   }
@@ -161,7 +183,7 @@ Arrival EntityTable::apply(const pdu::EntityState& pdu, double frame_unix_s, OnL
   // before the duplicate test: the owner's last frame may have sent a report at the same time
   if (deactivated) {
     on_left(static_cast<const RemoteEntity&>(e));
-    remove(found->second);
+    remove(i);
     return Arrival::left;
   }
   if (newer_by_s == 0) return Arrival::duplicate;
@@ -172,7 +194,7 @@ Arrival EntityTable::apply(const pdu::EntityState& pdu, double frame_unix_s, OnL
     e.error.add(dyn::position_error_m(predicted.location_ecef_m, next.location_ecef_m),
                 dyn::orientation_error_rad(predicted.orientation, next.orientation));
   }
-  take(e, pdu, next, frame_unix_s);
+  take(i, pdu, next, frame_unix_s);
   return Arrival::updated;
 }
 
@@ -180,14 +202,15 @@ template <typename Visit, typename OnTimeout>
 void EntityTable::visit_and_advance(Visit&& visit, double next_frame_unix_s,
                                     OnTimeout&& on_timeout) {
   for (std::size_t i = 0; i < entities_.size();) {
-    RemoteEntity& e = entities_[i];
-    visit(static_cast<const RemoteEntity&>(e));
-    if (next_frame_unix_s - e.last_heard_unix_s > settings_.timeout_s) {
-      on_timeout(static_cast<const RemoteEntity&>(e));
+    Motion& m = motion_[i];
+    visit(static_cast<const RemoteEntity&>(entities_[i]),
+          static_cast<const dyn::DrTrack&>(m.track));
+    if (next_frame_unix_s - m.last_heard_unix_s > settings_.timeout_s) {
+      on_timeout(static_cast<const RemoteEntity&>(entities_[i]));
       remove(i);  // the last entity, not yet visited, moves to i: look at i again
       continue;
     }
-    e.track.advance();
+    m.track.advance();
     ++i;
   }
 }

@@ -207,7 +207,8 @@ void Node::frame(double unix_s, std::uint64_t frames) {
   // remote entities as this node draws them, and the frame's rows off to the log writer
   if (logs_) {
     for (const dis::RemoteEntity& e : table_.entities()) {
-      logs_->remote(unix_s, e.id, e.track.location_ecef_m(), e.track.orientation());
+      const dyn::DrTrack& track = table_.track_of(e);
+      logs_->remote(unix_s, e.id, track.location_ecef_m(), track.orientation());
     }
     logs_->end_frame();
   }
@@ -750,7 +751,7 @@ RemoteRecord& Node::record(const dis::RemoteEntity& e, double unix_s) {
   r.id = e.id;
   r.marking = std::string(e.marking.text());
   r.pdus = r.earlier_pdus + e.pdus;
-  r.last_seen_unix_s = e.last_heard_unix_s;
+  r.last_seen_unix_s = table_.last_heard_unix_s(e);
   r.error = combined(r.earlier_error, e.error);
   r.state = "present";
   return r;

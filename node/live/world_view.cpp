@@ -91,7 +91,8 @@ const render::WorldSnapshot& WorldView::update(double time_s, const LocalFlight&
   for (std::size_t i = 0; i < flight.fleet().size(); ++i) add_local(i, flight, battle, time_s);
   if (remote != nullptr) {
     for (const dis::RemoteEntity& e : remote->entities()) {
-      add_remote(e, plane.ned_from_ecef(e.track.location_ecef_m()), plane, time_s);
+      const dyn::DrTrack& track = remote->track_of(e);
+      add_remote(e, track, plane.ned_from_ecef(track.location_ecef_m()), plane, time_s);
     }
   }
   if (battle != nullptr) show(*battle, unix_s, time_s);
@@ -147,14 +148,15 @@ bool WorldView::add_local(std::size_t i, const LocalFlight& flight, const battle
   return true;
 }
 
-void WorldView::add_remote(const dis::RemoteEntity& e, const Eigen::Vector3d& position_ned_m,
-                           const dyn::TangentPlane& plane, double time_s) {
+void WorldView::add_remote(const dis::RemoteEntity& e, const dyn::DrTrack& track,
+                           const Eigen::Vector3d& position_ned_m, const dyn::TangentPlane& plane,
+                           double time_s) {
   render::EntitySnapshot entity{
       .label = std::string(e.marking.text()),
       .shape = shape_of(e.entity_type),
       .force_id = e.force_id,
       .position_ned_m = position_ned_m,
-      .attitude_body_to_ned = plane.attitude_from_orientation(e.track.orientation()),
+      .attitude_body_to_ned = plane.attitude_from_orientation(track.orientation()),
       .trail_ned_m = {}};
   show_appearance(e.appearance, entity);
   add(pdu::entity_key(e.id), std::move(entity), time_s);
@@ -243,10 +245,11 @@ void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
            std::find(detail.ids.begin(), detail.ids.end(), pdu::entity_key(id)) != detail.ids.end();
   };
   for (const dis::RemoteEntity& r : remote.entities()) {
-    const Eigen::Vector3d ned_m = plane.ned_from_ecef(r.track.location_ecef_m());
+    const dyn::DrTrack& track = remote.track_of(r);
+    const Eigen::Vector3d ned_m = plane.ned_from_ecef(track.location_ecef_m());
     w.places.push_back(place_of(r.id, r.force_id, false, r.entity_type, ned_m));
     if (!in_full(ned_m, r.id)) continue;
-    add_remote(r, ned_m, plane, time_s);
+    add_remote(r, track, ned_m, plane, time_s);
     w.facts.push_back({.id = r.id,
                        .marking = r.marking,
                        .entity_type = r.entity_type,
@@ -256,7 +259,7 @@ void WorldView::take(double time_s, double unix_s, const LocalFlight& flight,
                        .aircraft = std::nullopt,
                        .speed_mps = r.report.velocity_dr_axes_mps.norm(),
                        .pdus = r.pdus,
-                       .last_heard_unix_s = r.last_heard_unix_s,
+                       .last_heard_unix_s = remote.last_heard_unix_s(r),
                        .controls = std::nullopt,
                        .trim = std::nullopt,
                        .live = false});

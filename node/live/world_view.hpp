@@ -64,9 +64,10 @@ class WorldView {
   // false when it is held out of the exercise
   bool add_local(std::size_t i, const LocalFlight& flight, const battle::Battle* battle,
                  double time_s);
-  // a remote entity where dead reckoning puts it
-  void add_remote(const dis::RemoteEntity& e, const Eigen::Vector3d& position_ned_m,
-                  const dyn::TangentPlane& plane, double time_s);
+  // a remote entity where dead reckoning puts it (its track, at position_ned_m)
+  void add_remote(const dis::RemoteEntity& e, const dyn::DrTrack& track,
+                  const Eigen::Vector3d& position_ned_m, const dyn::TangentPlane& plane,
+                  double time_s);
   void add(std::uint64_t id, render::EntitySnapshot entity, double time_s);
   // the battle's missiles, explosions and gun rounds at unix_s
   void show(const battle::Battle& battle, double unix_s, double time_s);

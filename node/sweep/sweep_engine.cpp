@@ -170,11 +170,11 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   terms_.clear();
   term_aircraft_.clear();
   receiver_.visit_and_advance(
-      [&](const dis::RemoteEntity& e) {
+      [&](const dis::RemoteEntity& e, const dyn::DrTrack& track) {
         const std::uint32_t i = aircraft_of_entity_[aircraft_id(network_, e.id)];
         const TruthPose& truth = poses[i];
-        const Eigen::Quaterniond d = e.track.orientation().conjugate() * truth.orientation;
-        terms_.push_back({(e.track.location_ecef_m() - truth.location_ecef_m).squaredNorm(),
+        const Eigen::Quaterniond d = track.orientation().conjugate() * truth.orientation;
+        terms_.push_back({(track.location_ecef_m() - truth.location_ecef_m).squaredNorm(),
                           d.vec().squaredNorm(), std::abs(d.w())});
         term_aircraft_.push_back(i);
       },

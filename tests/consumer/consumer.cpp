@@ -100,7 +100,7 @@ void check_flight(const std::filesystem::path& share) {
     }
     if (table.size() != 1) continue;
     const double error_m =
-        (table.entities()[0].track.location_ecef_m() - truth.location_ecef_m).norm();
+        (table.track_of(table.entities()[0]).location_ecef_m() - truth.location_ecef_m).norm();
     max_error_m = std::max(max_error_m, error_m);
     if (!bytes.empty()) max_error_at_report_m = std::max(max_error_at_report_m, error_m);
   }

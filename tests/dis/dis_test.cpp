@@ -77,7 +77,7 @@ Exchange exchange(double speed_mps, double yaw_rate_rps,
     }
     EXPECT_EQ(table.size(), 1u);
     const double error_m =
-        (table.entities()[0].track.location_ecef_m() - truth.location_ecef_m).norm();
+        (table.track_of(table.entities()[0]).location_ecef_m() - truth.location_ecef_m).norm();
     out.max_error_m = std::max(out.max_error_m, error_m);
   }
   return out;

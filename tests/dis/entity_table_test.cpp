@@ -170,6 +170,37 @@ TEST(EntityTable, DeactivatedReportRemovesAtOnce) {
   EXPECT_EQ(table.apply(report(2, kT0 + 0.2), kT0 + 0.2, left), Arrival::updated);
 }
 
+TEST(EntityTable, AnEntityMovedIntoARemovedOnesPlaceKeepsItsOwnTrackAndLastHeardTime) {
+  // the table keeps each entity's track apart from its report: three entities 1 km apart, heard
+  // at different times; the first leaves, and the last moves into its place
+  EntityTable table({.entity_limit = 10, .frame_step_s = kStep, .timeout_s = 12});
+  Left left;
+  const auto absolute = pdu::TimeReference::absolute;
+  for (std::uint16_t k = 1; k <= 3; ++k) {
+    table.apply(report_at(k, kT0 + 0.1 * k, absolute, 1000.0 * k), kT0 + 0.1 * k, left);
+  }
+  pdu::EntityState last = report_at(1, kT0 + 0.4, absolute, 1000.0);
+  last.appearance |= kAppearanceDeactivated;
+  ASSERT_EQ(table.apply(last, kT0 + 0.4, left), Arrival::left);
+  const double frame_unix_s = kT0 + 0.5;
+  table.advance(frame_unix_s, left);
+  ASSERT_EQ(table.size(), 2u);
+  for (const RemoteEntity& e : table.entities()) {
+    SCOPED_TRACE(e.id.entity);
+    const double heard_unix_s = kT0 + 0.1 * e.id.entity;
+    EXPECT_EQ(table.last_heard_unix_s(e), heard_unix_s);
+    // placed at the frame it was taken, then moved on by one frame
+    const double age_s =
+        timestamp_age_s(report_at(e.id.entity, heard_unix_s, absolute).header.timestamp,
+                        heard_unix_s) +
+        kStep;
+    const dyn::DrPose expected = dyn::dead_reckon(e.report, age_s);
+    EXPECT_LT((table.track_of(e).location_ecef_m() - expected.location_ecef_m).norm(), kPosTol);
+    EXPECT_NEAR(e.report.location_ecef_m.z() - report(0, 0).location_ecef_m[2],
+                1000.0 * e.id.entity, 1e-6);
+  }
+}
+
 TEST(EntityTable, DeactivationAtTheHeldTimestampStillRemoves) {
   // a node's last frame may send an update and the deactivation with one timestamp
   EntityTable table({.entity_limit = 10, .frame_step_s = kStep, .timeout_s = 12});
@@ -206,9 +237,9 @@ TEST(EntityTable, TracksFollowTheClosedFormFromALateReport) {
   for (int frame = 0; frame <= 120; ++frame) {
     if (frame > 0) table.advance(kT0 + frame * kStep, left);
     const dyn::DrPose expected = dyn::dead_reckon(sent, age_s + frame * kStep);
-    const RemoteEntity& e = table.entities()[0];
-    EXPECT_LT((e.track.location_ecef_m() - expected.location_ecef_m).norm(), kPosTol);
-    EXPECT_LT(dyn::orientation_error_rad(e.track.orientation(), expected.orientation), 1e-9);
+    const dyn::DrTrack& track = table.track_of(table.entities()[0]);
+    EXPECT_LT((track.location_ecef_m() - expected.location_ecef_m).norm(), kPosTol);
+    EXPECT_LT(dyn::orientation_error_rad(track.orientation(), expected.orientation), 1e-9);
   }
 }
 
@@ -229,9 +260,9 @@ TEST(EntityTable, AReportTakenBetweenFramesIsPlacedBackAtTheLastFrame) {
     for (int frame = 0; frame <= 60; ++frame) {
       if (frame > 0) table.advance(kT0 + frame * kStep, left);
       const dyn::DrPose expected = dyn::dead_reckon(sent, age_s + frame * kStep);
-      const RemoteEntity& e = table.entities()[0];
-      EXPECT_LT((e.track.location_ecef_m() - expected.location_ecef_m).norm(), kPosTol);
-      EXPECT_LT(dyn::orientation_error_rad(e.track.orientation(), expected.orientation), 1e-9);
+      const dyn::DrTrack& track = table.track_of(table.entities()[0]);
+      EXPECT_LT((track.location_ecef_m() - expected.location_ecef_m).norm(), kPosTol);
+      EXPECT_LT(dyn::orientation_error_rad(track.orientation(), expected.orientation), 1e-9);
     }
   }
 }

@@ -83,7 +83,7 @@ void BM_EntityTable(benchmark::State& state) {
   for (auto _ : state) {
     unix_s += kFrameS;
     table.advance(unix_s, [](const dis::RemoteEntity&) {});
-    benchmark::DoNotOptimize(table.entities().front().track.location_ecef_m());
+    benchmark::DoNotOptimize(table.track_of(table.entities().front()).location_ecef_m());
   }
   state.SetItemsProcessed(state.iterations() * count);
 }

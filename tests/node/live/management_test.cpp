@@ -230,17 +230,20 @@ TEST(NodeManagement, FrozenWithoutProcessingTheTracksStayAndOutliveTheFreeze) {
 
   manager.freeze(pdu::FrozenBehavior::none, 1);
   t = frames_until_requests(node, t, 1);
-  const Eigen::Vector3d held = node.entities().entities()[0].track.location_ecef_m();
+  const Eigen::Vector3d held =
+      node.entities().track_of(node.entities().entities()[0]).location_ecef_m();
   ASSERT_FALSE(peer.send(bytes));  // not processed while frozen
   t = run_frames(node, t, 30.0);   // longer than the 12 s timeout
-  EXPECT_EQ(node.entities().entities()[0].track.location_ecef_m(), held);
+  EXPECT_EQ(node.entities().track_of(node.entities().entities()[0]).location_ecef_m(), held);
   EXPECT_EQ(node.counters().updates_ignored_frozen, 1u);
 
   manager.resume(2);
   t = frames_until_requests(node, t, 2);
   t = run_frames(node, t, 1.0);
   ASSERT_EQ(node.entities().size(), 1u);  // the silence of the freeze did not time it out
-  EXPECT_NEAR(node.entities().entities()[0].track.location_ecef_m().y() - held.y(), 100.0, 5.0);
+  EXPECT_NEAR(
+      node.entities().track_of(node.entities().entities()[0]).location_ecef_m().y() - held.y(),
+      100.0, 5.0);
 }
 
 TEST(NodeManagement, TerminationEndsTheRunAndTheSummarySaysWhoEndedIt) {
