@@ -113,26 +113,26 @@ void ConfigurationRun::frame(const TruthBlock& block, std::size_t k) {
   const std::span<const Eigen::Vector3d> positions(&block.position_ned_m[first], block.aircraft);
   listeners_.frame(t_s, positions);
   const std::optional<CellGroups>& cells = listeners_.cells();
-  // area of interest: whether aircraft i's group is another than its last send's, and its cell
-  const auto crossing = [&](std::size_t i, Cell& cell) {
-    cell = cells->cell_of(positions[i]);
-    return !sent_cell_[i] || cells->group_of(*sent_cell_[i]) != cells->group_of(cell);
-  };
-  Cell cell;
   sending_.clear();
   for (std::size_t i = 0; i < block.aircraft; ++i) {
     const TruthPose& pose = poses[i];
     const TruthMotion& motion = block.motion[first + i];
-    if (announcer_.scheduler(i).due(t_s, pose.location_ecef_m, pose.orientation,
-                                    motion.body_rates_rps) != dyn::SendReason::none ||
-        (cells && crossing(i, cell))) {
+    const bool due = announcer_.scheduler(i).due(t_s, pose.location_ecef_m, pose.orientation,
+                                                 motion.body_rates_rps) != dyn::SendReason::none;
+    // area of interest: a send whenever the aircraft's group is another than its last send's
+    Cell cell{};
+    bool crossed = false;
+    if (cells) {
+      cell = cells->cell_of(positions[i]);
+      crossed = !sent_cell_[i] || cells->group_of(*sent_cell_[i]) != cells->group_of(cell);
+    }
+    if (due || crossed) {
       __builtin_prefetch(&motion);  // both cache lines it may span
       __builtin_prefetch(reinterpret_cast<const char*>(&motion) + sizeof motion - 1);
-      sending_.push_back(static_cast<std::uint32_t>(i));
+      sending_.push_back({static_cast<std::uint32_t>(i), crossed, cell});
     }
   }
-  for (const std::uint32_t i : sending_) {
-    const bool crossed = cells && crossing(i, cell);
+  for (const auto& [i, crossed, cell] : sending_) {
     dyn::SendReason reason{};
     const std::span<const std::byte> pdu = announcer_.update(i, block.at(k, i), reason, crossed);
     AircraftLoad& load = loads_[i];

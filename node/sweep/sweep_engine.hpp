@@ -150,7 +150,14 @@ class ConfigurationRun {
   std::vector<AircraftLoad> loads_;
   std::uint64_t frames_ = 0;
   std::vector<SendEvent> timeline_;
-  std::vector<std::uint32_t> sending_;        // the aircraft that send in this frame
+  // an aircraft that sends in this frame; with area of interest, its cell and whether its group
+  // is another than its last send's
+  struct Sending {
+    std::uint32_t aircraft;
+    bool crossed;
+    Cell cell;
+  };
+  std::vector<Sending> sending_;
   std::vector<dyn::DrErrorTerms> terms_;      // the receiver's entities in this frame
   std::vector<std::uint32_t> term_aircraft_;  // the aircraft of each
   std::vector<dyn::DrError> errors_;          // of each
