@@ -129,9 +129,21 @@ template <LaneVector V>
 }
 template <LaneCondition M>
 [[gnu::always_inline]] inline bool all_of(M condition) {
-  bool all = true;
-  for (int i = 0; i < kLaneCount<M>; ++i) all = all && condition[i] != 0;
-  return all;
+  // the lanes ANDed together, no branch a lane: a lane is all ones or 0
+  std::int64_t all = -1;
+  for (int i = 0; i < kLaneCount<M>; ++i) all &= condition[i];
+  return all != 0;
+}
+
+// Lanes I... of a and b side by side, a's lanes numbered from 0 and b's from kLaneCount<V>: one
+// shuffle instruction where the CPU has it.
+template <int... I, LaneVector V>
+[[gnu::always_inline]] inline V shuffled(V a, V b) {
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, I...);
+#else
+  return __builtin_shuffle(a, b, MaskOf<V>{I...});
+#endif
 }
 
 // Lane i of a value (the value itself for double).

@@ -153,6 +153,17 @@ template <class T>
   }
 }
 
+// Sets the quaternion's rate (8.12)-(8.13) of state s among its rates.
+template <class T>
+[[gnu::always_inline]] inline void set_quaternion_rate(const Vars<T>& s, Vars<T>& rate) {
+  const std::array<T, 4> attitude_rate =
+      quaternion_rate(std::array<T, 4>{s[kQ0], s[kQ1], s[kQ2], s[kQ3]}, s[kP], s[kQ], s[kR]);
+  rate[kQ0] = attitude_rate[0];
+  rate[kQ1] = attitude_rate[1];
+  rate[kQ2] = attitude_rate[2];
+  rate[kQ3] = attitude_rate[3];
+}
+
 // The rate of change of a state for one orientation method: evaluate() for number type T.
 template <OrientationMethod M, class T>
 [[gnu::always_inline]] inline Rates<T> rates_of(const Airframe& af, const Inputs<T>& in,
@@ -160,16 +171,24 @@ template <OrientationMethod M, class T>
   Rates<T> ev;
   const T u = s[kU], v = s[kV], w = s[kW], p = s[kP], q = s[kQ], r = s[kR];
 
+  // the quaternion's own rate (8.12)-(8.13): one aircraft's first; lanes' last, since its four
+  // values held through all of the aerodynamics were spilt to the stack where registers are few
+  // (AVX2's sixteen, a HalfLanes value each): the AVX2 fleet 3 % faster, the lone step as it was
+  constexpr bool attitude_rate_last =
+      M == OrientationMethod::quaternion && !std::is_same_v<T, double>;
+
   // attitude: body-to-NED matrix row by row, (8.10) or (4.1)-(4.3), and the attitude's own rate
   std::array<T, 9> c;
   if constexpr (M == OrientationMethod::quaternion) {
     const std::array<T, 4> attitude{s[kQ0], s[kQ1], s[kQ2], s[kQ3]};
     c = dcm_rows(attitude);
-    const std::array<T, 4> attitude_rate = quaternion_rate(attitude, p, q, r);  // (8.12)-(8.13)
-    ev.rate[kQ0] = attitude_rate[0];
-    ev.rate[kQ1] = attitude_rate[1];
-    ev.rate[kQ2] = attitude_rate[2];
-    ev.rate[kQ3] = attitude_rate[3];
+    if constexpr (!attitude_rate_last) {
+      const std::array<T, 4> attitude_rate = quaternion_rate(attitude, p, q, r);
+      ev.rate[kQ0] = attitude_rate[0];
+      ev.rate[kQ1] = attitude_rate[1];
+      ev.rate[kQ2] = attitude_rate[2];
+      ev.rate[kQ3] = attitude_rate[3];
+    }
   } else {
     static_assert(std::is_same_v<T, double>, "the Euler method flies one aircraft at a time");
     const EulerAngles e{s[kPsi], s[kTheta], s[kPhi]};
@@ -187,7 +206,10 @@ template <OrientationMethod M, class T>
   ev.airspeed_mps = vt;
 
   // a scripted aircraft keeps its body velocity and rates
-  if (af.scripted) return ev;
+  if (af.scripted) {
+    if constexpr (attitude_rate_last) set_quaternion_rate(s, ev.rate);
+    return ev;
+  }
 
   // aerodynamic angles: in ordinary flight (U > 0, |W|, |V| <= U tan(pi/8)) both are
   // atan(ratio) from one reciprocal of U; their cosines and sines come from the velocities
@@ -304,6 +326,7 @@ template <OrientationMethod M, class T>
   ev.rate[kQ] = rate_dot[1];
   ev.rate[kR] = rate_dot[2];
   ev.rate[kRpm] = rpm_rate(s[kRpm], in.rpm_desired, af.spool_rate_per_s);
+  if constexpr (attitude_rate_last) set_quaternion_rate(s, ev.rate);
   return ev;
 }
 

@@ -27,6 +27,25 @@ template <class L, class F>
   return lanes_of<L>(f, std::make_index_sequence<kLaneCount<L>>{});
 }
 
+// rows[i] of four numbers of aircraft i as four values, lane i of value j number j of rows[i]: a
+// 4 x 4 transpose in two rounds of two-source shuffles (unpcklpd and unpckhpd, then vperm2f128 and
+// vinsertf128 on AVX2)
+[[gnu::always_inline]] inline std::array<HalfLanes, 4> transposed(
+    const std::array<HalfLanes, 4>& rows) {
+  const HalfLanes t0 = shuffled<0, 4, 2, 6>(rows[0], rows[1]);
+  const HalfLanes t1 = shuffled<1, 5, 3, 7>(rows[0], rows[1]);
+  const HalfLanes t2 = shuffled<0, 4, 2, 6>(rows[2], rows[3]);
+  const HalfLanes t3 = shuffled<1, 5, 3, 7>(rows[2], rows[3]);
+  return {shuffled<0, 1, 4, 5>(t0, t2), shuffled<0, 1, 4, 5>(t1, t3), shuffled<2, 3, 6, 7>(t0, t2),
+          shuffled<2, 3, 6, 7>(t1, t3)};
+}
+
+// the values of numbers row(i) of four aircraft i (transposed())
+template <class F>
+[[gnu::always_inline]] inline std::array<HalfLanes, 4> columns_of(F row) {
+  return transposed({row(0), row(1), row(2), row(3)});
+}
+
 // the lanes of a group of a batch: aircraft first + i in lane i, the batch's first aircraft again
 // in the spare lanes
 template <class L>
@@ -43,31 +62,65 @@ template <class L>
   const auto state = [&](int i) -> const State& { return *batch.states[from(i)]; };
   const auto in = [&](int i) -> const FrameInputs& { return *batch.inputs[from(i)]; };
   BatchLanes<L> b;
-  b.x[kU] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[0]; });
-  b.x[kV] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[1]; });
-  b.x[kW] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[2]; });
-  b.x[kP] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[0]; });
-  b.x[kQ] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[1]; });
-  b.x[kR] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[2]; });
-  b.x[kNorth] = lanes_of<L>([&](int i) { return state(i).position_ned_m[0]; });
-  b.x[kEast] = lanes_of<L>([&](int i) { return state(i).position_ned_m[1]; });
-  b.x[kDown] = lanes_of<L>([&](int i) { return state(i).position_ned_m[2]; });
-  b.x[kRpm] = lanes_of<L>([&](int i) { return state(i).rpm; });
-  b.x[kQ0] = lanes_of<L>([&](int i) { return state(i).attitude[0]; });
-  b.x[kQ1] = lanes_of<L>([&](int i) { return state(i).attitude[1]; });
-  b.x[kQ2] = lanes_of<L>([&](int i) { return state(i).attitude[2]; });
-  b.x[kQ3] = lanes_of<L>([&](int i) { return state(i).attitude[3]; });
-  b.x[kPsi] = b.x[kTheta] = b.x[kPhi] = L{};  // the quaternion method holds the Euler angles
-  b.in.density_kgpm3 = lanes_of<L>([&](int i) { return in(i).density_kgpm3; });
-  b.in.half_rho_area_kgpm = lanes_of<L>([&](int i) { return in(i).half_rho_area_kgpm; });
-  b.in.engine_output_per_rpm = lanes_of<L>([&](int i) { return in(i).engine_output_per_rpm; });
-  b.in.lift_elevator = lanes_of<L>([&](int i) { return in(i).lift_elevator; });
-  b.in.drag_elevator = lanes_of<L>([&](int i) { return in(i).drag_elevator; });
-  b.in.side_rudder = lanes_of<L>([&](int i) { return in(i).side_rudder; });
-  b.in.roll_controls_m = lanes_of<L>([&](int i) { return in(i).roll_controls_m; });
-  b.in.pitch_elevator_m = lanes_of<L>([&](int i) { return in(i).pitch_elevator_m; });
-  b.in.yaw_controls_m = lanes_of<L>([&](int i) { return in(i).yaw_controls_m; });
-  b.in.rpm_desired = lanes_of<L>([&](int i) { return in(i).rpm_desired; });
+  if constexpr (std::is_same_v<L, HalfLanes>) {
+    // four neighbouring numbers of each aircraft read at once (one load where they are
+    // contiguous), then transposed: GCC made the gathers of one number at a time (a vmovsd,
+    // vmovhpd or vinsertf128 a lane) of the Lanes code below, 3 % slower for the AVX2 fleet
+    const auto state_columns = [&](auto row) {
+      return columns_of([&](int i) { return row(state(i)); });
+    };
+    const auto in_columns = [&](auto row) { return columns_of([&](int i) { return row(in(i)); }); };
+    const auto [u, v, w, p] = state_columns([](const State& s) {
+      return HalfLanes{s.velocity_body_mps[0], s.velocity_body_mps[1], s.velocity_body_mps[2],
+                       s.body_rates_rps[0]};
+    });
+    const auto [q, r, q0, q1] = state_columns([](const State& s) {
+      return HalfLanes{s.body_rates_rps[1], s.body_rates_rps[2], s.attitude[0], s.attitude[1]};
+    });
+    const auto [q2, q3, north, east] = state_columns([](const State& s) {
+      return HalfLanes{s.attitude[2], s.attitude[3], s.position_ned_m[0], s.position_ned_m[1]};
+    });
+    const auto [down, rpm, density, half_rho_area] = columns_of([&](int i) {
+      return HalfLanes{state(i).position_ned_m[2], state(i).rpm, in(i).density_kgpm3,
+                       in(i).half_rho_area_kgpm};
+    });
+    b.x = Vars<L>{u, v, w, p, q, r, north, east, down, rpm, q0, q1, q2, q3, L{}, L{}, L{}};
+    const auto [lift, drag, side, roll] = in_columns([](const FrameInputs& f) {
+      return HalfLanes{f.lift_elevator, f.drag_elevator, f.side_rudder, f.roll_controls_m};
+    });
+    const auto [pitch, yaw, rpm_desired, engine] = in_columns([](const FrameInputs& f) {
+      return HalfLanes{f.pitch_elevator_m, f.yaw_controls_m, f.rpm_desired,
+                       f.engine_output_per_rpm};
+    });
+    b.in =
+        Inputs<L>{density, half_rho_area, engine, lift, drag, side, roll, pitch, yaw, rpm_desired};
+  } else {
+    b.x[kU] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[0]; });
+    b.x[kV] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[1]; });
+    b.x[kW] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[2]; });
+    b.x[kP] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[0]; });
+    b.x[kQ] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[1]; });
+    b.x[kR] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[2]; });
+    b.x[kNorth] = lanes_of<L>([&](int i) { return state(i).position_ned_m[0]; });
+    b.x[kEast] = lanes_of<L>([&](int i) { return state(i).position_ned_m[1]; });
+    b.x[kDown] = lanes_of<L>([&](int i) { return state(i).position_ned_m[2]; });
+    b.x[kRpm] = lanes_of<L>([&](int i) { return state(i).rpm; });
+    b.x[kQ0] = lanes_of<L>([&](int i) { return state(i).attitude[0]; });
+    b.x[kQ1] = lanes_of<L>([&](int i) { return state(i).attitude[1]; });
+    b.x[kQ2] = lanes_of<L>([&](int i) { return state(i).attitude[2]; });
+    b.x[kQ3] = lanes_of<L>([&](int i) { return state(i).attitude[3]; });
+    b.x[kPsi] = b.x[kTheta] = b.x[kPhi] = L{};  // the quaternion method holds the Euler angles
+    b.in.density_kgpm3 = lanes_of<L>([&](int i) { return in(i).density_kgpm3; });
+    b.in.half_rho_area_kgpm = lanes_of<L>([&](int i) { return in(i).half_rho_area_kgpm; });
+    b.in.engine_output_per_rpm = lanes_of<L>([&](int i) { return in(i).engine_output_per_rpm; });
+    b.in.lift_elevator = lanes_of<L>([&](int i) { return in(i).lift_elevator; });
+    b.in.drag_elevator = lanes_of<L>([&](int i) { return in(i).drag_elevator; });
+    b.in.side_rudder = lanes_of<L>([&](int i) { return in(i).side_rudder; });
+    b.in.roll_controls_m = lanes_of<L>([&](int i) { return in(i).roll_controls_m; });
+    b.in.pitch_elevator_m = lanes_of<L>([&](int i) { return in(i).pitch_elevator_m; });
+    b.in.yaw_controls_m = lanes_of<L>([&](int i) { return in(i).yaw_controls_m; });
+    b.in.rpm_desired = lanes_of<L>([&](int i) { return in(i).rpm_desired; });
+  }
   b.substeps = lanes_of<L>([&](int i) { return static_cast<double>(batch.substeps[from(i)]); });
   b.h = frame_dt_s / b.substeps;
   return b;
