@@ -647,18 +647,24 @@ def case_crossing(checks, lan):
     checks.check(len(later) >= 8 and len(left) >= 6,
                  "host 1 joins and leaves groups as it flies, more than at the start",
                  f"{initial} joined at the start, {len(later)} joined and {len(left)} left later")
-    checks.check(len(set(groups_joined)) == len(groups_joined) and
-                 must_join <= set(groups_joined) <= may_join,
-                 "host 1 joins each cell's group that came within the radius of its track, once",
-                 f"{len(groups_joined)} joins; missing "
-                 f"{sorted(cell_of_group.get(g) for g in must_join - set(groups_joined))}, "
-                 f"beyond reach {sorted(set(groups_joined) - may_join)}")
-    checks.check(len(set(groups_left)) == len(groups_left) and
-                 must_leave <= set(groups_left) <= may_leave,
-                 "host 1 leaves each cell's group that went beyond radius + margin, once",
-                 f"{len(groups_left)} leaves; missing "
-                 f"{sorted(cell_of_group.get(g) for g in must_leave - set(groups_left))}, "
-                 f"still near {sorted(cell_of_group.get(g) for g in set(groups_left) - may_leave)}")
+
+    def check_once_each(groups, must, may, claim, noun, outside):
+        """Each of `must` among `groups` once, and nothing beyond `may`; cells named as cells."""
+        held = set(groups)
+
+        def cells(gs):
+            return sorted(str(cell_of_group.get(g, g)) for g in gs)
+
+        checks.check(len(held) == len(groups) and must <= held <= may, claim,
+                     f"{len(groups)} {noun}; missing {cells(must - held)}, "
+                     f"{outside} {cells(held - may)}")
+
+    check_once_each(groups_joined, must_join, may_join,
+                    "host 1 joins each cell's group that came within the radius of its track, once",
+                    "joins", "beyond reach")
+    check_once_each(groups_left, must_leave, may_leave,
+                    "host 1 leaves each cell's group that went beyond radius + margin, once",
+                    "leaves", "still near")
 
     def late_by(events_at, oracle):
         """Each event's time after the oracle's (a cell's reach or its going beyond)."""
