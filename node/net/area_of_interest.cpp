@@ -1,5 +1,7 @@
 #include "node/net/area_of_interest.hpp"
 
+#include <boost/asio/ip/address_v4.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -22,8 +24,7 @@ void sort_unique(std::vector<std::uint32_t>& groups) {
 }  // namespace
 
 std::string group_text(std::uint32_t group) {
-  return std::to_string(group >> 24) + '.' + std::to_string((group >> 16) & 0xFF) + '.' +
-         std::to_string((group >> 8) & 0xFF) + '.' + std::to_string(group & 0xFF);
+  return boost::asio::ip::address_v4(group).to_string();
 }
 
 CellGroups::CellGroups(const config::AreaOfInterest& area) : area_(area) {
