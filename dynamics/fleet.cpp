@@ -198,6 +198,7 @@ void Fleet::advance(double frame_dt_s) {
   for (Aircraft& a : aircraft_) {
     if (a.held || a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
     if (!(a.state.velocity_body_mps.squaredNorm() <= kRunawaySpeedMps * kRunawaySpeedMps)) {
+      static_assert(kRunawaySpeedMps == 1400, "the reason below names the speed");
       a.freeze_reason = "its speed ran away past 1400 m/s; frozen where it was, at rest";
       a.state.velocity_body_mps.setZero();
       a.state.body_rates_rps.setZero();
