@@ -107,14 +107,11 @@ void Fleet::set_controls(std::size_t i, const Controls& controls) {
   dyn::set_controls(airframes_[a.airframe], a.controls, a.inputs);
 }
 
-int Fleet::prepare_frame(Aircraft& a) const {
-  // the air, looked up again once the altitude has moved, and the sub-steps (Fig. 16)
-  const Airframe& airframe = airframes_[a.airframe];
+void Fleet::refresh_air(Aircraft& a) const {
   const double altitude_m = -a.state.position_ned_m[2];
   if (std::abs(altitude_m - a.inputs.air_altitude_m) > kAirRefreshAltitudeM) {
-    set_air(airframe, altitude_m, a.inputs);
+    set_air(airframes_[a.airframe], altitude_m, a.inputs);
   }
-  return substeps_per_frame(airframe, a.state.velocity_body_mps.norm());
 }
 
 void Fleet::freeze(Aircraft& a) {
@@ -146,57 +143,12 @@ void Fleet::touch_down(Aircraft& a) const {
 
 void Fleet::advance(double frame_dt_s) {
   const bool renormalise = options_.renormalise_quaternion;
+  time_s_ += frame_dt_s;  // the time at the frame's end, which a touchdown records
 
-  // one aircraft by itself: n steps of heun_step
-  const auto fly_alone = [&](Aircraft& a, int n) {
-    const double h = frame_dt_s / n;
-    for (int k = 0; k < n; ++k) {
-      if (!heun_step(airframes_[a.airframe], a.inputs, a.method, renormalise, h, a.state)) {
-        freeze(a);
-        return;
-      }
-    }
-  };
-
-  // quaternion-carried aircraft of one airframe fly kLanes at a time; a lone one by itself
-  LaneBatch batch;
-  std::size_t batch_airframe = 0;
-  std::size_t members[kLanes];
-  const auto fly_batch = [&] {
-    if (batch.count == 1) {
-      fly_alone(aircraft_[members[0]], batch.substeps[0]);
-    } else if (batch.count > 1) {
-      const unsigned stopped =
-          advance_frame(airframes_[batch_airframe], batch, renormalise, frame_dt_s);
-      for (int k = 0; k < batch.count; ++k) {
-        if (stopped >> k & 1) freeze(aircraft_[members[k]]);
-      }
-    }
-    batch.count = 0;
-  };
-
-  for (const std::size_t i : order_) {
-    Aircraft& a = aircraft_[i];
-    if (a.held || a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
-    const int n = prepare_frame(a);
-    if (a.method == OrientationMethod::euler) {
-      fly_alone(a, n);
-      continue;
-    }
-    if (batch.count > 0 && a.airframe != batch_airframe) fly_batch();
-    batch_airframe = a.airframe;
-    members[batch.count] = i;
-    batch.states[batch.count] = &a.state;
-    batch.inputs[batch.count] = &a.inputs;
-    batch.substeps[batch.count] = n;
-    if (++batch.count == kLanes) fly_batch();
-  }
-  fly_batch();
-  time_s_ += frame_dt_s;
-
-  // once a frame: who runs away stops where it is, who reached the ground stops there
-  for (Aircraft& a : aircraft_) {
-    if (a.held || a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
+  // once an aircraft's frame is flown, while it is in cache: if its speed ran away it stops where
+  // it is; if it reached the ground it stops there
+  const auto settle = [&](Aircraft& a) {
+    if (a.freeze_reason != nullptr) return;
     if (!(a.state.velocity_body_mps.squaredNorm() <= kRunawaySpeedMps * kRunawaySpeedMps)) {
       static_assert(kRunawaySpeedMps == 1400, "the reason below names the speed");
       a.freeze_reason = "its speed ran away past 1400 m/s; frozen where it was, at rest";
@@ -205,7 +157,57 @@ void Fleet::advance(double frame_dt_s) {
     } else if (a.state.position_ned_m.z() >= options_.ground_down_m) {
       touch_down(a);
     }
+  };
+
+  // one aircraft by itself: the frame's sub-steps at its airspeed (Fig. 16) of heun_step
+  const auto fly_alone = [&](Aircraft& a) {
+    const Airframe& airframe = airframes_[a.airframe];
+    const int n = substeps_per_frame(airframe, a.state.velocity_body_mps.norm());
+    const double h = frame_dt_s / n;
+    for (int k = 0; k < n; ++k) {
+      if (!heun_step(airframe, a.inputs, a.method, renormalise, h, a.state)) {
+        freeze(a);
+        break;
+      }
+    }
+    settle(a);
+  };
+
+  // quaternion-carried aircraft of one airframe fly kLanes at a time; a lone one by itself
+  LaneBatch batch;
+  std::size_t batch_airframe = 0;
+  std::size_t members[kLanes];
+  const auto fly_batch = [&] {
+    if (batch.count == 1) {
+      fly_alone(aircraft_[members[0]]);
+    } else if (batch.count > 1) {
+      const unsigned stopped =
+          advance_frame(airframes_[batch_airframe], batch, renormalise, frame_dt_s);
+      for (int k = 0; k < batch.count; ++k) {
+        Aircraft& a = aircraft_[members[k]];
+        if (stopped >> k & 1) freeze(a);
+        settle(a);
+      }
+    }
+    batch.count = 0;
+  };
+
+  for (const std::size_t i : order_) {
+    Aircraft& a = aircraft_[i];
+    if (a.held || a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
+    refresh_air(a);
+    if (a.method == OrientationMethod::euler) {
+      fly_alone(a);
+      continue;
+    }
+    if (batch.count > 0 && a.airframe != batch_airframe) fly_batch();
+    batch_airframe = a.airframe;
+    members[batch.count] = i;
+    batch.states[batch.count] = &a.state;
+    batch.inputs[batch.count] = &a.inputs;
+    if (++batch.count == kLanes) fly_batch();
   }
+  fly_batch();
 }
 
 Snapshot Fleet::snapshot(std::size_t i) const {

@@ -167,8 +167,8 @@ class Fleet {
   std::size_t airframe_index(const Airframe& airframe);
   // the order of order_: by airframe, then method
   auto kept_in_order() const;
-  // refreshes the air of a and returns its sub-steps for this frame
-  int prepare_frame(Aircraft& a) const;
+  // looks up a's air again once its altitude has moved by kAirRefreshAltitudeM
+  void refresh_air(Aircraft& a) const;
   // marks a frozen: its next step would have been non-finite
   static void freeze(Aircraft& a);
   // stops a, which has reached the ground, on it: landed or crashed

@@ -2,7 +2,7 @@
 // Several aircraft per instruction. The flight model's arithmetic is written once for a number
 // type T that is either double (one aircraft) or Lanes (kLanes aircraft, one in each lane of a
 // GCC vector, so that one AVX-512 instruction works on all of them). The functions here give the
-// two types one vocabulary: sqrt_of, abs_of, max_of, select, all_of and lane access. One
+// two types one vocabulary: sqrt_of, ceil_of, abs_of, max_of, select, all_of and lane access. One
 // aircraft may also put two of its numbers side by side in a Pair, where the same code does
 // the work of both at once (the alpha and beta planes of dynamics/model_kernel.hpp).
 //
@@ -96,6 +96,15 @@ template <LaneVector V>
   for (int i = 0; i < 2; ++i) x[i] = std::sqrt(x[i]);
   return x;
 #endif
+}
+
+[[gnu::always_inline]] inline double ceil_of(double x) {
+  return std::ceil(x);
+}
+template <LaneVector V>
+[[gnu::always_inline]] inline V ceil_of(V x) {
+  for (int i = 0; i < kLaneCount<V>; ++i) x[i] = std::ceil(x[i]);  // one vroundpd (SSE4.1 on)
+  return x;
 }
 
 [[gnu::always_inline]] inline double abs_of(double x) {

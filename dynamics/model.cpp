@@ -169,9 +169,7 @@ template <OrientationMethod M>
 }
 
 int substeps_per_frame(const Airframe& airframe, double airspeed_mps) {
-  const double n = std::ceil(airframe.timestep_factor * airspeed_mps);  // Fig. 16
-  if (!(n >= 1)) return 1;
-  return n >= kMaxSubsteps ? kMaxSubsteps : static_cast<int>(n);
+  return static_cast<int>(substeps_of(airframe, airspeed_mps));
 }
 
 }  // namespace disnode::dyn

@@ -351,6 +351,15 @@ template <OrientationMethod M, class T>
   return abs_of(sum) <= std::numeric_limits<double>::max();
 }
 
+// The sub-steps of a frame at an airspeed (Fig. 16) as a number of type T: substeps_per_frame(),
+// which is this for double.
+template <class T>
+[[gnu::always_inline]] inline T substeps_of(const Airframe& af, T airspeed_mps) {
+  const T n = ceil_of(af.timestep_factor * airspeed_mps);
+  const T most = T{} + static_cast<double>(kMaxSubsteps);
+  return select(n >= 1.0, select(n >= most, most, n), T{} + 1.0);  // 1 for a NaN
+}
+
 // One Heun step (3.29) of h seconds: heun_step() for number type T.
 template <OrientationMethod M, class T>
 [[gnu::always_inline]] inline Vars<T> heun_stepped(const Airframe& af, const Inputs<T>& in,

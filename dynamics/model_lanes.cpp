@@ -56,8 +56,8 @@ struct BatchLanes {
 };
 
 template <class L>
-[[gnu::always_inline]] inline BatchLanes<L> load(const LaneBatch& batch, int first,
-                                                 double frame_dt_s) {
+[[gnu::always_inline]] inline BatchLanes<L> load(const Airframe& airframe, const LaneBatch& batch,
+                                                 int first, double frame_dt_s) {
   const auto from = [&](int i) { return first + i < batch.count ? first + i : 0; };
   const auto state = [&](int i) -> const State& { return *batch.states[from(i)]; };
   const auto in = [&](int i) -> const FrameInputs& { return *batch.inputs[from(i)]; };
@@ -121,7 +121,10 @@ template <class L>
     b.in.yaw_controls_m = lanes_of<L>([&](int i) { return in(i).yaw_controls_m; });
     b.in.rpm_desired = lanes_of<L>([&](int i) { return in(i).rpm_desired; });
   }
-  b.substeps = lanes_of<L>([&](int i) { return static_cast<double>(batch.substeps[from(i)]); });
+  // each aircraft's sub-steps at its airspeed |(U, V, W)|, one instruction for all where the
+  // scalar rule took a square root, a rounding and their branches an aircraft
+  const Vars<L>& x = b.x;
+  b.substeps = substeps_of(airframe, sqrt_of(x[kU] * x[kU] + x[kV] * x[kV] + x[kW] * x[kW]));
   b.h = frame_dt_s / b.substeps;
   return b;
 }
@@ -134,15 +137,18 @@ template <class L>
                                                      bool renormalise, double frame_dt_s) {
   using Mask = MaskOf<L>;
   const int count = std::min(kLaneCount<L>, batch.count - first);
-  BatchLanes<L> b = load<L>(batch, first, frame_dt_s);
-  const auto [fewest, most] =
-      std::minmax_element(batch.substeps + first, batch.substeps + first + count);
+  BatchLanes<L> b = load<L>(airframe, batch, first, frame_dt_s);
+  double fewest = lane(b.substeps, 0), most = fewest;  // of the group's aircraft, not spare lanes
+  for (int i = 1; i < count; ++i) {
+    fewest = std::min(fewest, lane(b.substeps, i));
+    most = std::max(most, lane(b.substeps, i));
+  }
   Mask flying = ~Mask{};  // every lane: none has stopped at a non-finite step
-  for (int step = 0; step < *most; ++step) {
+  for (int step = 0; step < most; ++step) {
     const Vars<L> next =
         heun_stepped<OrientationMethod::quaternion>(airframe, b.in, renormalise, b.h, b.x);
     const Mask finite = all_finite<OrientationMethod::quaternion>(next);
-    if (step < *fewest && all_of(finite)) {
+    if (step < fewest && all_of(finite)) {
       b.x = next;
       continue;
     }

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+#include <set>
 #include <vector>
 
 #include "dynamics/model_lanes.hpp"
@@ -401,7 +402,8 @@ TEST(Model, LanesGiveTheBitsOfSingleSteps) {
   for (const Airframe& af :
        {make_airframe(test::a4_spec()), make_airframe(prop_spec), make_airframe(speed_spec)}) {
     for (const bool renormalise : {false, true}) {
-      // batches of 1 to kLanes aircraft, each with its own controls and number of sub-steps
+      // batches of 1 to kLanes aircraft, each with its own controls, and its own number of
+      // sub-steps from its airspeed (1 to 3 at the A-4's timestep factor)
       for (int count = 1; count <= kLanes; ++count) {
         for (std::size_t first = 0; first < kinds.size(); ++first) {
           State lanes[kLanes], single[kLanes];
@@ -413,14 +415,14 @@ TEST(Model, LanesGiveTheBitsOfSingleSteps) {
             inputs[i] = frame_inputs(af, Controls{0.1 * i, -0.2, 0.15, 0.25 * i}, 500.0 * i);
             batch.states[i] = &lanes[i];
             batch.inputs[i] = &inputs[i];
-            batch.substeps[i] = 1 + i;
           }
           for (int frame = 0; frame < 20; ++frame) {
             advance_frame(af, batch, renormalise, frame_s);
             for (int i = 0; i < count; ++i) {
-              for (int k = 0; k < batch.substeps[i]; ++k) {
-                heun_step(af, inputs[i], OrientationMethod::quaternion, renormalise,
-                          frame_s / batch.substeps[i], single[i]);
+              const int n = substeps_per_frame(af, single[i].velocity_body_mps.norm());
+              for (int k = 0; k < n; ++k) {
+                heun_step(af, inputs[i], OrientationMethod::quaternion, renormalise, frame_s / n,
+                          single[i]);
               }
             }
           }
@@ -455,8 +457,11 @@ TEST(Model, AStepThatWouldBeNonFiniteLeavesTheStateAsItWas) {
 }
 
 TEST(Model, LanesStopWhereSingleStepsStop) {
-  // frames of 100 s, in 1 to 4 sub-steps: the aircraft diverge, each at its own sub-step
-  const Airframe af = make_airframe(test::a4_spec());
+  // frames of 100 s, in 1 to 4 sub-steps as their airspeeds of 30 to 141 m/s first give: they
+  // diverge, each at its own sub-step
+  AircraftSpec spec = test::a4_spec();
+  spec.timestep_factor = 0.025;
+  const Airframe af = make_airframe(spec);
   const std::vector<State> kinds = states_of_every_kind();
   constexpr int kCount = 4;
   State lanes[kCount], single[kCount];
@@ -467,16 +472,17 @@ TEST(Model, LanesStopWhereSingleStepsStop) {
     lanes[i] = single[i] = kinds[static_cast<std::size_t>(i)];
     batch.states[i] = &lanes[i];
     batch.inputs[i] = &inputs;
-    batch.substeps[i] = 1 + i;
   }
+  std::set<int> counts;  // the numbers of sub-steps the frames had
   unsigned stopped = 0;
   for (int frame = 0; frame < 50 && stopped == 0; ++frame) {
     stopped = advance_frame(af, batch, false, 100.0);
     unsigned expected = 0;
     for (int i = 0; i < kCount; ++i) {
-      for (int k = 0; k < batch.substeps[i]; ++k) {
-        if (!heun_step(af, inputs, OrientationMethod::quaternion, false, 100.0 / (1 + i),
-                       single[i])) {
+      const int n = substeps_per_frame(af, single[i].velocity_body_mps.norm());
+      counts.insert(n);
+      for (int k = 0; k < n; ++k) {
+        if (!heun_step(af, inputs, OrientationMethod::quaternion, false, 100.0 / n, single[i])) {
           expected |= 1u << i;
           break;
         }
@@ -489,7 +495,8 @@ TEST(Model, LanesStopWhereSingleStepsStop) {
       EXPECT_TRUE(is_finite(lanes[i]));
     }
   }
-  EXPECT_NE(stopped, 0u);  // some aircraft did diverge
+  EXPECT_NE(stopped, 0u);        // some aircraft did diverge
+  EXPECT_GE(counts.size(), 3u);  // in frames of different numbers of sub-steps
 }
 
 TEST(Model, RenormalisationKeepsTheQuaternionUnit) {
