@@ -107,13 +107,6 @@ void Fleet::set_controls(std::size_t i, const Controls& controls) {
   dyn::set_controls(airframes_[a.airframe], a.controls, a.inputs);
 }
 
-void Fleet::refresh_air(Aircraft& a) const {
-  const double altitude_m = -a.state.position_ned_m[2];
-  if (std::abs(altitude_m - a.inputs.air_altitude_m) > kAirRefreshAltitudeM) {
-    set_air(airframes_[a.airframe], altitude_m, a.inputs);
-  }
-}
-
 void Fleet::freeze(Aircraft& a) {
   a.freeze_reason = "a step would have made the state non-finite; frozen at the last finite state";
 }
@@ -195,7 +188,11 @@ void Fleet::advance(double frame_dt_s) {
   for (const std::size_t i : order_) {
     Aircraft& a = aircraft_[i];
     if (a.held || a.freeze_reason != nullptr || a.ground.touchdown != Touchdown::none) continue;
-    refresh_air(a);
+    // the air, looked up again once the altitude has moved
+    const double altitude_m = -a.state.position_ned_m[2];
+    if (std::abs(altitude_m - a.inputs.air_altitude_m) > kAirRefreshAltitudeM) {
+      set_air(airframes_[a.airframe], altitude_m, a.inputs);
+    }
     if (a.method == OrientationMethod::euler) {
       fly_alone(a);
       continue;

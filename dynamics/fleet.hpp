@@ -167,8 +167,6 @@ class Fleet {
   std::size_t airframe_index(const Airframe& airframe);
   // the order of order_: by airframe, then method
   auto kept_in_order() const;
-  // looks up a's air again once its altitude has moved by kAirRefreshAltitudeM
-  void refresh_air(Aircraft& a) const;
   // marks a frozen: its next step would have been non-finite
   static void freeze(Aircraft& a);
   // stops a, which has reached the ground, on it: landed or crashed

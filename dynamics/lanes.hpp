@@ -103,7 +103,9 @@ template <LaneVector V>
 }
 template <LaneVector V>
 [[gnu::always_inline]] inline V ceil_of(V x) {
-  for (int i = 0; i < kLaneCount<V>; ++i) x[i] = std::ceil(x[i]);  // one vroundpd (SSE4.1 on)
+  // lane by lane: one rounding instruction each (GCC makes no vector one without
+  // -fno-trapping-math), for the few numbers a frame rounds
+  for (int i = 0; i < kLaneCount<V>; ++i) x[i] = std::ceil(x[i]);
   return x;
 }
 
