@@ -17,16 +17,6 @@ using namespace kernel;
 
 namespace {
 
-// a value of lane type L of f(0) .. f(kLaneCount<L> - 1), built in registers
-template <class L, class F, std::size_t... I>
-[[gnu::always_inline]] inline L lanes_of(F f, std::index_sequence<I...>) {
-  return L{f(static_cast<int>(I))...};
-}
-template <class L, class F>
-[[gnu::always_inline]] inline L lanes_of(F f) {
-  return lanes_of<L>(f, std::make_index_sequence<kLaneCount<L>>{});
-}
-
 // rows[i] of four numbers of aircraft i as four values, lane i of value j number j of rows[i]: a
 // 4 x 4 transpose in two rounds of two-source shuffles (unpcklpd and unpckhpd, then vperm2f128 and
 // vinsertf128 on AVX2)
@@ -40,10 +30,24 @@ template <class L, class F>
           shuffled<2, 3, 6, 7>(t1, t3)};
 }
 
-// the values of numbers row(i) of four aircraft i (transposed())
-template <class F>
-[[gnu::always_inline]] inline std::array<HalfLanes, 4> columns_of(F row) {
-  return transposed({row(0), row(1), row(2), row(3)});
+// the values of lane type L of four numbers row(i) of each aircraft i of a group, value j number
+// j: four numbers an aircraft read at once (one load where they are contiguous) and put into lanes
+// by transposed(), four aircraft at a time; a Lanes value joins two such HalfLanes. GCC made the
+// gathers of one number at a time (a vmovsd, vmovhpd or vinsert a lane) of lane-by-lane code,
+// 3 % slower for the AVX2 fleet
+template <class L, class F>
+[[gnu::always_inline]] inline std::array<L, 4> columns_of(F row) {
+  const auto four = [&](int i) { return transposed({row(i), row(i + 1), row(i + 2), row(i + 3)}); };
+  if constexpr (std::is_same_v<L, HalfLanes>) {
+    return four(0);
+  } else {
+    const std::array<HalfLanes, 4> low = four(0), high = four(4);
+    const auto joined = [](HalfLanes a, HalfLanes b) {
+      return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
+    };
+    return {joined(low[0], high[0]), joined(low[1], high[1]), joined(low[2], high[2]),
+            joined(low[3], high[3])};
+  }
 }
 
 // the lanes of a group of a batch: aircraft first + i in lane i, the batch's first aircraft again
@@ -61,66 +65,36 @@ template <class L>
   const auto from = [&](int i) { return first + i < batch.count ? first + i : 0; };
   const auto state = [&](int i) -> const State& { return *batch.states[from(i)]; };
   const auto in = [&](int i) -> const FrameInputs& { return *batch.inputs[from(i)]; };
+  const auto state_columns = [&](auto row) {
+    return columns_of<L>([&](int i) { return row(state(i)); });
+  };
+  const auto in_columns = [&](auto row) {
+    return columns_of<L>([&](int i) { return row(in(i)); });
+  };
   BatchLanes<L> b;
-  if constexpr (std::is_same_v<L, HalfLanes>) {
-    // four neighbouring numbers of each aircraft read at once (one load where they are
-    // contiguous), then transposed: GCC made the gathers of one number at a time (a vmovsd,
-    // vmovhpd or vinsertf128 a lane) of the Lanes code below, 3 % slower for the AVX2 fleet
-    const auto state_columns = [&](auto row) {
-      return columns_of([&](int i) { return row(state(i)); });
-    };
-    const auto in_columns = [&](auto row) { return columns_of([&](int i) { return row(in(i)); }); };
-    const auto [u, v, w, p] = state_columns([](const State& s) {
-      return HalfLanes{s.velocity_body_mps[0], s.velocity_body_mps[1], s.velocity_body_mps[2],
-                       s.body_rates_rps[0]};
-    });
-    const auto [q, r, q0, q1] = state_columns([](const State& s) {
-      return HalfLanes{s.body_rates_rps[1], s.body_rates_rps[2], s.attitude[0], s.attitude[1]};
-    });
-    const auto [q2, q3, north, east] = state_columns([](const State& s) {
-      return HalfLanes{s.attitude[2], s.attitude[3], s.position_ned_m[0], s.position_ned_m[1]};
-    });
-    const auto [down, rpm, density, half_rho_area] = columns_of([&](int i) {
-      return HalfLanes{state(i).position_ned_m[2], state(i).rpm, in(i).density_kgpm3,
-                       in(i).half_rho_area_kgpm};
-    });
-    b.x = Vars<L>{u, v, w, p, q, r, north, east, down, rpm, q0, q1, q2, q3, L{}, L{}, L{}};
-    const auto [lift, drag, side, roll] = in_columns([](const FrameInputs& f) {
-      return HalfLanes{f.lift_elevator, f.drag_elevator, f.side_rudder, f.roll_controls_m};
-    });
-    const auto [pitch, yaw, rpm_desired, engine] = in_columns([](const FrameInputs& f) {
-      return HalfLanes{f.pitch_elevator_m, f.yaw_controls_m, f.rpm_desired,
-                       f.engine_output_per_rpm};
-    });
-    b.in =
-        Inputs<L>{density, half_rho_area, engine, lift, drag, side, roll, pitch, yaw, rpm_desired};
-  } else {
-    b.x[kU] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[0]; });
-    b.x[kV] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[1]; });
-    b.x[kW] = lanes_of<L>([&](int i) { return state(i).velocity_body_mps[2]; });
-    b.x[kP] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[0]; });
-    b.x[kQ] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[1]; });
-    b.x[kR] = lanes_of<L>([&](int i) { return state(i).body_rates_rps[2]; });
-    b.x[kNorth] = lanes_of<L>([&](int i) { return state(i).position_ned_m[0]; });
-    b.x[kEast] = lanes_of<L>([&](int i) { return state(i).position_ned_m[1]; });
-    b.x[kDown] = lanes_of<L>([&](int i) { return state(i).position_ned_m[2]; });
-    b.x[kRpm] = lanes_of<L>([&](int i) { return state(i).rpm; });
-    b.x[kQ0] = lanes_of<L>([&](int i) { return state(i).attitude[0]; });
-    b.x[kQ1] = lanes_of<L>([&](int i) { return state(i).attitude[1]; });
-    b.x[kQ2] = lanes_of<L>([&](int i) { return state(i).attitude[2]; });
-    b.x[kQ3] = lanes_of<L>([&](int i) { return state(i).attitude[3]; });
-    b.x[kPsi] = b.x[kTheta] = b.x[kPhi] = L{};  // the quaternion method holds the Euler angles
-    b.in.density_kgpm3 = lanes_of<L>([&](int i) { return in(i).density_kgpm3; });
-    b.in.half_rho_area_kgpm = lanes_of<L>([&](int i) { return in(i).half_rho_area_kgpm; });
-    b.in.engine_output_per_rpm = lanes_of<L>([&](int i) { return in(i).engine_output_per_rpm; });
-    b.in.lift_elevator = lanes_of<L>([&](int i) { return in(i).lift_elevator; });
-    b.in.drag_elevator = lanes_of<L>([&](int i) { return in(i).drag_elevator; });
-    b.in.side_rudder = lanes_of<L>([&](int i) { return in(i).side_rudder; });
-    b.in.roll_controls_m = lanes_of<L>([&](int i) { return in(i).roll_controls_m; });
-    b.in.pitch_elevator_m = lanes_of<L>([&](int i) { return in(i).pitch_elevator_m; });
-    b.in.yaw_controls_m = lanes_of<L>([&](int i) { return in(i).yaw_controls_m; });
-    b.in.rpm_desired = lanes_of<L>([&](int i) { return in(i).rpm_desired; });
-  }
+  const auto [u, v, w, p] = state_columns([](const State& s) {
+    return HalfLanes{s.velocity_body_mps[0], s.velocity_body_mps[1], s.velocity_body_mps[2],
+                     s.body_rates_rps[0]};
+  });
+  const auto [q, r, q0, q1] = state_columns([](const State& s) {
+    return HalfLanes{s.body_rates_rps[1], s.body_rates_rps[2], s.attitude[0], s.attitude[1]};
+  });
+  const auto [q2, q3, north, east] = state_columns([](const State& s) {
+    return HalfLanes{s.attitude[2], s.attitude[3], s.position_ned_m[0], s.position_ned_m[1]};
+  });
+  const auto [down, rpm, density, half_rho_area] = columns_of<L>([&](int i) {
+    return HalfLanes{state(i).position_ned_m[2], state(i).rpm, in(i).density_kgpm3,
+                     in(i).half_rho_area_kgpm};
+  });
+  // the quaternion method holds the Euler angles
+  b.x = Vars<L>{u, v, w, p, q, r, north, east, down, rpm, q0, q1, q2, q3, L{}, L{}, L{}};
+  const auto [lift, drag, side, roll] = in_columns([](const FrameInputs& f) {
+    return HalfLanes{f.lift_elevator, f.drag_elevator, f.side_rudder, f.roll_controls_m};
+  });
+  const auto [pitch, yaw, rpm_desired, engine] = in_columns([](const FrameInputs& f) {
+    return HalfLanes{f.pitch_elevator_m, f.yaw_controls_m, f.rpm_desired, f.engine_output_per_rpm};
+  });
+  b.in = Inputs<L>{density, half_rho_area, engine, lift, drag, side, roll, pitch, yaw, rpm_desired};
   // each aircraft's sub-steps at its airspeed |(U, V, W)|, one instruction for all where the
   // scalar rule took a square root, a rounding and their branches an aircraft
   const Vars<L>& x = b.x;
