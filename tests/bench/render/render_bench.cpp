@@ -135,6 +135,7 @@ void BM_RenderFrame(benchmark::State& state) {
   render_frames(state, RenderSettings{}.msaa_samples);
 }
 BENCHMARK(BM_RenderFrame)
+    ->Arg(0)
     ->Arg(10)
     ->Arg(100)
     ->Arg(1000)
@@ -144,7 +145,13 @@ BENCHMARK(BM_RenderFrame)
 void BM_RenderFrameNoMsaa(benchmark::State& state) {
   render_frames(state, 0);
 }
-BENCHMARK(BM_RenderFrameNoMsaa)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderFrameNoMsaa)
+    ->Arg(0)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_RenderBattle(benchmark::State& state) {
   render_frames(state, RenderSettings{}.msaa_samples, true);
