@@ -115,7 +115,7 @@ void BM_AircraftSubstepIn60HzFrame(benchmark::State& state) {
   Fleet fleet = a4_fleet(static_cast<int>(state.range(0)), 0.02);
   fly_frames(state, fleet, 1.0 / 60, substeps_per_frame(make_airframe(test::a4_spec()), 130));
 }
-BENCHMARK(BM_AircraftSubstepIn60HzFrame)->Arg(1000);
+BENCHMARK(BM_AircraftSubstepIn60HzFrame)->Arg(1)->Arg(1000);
 
 // the standard atmosphere's density, which the fleet looks up only when the altitude has moved
 void BM_IsaDensity(benchmark::State& state) {
