@@ -131,27 +131,21 @@ void render_frames(benchmark::State& state, int msaa_samples, bool battle = fals
                          benchmark::Counter::kAvgIterations);
 }
 
+// 0 aircraft (the frame itself: sky, ground, airfield, HUD, resolve, read-back) to 1,000
+void aircraft_counts(benchmark::internal::Benchmark* b) {
+  for (const int count : {0, 10, 100, 1000}) b->Arg(count);
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
 void BM_RenderFrame(benchmark::State& state) {
   render_frames(state, RenderSettings{}.msaa_samples);
 }
-BENCHMARK(BM_RenderFrame)
-    ->Arg(0)
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_RenderFrame)->Apply(aircraft_counts);
 
 void BM_RenderFrameNoMsaa(benchmark::State& state) {
   render_frames(state, 0);
 }
-BENCHMARK(BM_RenderFrameNoMsaa)
-    ->Arg(0)
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_RenderFrameNoMsaa)->Apply(aircraft_counts);
 
 void BM_RenderBattle(benchmark::State& state) {
   render_frames(state, RenderSettings{}.msaa_samples, true);
