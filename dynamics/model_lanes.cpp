@@ -34,7 +34,7 @@ namespace {
 // j: four numbers an aircraft read at once (one load where they are contiguous) and put into lanes
 // by transposed(), four aircraft at a time; a Lanes value joins two such HalfLanes. GCC made the
 // gathers of one number at a time (a vmovsd, vmovhpd or vinsert a lane) of lane-by-lane code,
-// 3 % slower for the AVX2 fleet
+// 3 % slower for either fleet (docs/performance.md)
 template <class L, class F>
 [[gnu::always_inline]] inline std::array<L, 4> columns_of(F row) {
   const auto four = [&](int i) { return transposed({row(i), row(i + 1), row(i + 2), row(i + 3)}); };

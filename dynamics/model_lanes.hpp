@@ -19,9 +19,9 @@ struct LaneBatch {
 // Advances the aircraft of a batch by one frame of frame_dt_s seconds, each in its own number of
 // Heun steps of frame_dt_s / n, n = substeps_per_frame() at its airspeed as the frame begins: the
 // same bits as those heun_step calls per aircraft (quaternion method), with one instruction
-// doing the work of all kLanes aircraft. An aircraft
-// stops, as heun_step would leave it, at a step that would make its state non-finite; bit i of
-// the result is set when aircraft i stopped so.
+// doing the work of all kLanes aircraft. An aircraft stops, as heun_step would leave it, at a
+// step that would make its state non-finite; bit i of the result is set when aircraft i stopped
+// so.
 unsigned advance_frame(const Airframe& airframe, const LaneBatch& batch, bool renormalise,
                        double frame_dt_s);
 

@@ -608,6 +608,28 @@ TEST(Ground, AFlightAboveTheGroundIsUntouchedByIt) {
   EXPECT_EQ(fleet.ground_contact(0).touchdown, Touchdown::none);
 }
 
+TEST(Ground, AircraftFlownTogetherReachItEachAtItsOwnFrameAsAlone) {
+  // four drops of one airframe fly in one batch of lanes; each stops at its own frame, as the
+  // same drop flown by itself does, and at the frame free fall gives
+  const std::vector<double> heights_m = {0.3, 1.0, 2.0, 5.0};
+  Fleet together;
+  for (const double h : heights_m) together.add(test::a4_spec(), at_rest_above_ground(h));
+  for (int k = 0; k < 120; ++k) together.advance(kFrameS);
+  for (std::size_t i = 0; i < heights_m.size(); ++i) {
+    SCOPED_TRACE(testing::Message() << "dropped from " << heights_m[i] << " m");
+    Fleet alone;
+    alone.add(test::a4_spec(), at_rest_above_ground(heights_m[i]));
+    for (int k = 0; k < 120; ++k) alone.advance(kFrameS);
+    const GroundContact &g = together.ground_contact(i), &a = alone.ground_contact(0);
+    ASSERT_NE(g.touchdown, Touchdown::none);
+    EXPECT_EQ(g.touchdown, a.touchdown);
+    EXPECT_EQ(g.time_s, a.time_s);
+    EXPECT_EQ(g.descent_rate_mps, a.descent_rate_mps);
+    EXPECT_EQ(g.position_ned_m, a.position_ned_m);
+    EXPECT_NEAR(g.time_s, free_fall_contact(heights_m[i]).first * kFrameS, 1e-12);
+  }
+}
+
 TEST(Ground, TheGroundIsWhereTheOptionsSay) {
   // ground 200 m below the origin, the body dropped from 0.1 m above it
   Fleet fleet({.ground_down_m = 200});

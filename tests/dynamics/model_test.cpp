@@ -399,11 +399,12 @@ TEST(Model, LanesGiveTheBitsOfSingleSteps) {
   speed_spec.aero.speed_reference_mps = 120;
   const std::vector<State> kinds = states_of_every_kind();
   const double frame_s = 1.0 / 30;
+  std::set<int> counts;  // the numbers of sub-steps the frames had
   for (const Airframe& af :
        {make_airframe(test::a4_spec()), make_airframe(prop_spec), make_airframe(speed_spec)}) {
     for (const bool renormalise : {false, true}) {
       // batches of 1 to kLanes aircraft, each with its own controls, and its own number of
-      // sub-steps from its airspeed (1 to 3 at the A-4's timestep factor)
+      // sub-steps from its airspeed
       for (int count = 1; count <= kLanes; ++count) {
         for (std::size_t first = 0; first < kinds.size(); ++first) {
           State lanes[kLanes], single[kLanes];
@@ -420,6 +421,7 @@ TEST(Model, LanesGiveTheBitsOfSingleSteps) {
             advance_frame(af, batch, renormalise, frame_s);
             for (int i = 0; i < count; ++i) {
               const int n = substeps_per_frame(af, single[i].velocity_body_mps.norm());
+              counts.insert(n);
               for (int k = 0; k < n; ++k) {
                 heun_step(af, inputs[i], OrientationMethod::quaternion, renormalise, frame_s / n,
                           single[i]);
@@ -442,6 +444,9 @@ TEST(Model, LanesGiveTheBitsOfSingleSteps) {
       }
     }
   }
+  // lanes of one and of three sub-steps side by side: the kinds' airspeeds of 0 to 50 m/s and of
+  // 100 to 141 m/s at 0.02 sub-steps per m/s
+  EXPECT_EQ(counts, (std::set<int>{1, 3}));
 }
 
 TEST(Model, AStepThatWouldBeNonFiniteLeavesTheStateAsItWas) {
