@@ -153,11 +153,11 @@ template <class T>
   }
 }
 
-// Sets the quaternion's rate (8.12)-(8.13) of state s among its rates.
+// Sets the rate (8.12)-(8.13) of a quaternion turning at body rates (p, q, r) among the rates.
 template <class T>
-[[gnu::always_inline]] inline void set_quaternion_rate(const Vars<T>& s, Vars<T>& rate) {
-  const std::array<T, 4> attitude_rate =
-      quaternion_rate(std::array<T, 4>{s[kQ0], s[kQ1], s[kQ2], s[kQ3]}, s[kP], s[kQ], s[kR]);
+[[gnu::always_inline]] inline void set_quaternion_rate(const std::array<T, 4>& attitude, T p, T q,
+                                                       T r, Vars<T>& rate) {
+  const std::array<T, 4> attitude_rate = quaternion_rate(attitude, p, q, r);
   rate[kQ0] = attitude_rate[0];
   rate[kQ1] = attitude_rate[1];
   rate[kQ2] = attitude_rate[2];
@@ -182,13 +182,7 @@ template <OrientationMethod M, class T>
   if constexpr (M == OrientationMethod::quaternion) {
     const std::array<T, 4> attitude{s[kQ0], s[kQ1], s[kQ2], s[kQ3]};
     c = dcm_rows(attitude);
-    if constexpr (!attitude_rate_last) {
-      const std::array<T, 4> attitude_rate = quaternion_rate(attitude, p, q, r);
-      ev.rate[kQ0] = attitude_rate[0];
-      ev.rate[kQ1] = attitude_rate[1];
-      ev.rate[kQ2] = attitude_rate[2];
-      ev.rate[kQ3] = attitude_rate[3];
-    }
+    if constexpr (!attitude_rate_last) set_quaternion_rate(attitude, p, q, r, ev.rate);
   } else {
     static_assert(std::is_same_v<T, double>, "the Euler method flies one aircraft at a time");
     const EulerAngles e{s[kPsi], s[kTheta], s[kPhi]};
@@ -207,7 +201,9 @@ template <OrientationMethod M, class T>
 
   // a scripted aircraft keeps its body velocity and rates
   if (af.scripted) {
-    if constexpr (attitude_rate_last) set_quaternion_rate(s, ev.rate);
+    if constexpr (attitude_rate_last) {
+      set_quaternion_rate({s[kQ0], s[kQ1], s[kQ2], s[kQ3]}, p, q, r, ev.rate);
+    }
     return ev;
   }
 
@@ -326,7 +322,9 @@ template <OrientationMethod M, class T>
   ev.rate[kQ] = rate_dot[1];
   ev.rate[kR] = rate_dot[2];
   ev.rate[kRpm] = rpm_rate(s[kRpm], in.rpm_desired, af.spool_rate_per_s);
-  if constexpr (attitude_rate_last) set_quaternion_rate(s, ev.rate);
+  if constexpr (attitude_rate_last) {
+    set_quaternion_rate({s[kQ0], s[kQ1], s[kQ2], s[kQ3]}, p, q, r, ev.rate);
+  }
   return ev;
 }
 
