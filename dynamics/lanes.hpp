@@ -150,11 +150,7 @@ template <LaneCondition M>
 // shuffle instruction where the CPU has it.
 template <int... I, LaneVector V>
 [[gnu::always_inline]] inline V shuffled(V a, V b) {
-#if defined(__clang__)
   return __builtin_shufflevector(a, b, I...);
-#else
-  return __builtin_shuffle(a, b, MaskOf<V>{I...});
-#endif
 }
 
 // Lane i of a value (the value itself for double).
